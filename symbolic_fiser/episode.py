@@ -1,0 +1,254 @@
+"""Episode files (HandMeThat v2 JSON) → a public `Observation` and a private `GroundTruth`.
+
+An agent receives only the `Observation`: the current world, the human's actions and the sentence. It is built
+from copies of those three fields and holds no reference to the raw file or to the truth. Everything else of the
+file (keys starting with ``_``, ``utterance``, ``goal_idx``, ``level``, ``demo_*``, ``initial_object_dict``) goes
+to `GroundTruth`, which only evaluation and analysis read.
+"""
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any, Mapping
+
+from .actions.human import ActionError, HumanAction, rewind
+from .world import CLASSES, World, obj_from_dict, world_from_dict
+
+SENTENCE_MARK = "Human stops and says, '"
+
+#: Fields an agent may read. Everything else of an episode file is ground truth.
+PUBLIC_FIELDS = ("current_object_dict", "action_list", "task_description")
+
+
+class EpisodeError(ValueError):
+    """A malformed episode file: names the file and the field."""
+
+    def __init__(self, path: str | os.PathLike | None, field: str, message: str):
+        self.path = str(path) if path is not None else "<episode>"
+        self.field = field
+        self.message = message
+        super().__init__(f"{self.path}: field {field!r}: {message}")
+
+
+@dataclass(frozen=True)
+class Observation:
+    """What a robot sees. The only input an agent gets."""
+
+    episode_id: str
+    world: World  # the current world; the human stands where its last move took it, hands empty
+    actions: tuple[HumanAction, ...]
+    sentence: str
+
+    @cached_property
+    def initial_world(self) -> World:
+        """The world before the human acted, rebuilt from the current world and the actions (no truth read)."""
+        return rewind(self.world, self.actions)
+
+
+@dataclass(frozen=True)
+class GroundTruth:
+    """The episode's hidden fields: for evaluation only."""
+
+    goal_idx: int | None
+    task_idx: int | None
+    level: int | None
+    goal: str | None  # PDDL-style `_goal`
+    subgoal: str | None  # `_subgoal`
+    meaning: Any  # `_meaning`: ["bring_me", {attr: value}, null]
+    utterance: Any  # structured form of the sentence
+    rsa_meaning: Any
+    meant: tuple[str, ...]  # A(m): the success set
+    in_utterance: tuple[str, ...]  # A(u)
+    useful: tuple[str, ...]  # A(g)
+    in_rsa_meaning: tuple[str, ...]  # A(r)
+    demo_actions: tuple[str, ...]
+    possible_solution: tuple[HumanAction, ...]
+    initial_objects: Mapping[str, Mapping] = field(repr=False, default_factory=dict)
+
+    @cached_property
+    def initial_world(self) -> World:
+        return world_from_dict(self.initial_objects)
+
+
+@dataclass(frozen=True)
+class Episode:
+    path: str
+    observation: Observation
+    truth: GroundTruth
+
+    @property
+    def id(self) -> str:
+        return self.observation.episode_id
+
+
+def load_episode(path: str | os.PathLike) -> Episode:
+    """Read one v2 episode file. Raises EpisodeError naming the file and the field."""
+    path = Path(path)
+    try:
+        with open(path, "rb") as fh:
+            raw = json.loads(fh.read())
+    except OSError as e:
+        raise EpisodeError(path, "<file>", f"cannot read: {e.strerror or e}") from None
+    except (json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise EpisodeError(path, "<json>", f"not valid JSON: {e}") from None
+    return episode_from_dict(raw, path=path)
+
+
+def episode_from_dict(raw: Any, path: str | os.PathLike | None = None, episode_id: str | None = None) -> Episode:
+    if episode_id is None:
+        episode_id = Path(path).name if path is not None else "<episode>"
+    if not isinstance(raw, dict):
+        raise EpisodeError(path, "<root>", f"expected a JSON object, got {type(raw).__name__}")
+    observation = _observation(raw, path, episode_id)
+    truth = _truth(raw, path)
+    return Episode(str(path) if path is not None else episode_id, observation, truth)
+
+
+def public_view(raw: Mapping) -> dict:
+    """The public fields of an episode dict, nothing else (for tools that pass episodes on to agents)."""
+    return {k: raw[k] for k in PUBLIC_FIELDS if k in raw}
+
+
+# -- parsing and validation ------------------------------------------------------------------------------------
+def _require(raw: Mapping, key: str, typ, path) -> Any:
+    if key not in raw:
+        raise EpisodeError(path, key, "missing")
+    value = raw[key]
+    if not isinstance(value, typ) or isinstance(value, bool) and typ is not bool:
+        names = typ.__name__ if isinstance(typ, type) else "/".join(t.__name__ for t in typ)
+        raise EpisodeError(path, key, f"expected {names}, got {type(value).__name__}")
+    return value
+
+
+def parse_objects(objects: Any, path, field_name: str) -> World:
+    """Validate a name → object dict and build a World (human position not set)."""
+    if not isinstance(objects, dict):
+        raise EpisodeError(path, field_name, f"expected an object, got {type(objects).__name__}")
+    built = {}
+    for name, d in objects.items():
+        where = f"{field_name}.{name}"
+        if not isinstance(d, dict):
+            raise EpisodeError(path, where, f"expected an object, got {type(d).__name__}")
+        for key in ("class", "subclass", "type"):
+            if not isinstance(d.get(key), str):
+                raise EpisodeError(path, f"{where}.{key}", "missing or not a string")
+        if d["class"] not in CLASSES:
+            raise EpisodeError(path, f"{where}.class", f"unknown class {d['class']!r}")
+        if not isinstance(d.get("ability", []), list):
+            raise EpisodeError(path, f"{where}.ability", "expected a list")
+        if not isinstance(d.get("states", {}), dict):
+            raise EpisodeError(path, f"{where}.states", "expected an object")
+        if "inside" in d and "ontop" in d:
+            raise EpisodeError(path, where, "both 'inside' and 'ontop'")
+        for rel in ("inside", "ontop"):
+            if rel in d and not isinstance(d[rel], str):
+                raise EpisodeError(path, f"{where}.{rel}", "expected a container name")
+        built[name] = obj_from_dict(name, d)
+    for obj in built.values():
+        if obj.container is None:
+            continue
+        where = f"{field_name}.{obj.name}.{obj.relation}"
+        if obj.is_location:
+            raise EpisodeError(path, where, "a location cannot be inside or on another object")
+        container = built.get(obj.container)
+        if container is None:
+            raise EpisodeError(path, where, f"unknown container {obj.container!r}")
+        if not (container.is_location or container.is_receptacle):
+            raise EpisodeError(path, where, f"container {obj.container!r} is a {container.cls}, not a receptacle")
+    for obj in built.values():  # cycles and depth
+        seen = [obj.name]
+        cur = obj
+        while cur.container is not None:
+            cur = built[cur.container]
+            if cur.name in seen:
+                raise EpisodeError(path, f"{field_name}.{obj.name}", "containment cycle: " + " -> ".join(seen + [cur.name]))
+            seen.append(cur.name)
+    return World(built)
+
+
+def _sentence(description: str, path) -> str:
+    i = description.rfind(SENTENCE_MARK)
+    if i < 0:
+        raise EpisodeError(path, "task_description", f"no sentence: expected {SENTENCE_MARK!r}")
+    rest = description[i + len(SENTENCE_MARK):]
+    j = rest.rfind("'")
+    if j < 0:
+        raise EpisodeError(path, "task_description", "the sentence has no closing quote")
+    return rest[:j]
+
+
+def _actions(raw_actions: list, path, field_name: str) -> tuple[HumanAction, ...]:
+    out = []
+    for i, a in enumerate(raw_actions):
+        try:
+            out.append(HumanAction.from_dict(a))
+        except ActionError as e:
+            raise EpisodeError(path, f"{field_name}[{i}]", str(e)) from None
+    return tuple(out)
+
+
+def _observation(raw: Mapping, path, episode_id: str) -> Observation:
+    world = parse_objects(_require(raw, "current_object_dict", dict, path), path, "current_object_dict")
+    actions = _actions(_require(raw, "action_list", list, path), path, "action_list")
+    for i, a in enumerate(actions):
+        for n in a.objects:
+            if n not in world:
+                raise EpisodeError(path, f"action_list[{i}]", f"unknown object {n!r}")
+    moves = [a for a in actions if a.verb == "move"]
+    human_at = moves[-1].target if moves else (actions[0].location if actions else None)
+    world = world.with_human(at=human_at, holding=None)
+    sentence = _sentence(_require(raw, "task_description", str, path), path)
+    return Observation(episode_id, world, actions, sentence)
+
+
+def _names(raw: Mapping, key: str, path) -> tuple[str, ...]:
+    value = raw.get(key)
+    if value is None:
+        return ()
+    if not isinstance(value, list):
+        raise EpisodeError(path, key, "expected a list of [name, null] pairs")
+    out = []
+    for i, item in enumerate(value):
+        name = item[0] if isinstance(item, list) and item else item
+        if not isinstance(name, str):
+            raise EpisodeError(path, f"{key}[{i}]", "expected [name, null]")
+        out.append(name)
+    return tuple(out)
+
+
+def _opt(raw: Mapping, key: str, typ, path):
+    if key not in raw or raw[key] is None:
+        return None
+    return _require(raw, key, typ, path)
+
+
+def _truth(raw: Mapping, path) -> GroundTruth:
+    demo = raw.get("demo_actions") or []
+    if not isinstance(demo, list) or not all(isinstance(a, str) for a in demo):
+        raise EpisodeError(path, "demo_actions", "expected a list of strings")
+    initial = raw.get("initial_object_dict") or {}
+    if not isinstance(initial, dict):
+        raise EpisodeError(path, "initial_object_dict", "expected an object")
+    solution = raw.get("_possible_solution") or []
+    if not isinstance(solution, list):
+        raise EpisodeError(path, "_possible_solution", "expected a list")
+    return GroundTruth(
+        goal_idx=_opt(raw, "goal_idx", int, path),
+        task_idx=_opt(raw, "task_idx", int, path),
+        level=_opt(raw, "level", int, path),
+        goal=_opt(raw, "_goal", str, path),
+        subgoal=_opt(raw, "_subgoal", str, path),
+        meaning=raw.get("_meaning"),
+        utterance=raw.get("utterance"),
+        rsa_meaning=raw.get("_rsa_meaning"),
+        meant=_names(raw, "_objects_in_meaning", path),
+        in_utterance=_names(raw, "_objects_in_utterance", path),
+        useful=_names(raw, "_useful_objects", path),
+        in_rsa_meaning=_names(raw, "_objects_in_rsa_meaning", path),
+        demo_actions=tuple(demo),
+        possible_solution=_actions(solution, path, "_possible_solution"),
+        initial_objects=initial,
+    )

@@ -1,0 +1,21 @@
+import os
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SHARED = Path(os.environ.get("SYMBOLIC_FISER_SHARED", ROOT.parent / "shared"))
+DEV = SHARED / "data" / "hmt-v2-dev"
+
+
+def dev_files():
+    return sorted(DEV.glob("*.json")) if DEV.is_dir() else []
+
+
+needs_dev = pytest.mark.skipif(not dev_files(), reason="../shared/data/hmt-v2-dev not present")
+
+
+@pytest.fixture(scope="session")
+def dev_episodes():
+    from symbolic_fiser.episode import load_episode
+    return [load_episode(f) for f in dev_files()]
