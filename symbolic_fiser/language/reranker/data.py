@@ -1,0 +1,232 @@
+"""The reranker's data seam: `Candidate`, `RerankExample`, the fixed feature order, object descriptions.
+
+A candidate is one object the symbolic stages propose, with its own description tokens (what the object *is*:
+class, subclass, type, state words, colour, size, where it is) and a vector of numeric features from those stages.
+The features are always in the order of `FEATURE_NAMES`; a stage that cannot provide one writes its neutral value
+(`FEATURE_NEUTRAL`). `candidate_from_object` builds a candidate from a world object plus whatever symbolic scores
+the caller has; it computes the generic features (word overlap with the sentence, what the human touched) itself.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from ...world import World
+
+# -- the fixed feature order ---------------------------------------------------------------------------------------
+#: Index constants (use these, not bare numbers).
+F_LISTENER_PROB = 0  # P(object meant | sentence, actions) from the pragmatic listener
+F_LISTENER_LOGPROB = 1  # log max(P, 1e-6) of the same
+F_PRIOR_PROB = 2  # P(object meant | actions) before the sentence (the listener's context prior)
+F_P_USEFUL = 3  # plan recognition's P(useful) for the object
+F_PLAN_LENGTH = 4  # robot's plan length (steps) to hand the object over
+F_LITERAL = 5  # 1 if the sentence is literally true of the object (in A(u)), else 0
+F_WORD_OVERLAP = 6  # number of the sentence's content words found in the object's description
+F_OVERLAP_FRAC = 7  # that number / number of content words of the sentence (0 when it has none)
+F_TYPE_HANDLED = 8  # 1 if the human picked up an object of this type, else 0
+F_TOUCHED = 9  # 1 if the human itself picked up or put this very object, else 0
+
+FEATURE_NAMES: tuple[str, ...] = (
+    "listener_prob", "listener_logprob", "prior_prob", "p_useful", "plan_length",
+    "literal_match", "word_overlap", "overlap_frac", "type_handled", "touched",
+)
+N_FEATURES = len(FEATURE_NAMES)
+#: The value a stage writes for a feature it cannot compute.
+FEATURE_NEUTRAL: dict[str, float] = {
+    "listener_prob": 0.0, "listener_logprob": math.log(1e-6), "prior_prob": 0.0, "p_useful": 0.5,
+    "plan_length": 4.0, "literal_match": 0.0, "word_overlap": 0.0, "overlap_frac": 0.0,
+    "type_handled": 0.0, "touched": 0.0,
+}
+
+# -- words of the benchmark's surface language ---------------------------------------------------------------------
+#: State words as the benchmark writes them (spec section 5, step 7): key → (word when True, word when False).
+STATE_WORDS: dict[str, tuple[str, str]] = {
+    "dusty": ("dusty", "clean"), "stained": ("stained", "clean"), "open": ("open", "closed"),
+    "cooked": ("cooked", "uncooked"), "frozen": ("frozen", "unfrozen"), "sliced": ("sliced", "unsliced"),
+    "soaked": ("soaked", "not soaked"), "toggled": ("toggled-off", "toggled-on"),
+}
+CLASS_WORDS = ("location", "receptacle", "food", "tool", "thing")
+COLOUR_WORDS = ("red", "green", "blue")
+SIZE_WORDS = ("large", "small")
+#: Words that carry no information about which object is meant (openings, articles, pronouns).
+FUNCTION_WORDS = frozenset("""
+please can could would will you hand bring give pass get fetch grab me over the a an that this it one
+in on of from to is are which with and i need want like d s some
+""".split())
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """One object proposed by the symbolic stages."""
+
+    name: str
+    description_tokens: list[str]
+    features: np.ndarray  # shape (N_FEATURES,), order FEATURE_NAMES
+
+    def __post_init__(self):
+        f = np.asarray(self.features, dtype=np.float32)
+        if f.shape != (N_FEATURES,):
+            raise ValueError(f"candidate {self.name!r}: features must have shape ({N_FEATURES},) in the order "
+                             f"{FEATURE_NAMES}, got {f.shape}")
+        if not np.all(np.isfinite(f)):
+            raise ValueError(f"candidate {self.name!r}: features must be finite, got {f.tolist()}")
+        object.__setattr__(self, "features", f)
+
+
+@dataclass(frozen=True)
+class RerankExample:
+    """A sentence, the candidates to rank, and (training data only) the index of a right candidate.
+
+    `positives` lists every right candidate (every member of A(m) among the candidates); it defaults to
+    ``(label,)``. Training maximises the probability of the set, so which member `label` names does not matter.
+    """
+
+    sentence: str
+    candidates: list[Candidate]
+    label: int | None = None
+    positives: tuple[int, ...] = ()
+    episode: str = ""  # where it came from (file name), for reports
+
+    def __post_init__(self):
+        if not self.candidates:
+            raise ValueError(f"{self.episode or 'example'}: no candidates")
+        n = len(self.candidates)
+        pos = tuple(self.positives) or ((self.label,) if self.label is not None else ())
+        for i in pos:
+            if not 0 <= int(i) < n:
+                raise ValueError(f"{self.episode or 'example'}: label {i} out of range for {n} candidates")
+        if self.label is not None and self.label not in pos:
+            raise ValueError(f"{self.episode or 'example'}: label {self.label} not among positives {pos}")
+        object.__setattr__(self, "positives", tuple(int(i) for i in pos))
+
+    @property
+    def names(self) -> list[str]:
+        return [c.name for c in self.candidates]
+
+    def feature_matrix(self) -> np.ndarray:
+        return np.stack([c.features for c in self.candidates])
+
+
+# -- descriptions --------------------------------------------------------------------------------------------------
+def words(text: str) -> list[str]:
+    """Lower-case word split of a sentence: punctuation (.,;:!?()'") separates words; '_' and '-' stay inside."""
+    out = []
+    for ch in ".,;:!?()'\"":
+        text = text.replace(ch, " ")
+    for w in text.lower().split():
+        out.append(w)
+    return out
+
+
+def content_words(text_or_words: str | Sequence[str]) -> list[str]:
+    ws = words(text_or_words) if isinstance(text_or_words, str) else list(text_or_words)
+    return [w for w in ws if w not in FUNCTION_WORDS]
+
+
+def _state_tokens(states: Mapping) -> list[str]:
+    out: list[str] = []
+    for key, (yes, no) in STATE_WORDS.items():
+        if key in states and isinstance(states[key], bool):
+            out.extend((yes if states[key] else no).split())
+    for key in ("color", "size"):
+        v = states.get(key)
+        if isinstance(v, str):
+            out.append(v.lower())
+    return out
+
+
+def describe_object(world: World, name: str) -> list[str]:
+    """The object's description tokens: class, subclass, type, its state words, then where it is
+    (`in`/`on`, the direct container's state words, its type and, for a receptacle, its index).
+
+    >>> # e.g. ['thing', 'paper_product', 'book', 'dusty', 'in', 'large', 'red', 'box', '1']
+    """
+    o = world[name]
+    toks = [o.cls.lower(), o.subclass.lower(), o.type.lower()]
+    toks += _state_tokens(o.states)
+    if o.container is not None and o.container in world:
+        c = world[o.container]
+        toks.append("in" if o.relation == "inside" else "on")
+        if not c.is_location:
+            toks += [v.lower() for k in ("size", "color") if isinstance(v := c.states.get(k), str)]
+        toks.append(c.type.lower())
+        if not c.is_location and c.index is not None:
+            toks.append(str(c.index))
+    return toks
+
+
+def handled(observation) -> tuple[set[str], set[str]]:
+    """(types the human picked up, objects the human picked up or put) from the observed actions."""
+    types: set[str] = set()
+    touched: set[str] = set()
+    world = observation.world
+    for a in observation.actions:
+        if a.verb in ("pick", "put"):
+            touched.add(a.target)
+            if a.verb == "pick" and a.target in world:
+                types.add(world[a.target].type)
+    return types, touched
+
+
+def estimate_plan_length(world: World, name: str) -> int:
+    """The expert script's length for this object (spec section 3): move, open the location if closed, open a
+    closed openable receptacle around it, pick up, move to human, give. A placeholder for the real planner's
+    `plan_lengths`."""
+    steps = 4
+    chain = world.chain(name)
+    if not chain:
+        return steps
+    loc = world[chain[-1]]
+    if loc.is_location and loc.openable and not loc.is_open:
+        steps += 1
+    direct = world[chain[0]]
+    if not direct.is_location and direct.openable and not direct.is_open:
+        steps += 1
+    return steps
+
+
+def candidate_from_object(observation, name: str, *, listener_prob: float | None = None,
+                          prior_prob: float | None = None, p_useful: float | None = None,
+                          plan_length: float | None = None, literal_match: float | None = None,
+                          _handled: tuple[set[str], set[str]] | None = None,
+                          _sentence_words: list[str] | None = None) -> Candidate:
+    """Build a Candidate for object `name` of the observation's world. Pass the symbolic stages' numbers you have;
+    the rest take `FEATURE_NEUTRAL` values (plan length: `estimate_plan_length`). The generic features (word
+    overlap, type handled, touched) are computed here from the observation alone."""
+    world = observation.world
+    desc = describe_object(world, name)
+    cw = _sentence_words if _sentence_words is not None else content_words(observation.sentence)
+    dset = set(desc)
+    overlap = sum(1 for w in set(cw) if w in dset)
+    types, touched = _handled if _handled is not None else handled(observation)
+    f = np.array([FEATURE_NEUTRAL[n] for n in FEATURE_NAMES], dtype=np.float64)
+    if listener_prob is not None:
+        f[F_LISTENER_PROB] = listener_prob
+        f[F_LISTENER_LOGPROB] = math.log(max(float(listener_prob), 1e-6))
+    if prior_prob is not None:
+        f[F_PRIOR_PROB] = prior_prob
+    if p_useful is not None:
+        f[F_P_USEFUL] = p_useful
+    f[F_PLAN_LENGTH] = plan_length if plan_length is not None else estimate_plan_length(world, name)
+    if literal_match is not None:
+        f[F_LITERAL] = literal_match
+    f[F_WORD_OVERLAP] = overlap
+    f[F_OVERLAP_FRAC] = overlap / len(set(cw)) if cw else 0.0
+    f[F_TYPE_HANDLED] = float(world[name].type in types)
+    f[F_TOUCHED] = float(name in touched)
+    return Candidate(name, desc, f)
+
+
+def candidates_for(observation, names: Iterable[str], **per_name: Mapping[str, float]) -> list[Candidate]:
+    """Candidates for several objects; keyword arguments map a feature argument of `candidate_from_object`
+    (listener_prob, prior_prob, p_useful, plan_length, literal_match) to a dict name → value."""
+    hd = handled(observation)
+    cw = content_words(observation.sentence)
+    out = []
+    for n in names:
+        kw = {k: float(v[n]) for k, v in per_name.items() if v is not None and n in v}
+        out.append(candidate_from_object(observation, n, _handled=hd, _sentence_words=cw, **kw))
+    return out
