@@ -155,7 +155,7 @@ _GELU_C = math.sqrt(2.0 / math.pi)
 
 
 def _gelu(x):  # tanh approximation (torch: gelu(approximate="tanh"))
-    return 0.5 * x * (1.0 + np.tanh(_GELU_C * (x + 0.044715 * x ** 3)))
+    return 0.5 * x * (1.0 + np.tanh(_GELU_C * (x + 0.044715 * (x * x * x))))
 
 
 def forward(params: Mapping[str, np.ndarray], batch: Batch, config: Mapping) -> np.ndarray:

@@ -47,7 +47,7 @@ CATEGORY_SYNONYMS: dict[str, tuple[str, ...]] = {
     "cutlery": ("silverware", "flatware"),
     # types and locations
     "hardback": ("hardcover",), "book": ("volume",), "newspaper": ("news paper", "gazette"),
-    "notebook": ("note book", "journal"), "sunglass": ("sunglasses", "shades"), "gym_shoe": ("sneaker", "trainer"),
+    "notebook": ("journal", "notepad"), "sunglass": ("sunglasses", "shades"), "gym_shoe": ("sneaker", "trainer"),
     "facsimile": ("fax", "fax machine"), "catsup": ("ketchup",), "pop": ("soda",), "chip": ("crisps", "chips"),
     "hamburger": ("burger",), "earphone": ("earbud", "earphones"), "headset": ("headphones",),
     "jewelery": ("jewelry", "jewellery"), "apparel": ("outfit",), "sweater": ("jumper", "pullover"),
@@ -55,8 +55,8 @@ CATEGORY_SYNONYMS: dict[str, tuple[str, ...]] = {
     "ashcan": ("trash can", "garbage can", "bin"), "duffel_bag": ("duffel bag", "holdall"),
     "tea_bag": ("tea bag", "teabag"), "vegetable_oil": ("vegetable oil", "cooking oil"),
     "carving_knife": ("carving knife",), "scrub_brush": ("scrub brush", "scrubber"), "hand_towel": ("hand towel",),
-    "dishtowel": ("dish towel", "tea towel"), "vacuum": ("vacuum cleaner", "hoover"), "caldron": ("cauldron",),
-    "highchair": ("high chair",), "refrigerator": ("fridge",), "countertop": ("counter", "worktop"),
+    "dishtowel": ("tea towel", "kitchen towel"), "vacuum": ("vacuum cleaner", "hoover"), "caldron": ("cauldron",),
+    "highchair": ("booster",), "refrigerator": ("fridge",), "countertop": ("counter", "worktop"),
     "cabinet": ("cupboard",), "bathtub": ("tub", "bath"), "sofa": ("couch", "settee"), "floor": ("ground",),
     "toilet": ("loo", "lavatory"), "pool": ("swimming pool",), "stove": ("cooker", "range"),
 }

@@ -91,7 +91,7 @@ class Tokenizer:
 
     def similar(self, a: str, b: str) -> bool:
         """Near-identical spellings (a typo apart): one edit (insert, delete, substitute, swap two neighbours)
-        between words of at least 4 letters, or half of their n-grams shared (Jaccard ≥ 0.5)."""
+        when the longer word has at least 4 letters, or half of their n-grams shared (Jaccard ≥ 0.5)."""
         if a == b:
             return True
         if a in SPECIALS or b in SPECIALS:
@@ -99,7 +99,7 @@ class Tokenizer:
         key = (a, b) if a < b else (b, a)
         hit = self._similar.get(key)
         if hit is None:
-            hit = (min(len(a), len(b)) >= 4 and edit_distance_at_most_one(a, b)) or _jaccard(
+            hit = (max(len(a), len(b)) >= 4 and edit_distance_at_most_one(a, b)) or _jaccard(
                 self.lookup(a)[1], self.lookup(b)[1]) >= 0.5
             self._similar[key] = hit
         return hit

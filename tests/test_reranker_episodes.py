@@ -1,0 +1,148 @@
+"""Episodes → RerankExamples (placeholder candidate function, labels from A(m)) and the train-reranker CLI."""
+import json
+
+import numpy as np
+import pytest
+
+from symbolic_fiser.language.reranker.data import (F_LITERAL, F_PLAN_LENGTH, F_TOUCHED, F_TYPE_HANDLED,
+                                                   F_WORD_OVERLAP, describe_object)
+from symbolic_fiser.language.reranker.episodes import examples_from_episodes, literal_candidates
+
+
+def _obj(cls, sub, typ, where=None, states=None, ability=()):
+    d = {"class": cls, "subclass": sub, "type": typ, "ability": list(ability)}
+    if where:
+        d[where[0]] = where[1]
+    d["states"] = states or {}
+    return d
+
+
+def episode_dict(sentence="Please give me the dusty book.", meant=("book#0",)):
+    objects = {
+        "floor": _obj("LOCATION", "ontop", "floor"),
+        "table": _obj("LOCATION", "ontop", "table"),
+        "cabinet": _obj("LOCATION", "inside", "cabinet", states={"open": False}, ability=["openable"]),
+        "book#0": _obj("THING", "paper_product", "book", ("inside", "cabinet"), {"dusty": True}),
+        "book#1": _obj("THING", "paper_product", "book", ("ontop", "table"), {"dusty": False}),
+        "book#2": _obj("THING", "paper_product", "book", ("ontop", "floor"), {"dusty": False}),
+        "box#1": _obj("RECEPTACLE", "box", "box", ("ontop", "floor"), {"open": True, "color": "red", "size": "large",
+                                                                       "dusty": True}, ["has-inside", "openable"]),
+        "apple#0": _obj("FOOD", "fruit", "apple", ("inside", "box#1"), {"cooked": False}),
+    }
+    actions = [{"name": "human-move", "arguments": ["h", "floor", "table"]},
+               {"name": "human-pick-up-at-location", "arguments": ["h", "book#2", "table"]},
+               {"name": "human-move", "arguments": ["h", "table", "floor"]},
+               {"name": "human-put-ontop-location", "arguments": ["h", "book#2", "floor"]}]
+    return {"current_object_dict": objects, "action_list": actions,
+            "task_description": f"Human moves to table. Human stops and says, '{sentence}'",
+            "_objects_in_meaning": [[m, None] for m in meant], "level": 2}
+
+
+def write(tmp_path, name, **kw):
+    p = tmp_path / name
+    p.write_text(json.dumps(episode_dict(**kw)))
+    return p
+
+
+def test_describe_object_words():
+    from symbolic_fiser.episode import episode_from_dict
+    w = episode_from_dict(episode_dict()).observation.world
+    assert describe_object(w, "apple#0") == ["food", "fruit", "apple", "uncooked", "in", "large", "red", "box", "1"]
+    assert describe_object(w, "book#0") == ["thing", "paper_product", "book", "dusty", "in", "cabinet"]
+
+
+def test_examples_from_episodes_labels_from_meaning(tmp_path):
+    write(tmp_path, "a.json")
+    write(tmp_path, "b.json", sentence="Give me that.", meant=("book#1", "book#0"))
+    write(tmp_path, "c.json", sentence="Give me the apple.", meant=("box#1",))  # A(m) not among the candidates
+    stats = {}
+    ex = examples_from_episodes([tmp_path], stats=stats)
+    assert stats == {"episodes": 3, "examples": 2, "unlabelled": 1, "no_candidates": 0}
+    a, b = ex
+    assert a.episode == "a.json" and a.names[0] == "book#0" and a.label == 0
+    f = a.candidates[0].features
+    assert f[F_WORD_OVERLAP] == 2 and f[F_LITERAL] == 1 and f[F_TYPE_HANDLED] == 1 and f[F_TOUCHED] == 0
+    assert f[F_PLAN_LENGTH] == 5  # the cabinet is closed: move, open, pick, move, give
+    touched = a.candidates[a.names.index("book#2")].features
+    assert touched[F_TOUCHED] == 1
+    assert "apple#0" not in a.names  # no shared word, not a handled type
+    # a bare "that": only the handled type's objects; both members of A(m) are positives
+    assert set(b.names) == {"book#0", "book#1", "book#2"}
+    assert {b.names[i] for i in b.positives} == {"book#0", "book#1"}
+    kept = examples_from_episodes([tmp_path / "c.json"], keep_unlabelled=True)
+    assert kept[0].label is None and kept[0].positives == ()
+
+
+def test_paraphrased_examples_are_deterministic_and_recomputed(tmp_path):
+    write(tmp_path, "a.json")
+    one = examples_from_episodes([tmp_path], paraphrases=4, seed=5)
+    two = examples_from_episodes([tmp_path], paraphrases=4, seed=5)
+    assert [e.sentence for e in one] == [e.sentence for e in two]
+    assert one[0].sentence == "Please give me the dusty book."
+    assert len({e.sentence for e in one}) >= 3
+    other = examples_from_episodes([tmp_path], paraphrases=4, seed=6)
+    assert [e.sentence for e in other] != [e.sentence for e in one]
+
+
+def test_pluggable_candidate_fn(tmp_path):
+    from symbolic_fiser.language.reranker.data import candidates_for
+    write(tmp_path, "a.json")
+    seen = []
+
+    def fn(observation):
+        seen.append(observation)
+        assert not hasattr(observation, "truth")
+        return candidates_for(observation, ["book#1", "book#0"], listener_prob={"book#0": 0.9, "book#1": 0.1})
+
+    ex = examples_from_episodes([tmp_path], fn)
+    assert len(seen) == 1 and ex[0].names == ["book#1", "book#0"] and ex[0].label == 1
+    assert ex[0].candidates[1].features[0] == pytest.approx(0.9)
+    assert ex[0].candidates[1].features[1] == pytest.approx(np.log(0.9))
+
+
+def test_missing_path_is_named(tmp_path):
+    with pytest.raises(FileNotFoundError, match="nope"):
+        examples_from_episodes([tmp_path / "nope"])
+
+
+def test_literal_candidates_cap(tmp_path):
+    from symbolic_fiser.episode import episode_from_dict
+    obs = episode_from_dict(episode_dict(sentence="Give me the clean one.")).observation
+    c = literal_candidates(obs, max_candidates=2)
+    assert len(c) == 2
+
+
+def test_train_reranker_cli(tmp_path, capsys):
+    pytest.importorskip("torch")
+    from symbolic_fiser.cli import main
+    from symbolic_fiser.language.reranker import NumpyReranker
+
+    data = tmp_path / "eps"
+    data.mkdir()
+    for i, (s, m) in enumerate([("Please give me the dusty book.", ("book#0",)),
+                                ("Give me the book on the table.", ("book#1",)),
+                                ("Bring me the one on the floor.", ("book#2", "box#1")),
+                                ("Hand me the red box.", ("box#1",))] * 3):
+        write(data, f"e{i:02d}.json", sentence=s, meant=m)
+    out = tmp_path / "w.npz"
+    assert main(["train-reranker", "--data", str(data), "--out", str(out), "--epochs", "1", "--no-progress",
+                 "--paraphrases", "1"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    card = json.loads((tmp_path / "w.card.json").read_text())
+    assert card["data"]["episodes"] == 12 and card["data"]["examples"] == 24 and card["seed"] == 0
+    assert "train-reranker" in card["command"]
+    rr = NumpyReranker.load(out)
+    ex = examples_from_episodes([data / "e00.json"])[0]
+    assert rr.score(ex).shape == (len(ex.candidates),)
+
+
+def test_train_reranker_cli_errors(tmp_path, capsys):
+    from symbolic_fiser.cli import main
+    from symbolic_fiser.commands.train_reranker import SHARED
+
+    assert main(["train-reranker", "--data", str(SHARED / "data" / "hmt-v2-dev"), "--out", str(tmp_path / "w.npz")]) == 2
+    assert "shared test data" in capsys.readouterr().err
+    assert main(["train-reranker", "--data", str(tmp_path / "none"), "--out", str(tmp_path / "w.npz")]) == 2
+    assert "none" in capsys.readouterr().err
+    assert main(["train-reranker", "--data", str(tmp_path), "--out", "w.npz", "--candidates", "nope"]) == 2
+    assert "MODULE:FUNC" in capsys.readouterr().err
