@@ -1,0 +1,286 @@
+"""The robot's text actions (spec section 3) and a simulator with the benchmark's semantics.
+
+Readable actions::
+
+    move to <location> | move to human
+    open <x> | close <x>
+    pick up <obj> | pick up <obj> from <receptacle>
+    put <obj> into|onto <receptacle|location>
+    give <obj> to human | take <obj> from human
+
+An object is written ``<type> <k>`` (``notebook 1``) or by its bare type when it is the only object of that type in
+the scene (``newspaper``); a location by its name. The benchmark's other verbs (toggle, heat, look, stop, ...) are
+read but never change anything here (bring-me tasks never need them).
+
+`parse_robot_action(text)` reads the text only; `Simulator.step` resolves the names against the scene. Text that
+cannot be read, or names no object of the scene, is an `RobotActionError` from the parser/resolver; the simulator
+counts it as a wasted step, as the benchmark does. A readable action whose preconditions do not hold changes
+nothing and also uses a step.
+
+Semantics (bring-me subset): the robot holds at most one thing; at a closed openable location the only object
+action is ``open <location>``; ``pick up X`` takes an object directly in/on the current location; ``pick up X from R``
+needs R at the current location and open if R is openable; ``give X to human`` needs the robot at the human
+(``move to human``), holding X, and the human's hands empty. Success: the human holds an object of the target set.
+"""
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from ..world import World
+
+#: Where the robot starts. The spec says "no location"; the benchmark's own observation text says "Now you are
+#: standing on the floor", but every expert demo starts with a ``move to`` (even ``move to floor``). Starting nowhere
+#: is the conservative choice: every plan that works from here also works from the floor.
+ROBOT_START: str | None = None
+HUMAN = "human"
+
+#: Verbs the benchmark reads that never matter for bring-me tasks: read, then ignored (a wasted step).
+OTHER_VERBS = ("toggle", "heat", "cool", "soak", "slice", "clean", "look", "stop", "examine", "inventory",
+               "wait", "ask")
+
+
+class RobotActionError(ValueError):
+    """Robot action text that cannot be read, or that names nothing in the scene."""
+
+    def __init__(self, text: str, message: str):
+        self.text = text
+        self.message = message
+        super().__init__(f"cannot read robot action {text!r}: {message}")
+
+
+@dataclass(frozen=True, slots=True)
+class ObjRef:
+    """An object as written in an action: ``type`` (bare) or ``type k``."""
+
+    type: str
+    index: int | None = None
+
+    def __str__(self) -> str:
+        return self.type if self.index is None else f"{self.type} {self.index}"
+
+    def resolve(self, world: World, text: str) -> str:
+        """The object's name in `world` (``type#k``, or the location's name)."""
+        if self.index is not None:
+            name = f"{self.type}#{self.index}"
+            if name in world:
+                return name
+            raise RobotActionError(text, f"there is no {self} in the scene")
+        if self.type in world and world[self.type].is_location:
+            return self.type
+        names = world.of_type(self.type)
+        if len(names) == 1:
+            return names[0]
+        if not names:
+            raise RobotActionError(text, f"there is no {self.type} in the scene")
+        raise RobotActionError(text, f"{len(names)} objects of type {self.type}: say which, e.g. "
+                                     f"'{self.type} {world[names[0]].index}'")
+
+
+@dataclass(frozen=True, slots=True)
+class RobotAction:
+    """A parsed robot action. `obj` is the object acted on (for move: the destination, or None for the human);
+    `source` the receptacle of ``pick up X from R``; `dest` the receptacle/location of ``put``."""
+
+    verb: str  # move | open | close | pick | put | give | take | one of OTHER_VERBS
+    text: str
+    obj: ObjRef | None = None
+    source: ObjRef | None = None
+    dest: ObjRef | None = None
+    relation: str | None = None  # put: inside | ontop
+
+
+_WORD = r"[a-z][a-z0-9_\-]*"
+_REF = rf"({_WORD})(?:\s+(\d+))?"
+_PATTERNS: tuple[tuple[str, re.Pattern], ...] = tuple((verb, re.compile(p)) for verb, p in (
+    ("move_human", r"move to human"),
+    ("move", rf"move to {_REF}"),
+    ("open", rf"open {_REF}"),
+    ("close", rf"close {_REF}"),
+    ("pick", rf"pick up {_REF}(?:\s+from\s+{_REF})?"),
+    ("put", rf"put {_REF}\s+(into|onto)\s+{_REF}"),
+    ("give", rf"give {_REF}\s+to human"),
+    ("take", rf"take {_REF}\s+from human"),
+))
+
+
+def _ref(t: str | None, k: str | None) -> ObjRef | None:
+    return None if t is None else ObjRef(t, int(k) if k is not None else None)
+
+
+def parse_robot_action(text: str) -> RobotAction:
+    """Read one action string. Raises RobotActionError for text it cannot read."""
+    if not isinstance(text, str):
+        raise RobotActionError(repr(text), f"expected a string, got {type(text).__name__}")
+    norm = " ".join(text.strip().lower().split())
+    if not norm:
+        raise RobotActionError(text, "empty action")
+    for verb, pattern in _PATTERNS:
+        m = pattern.fullmatch(norm)
+        if not m:
+            continue
+        g = m.groups()
+        if verb == "move_human":
+            return RobotAction("move", norm)
+        if verb in ("move", "open", "close", "give", "take"):
+            return RobotAction(verb, norm, obj=_ref(g[0], g[1]))
+        if verb == "pick":
+            return RobotAction("pick", norm, obj=_ref(g[0], g[1]), source=_ref(g[2], g[3]))
+        return RobotAction("put", norm, obj=_ref(g[0], g[1]), dest=_ref(g[3], g[4]),
+                           relation="inside" if g[2] == "into" else "ontop")
+    first = norm.split()[0]
+    if first in OTHER_VERBS:
+        return RobotAction(first, norm)
+    known = "move to, open, close, pick up, put ... into/onto, give ... to human, take ... from human"
+    if first in ("move", "pick", "put", "give", "take", "open", "close"):
+        raise RobotActionError(text, f"malformed {first!r} action; expected one of: {known}")
+    raise RobotActionError(text, f"unknown verb {first!r}; expected one of: {known}")
+
+
+# -- simulation ------------------------------------------------------------------------------------------------
+@dataclass(frozen=True, slots=True)
+class SimState:
+    """The world plus the robot: where it is (a location name, ``"human"`` or None) and what it holds."""
+
+    world: World
+    robot_at: str | None = ROBOT_START
+    holding: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class StepResult:
+    text: str
+    applied: bool  # False: unreadable or not applicable (a wasted step)
+    message: str  # the simulator's feedback, or why nothing happened
+    state: SimState
+
+
+@dataclass
+class Rollout:
+    """The result of running a list of actions: one StepResult per executed action."""
+
+    steps: list[StepResult] = field(default_factory=list)
+    success_step: int | None = None  # 1-based step after which the human first held a target
+
+    @property
+    def final(self) -> SimState | None:
+        return self.steps[-1].state if self.steps else None
+
+    def succeeded_within(self, limit: int) -> bool:
+        return self.success_step is not None and self.success_step <= limit
+
+
+class Simulator:
+    """Applies robot actions to a `SimState`. Stateless: every call returns a new state."""
+
+    def start(self, world: World, robot_at: str | None = ROBOT_START) -> SimState:
+        return SimState(world.with_human(holding=None) if world.human_holding else world, robot_at, None)
+
+    def step(self, state: SimState, text: str) -> StepResult:
+        try:
+            action = parse_robot_action(text)
+            new, message = self._apply(state, action)
+        except RobotActionError as e:
+            return StepResult(text, False, e.message, state)
+        except _NotApplicable as e:
+            return StepResult(text, False, str(e), state)
+        return StepResult(text, True, message, new)
+
+    def run(self, state: SimState, actions, targets=(), limit: int | None = None) -> Rollout:
+        """Execute `actions` in order (at most `limit` of them); record when the human first holds a target."""
+        targets = set(targets)
+        out = Rollout()
+        for i, text in enumerate(actions):
+            if limit is not None and i >= limit:
+                break
+            r = self.step(state, text)
+            out.steps.append(r)
+            state = r.state
+            if out.success_step is None and state.world.human_holding in targets:
+                out.success_step = i + 1
+        return out
+
+    # -- semantics --------------------------------------------------------------------------------------------
+    def _apply(self, s: SimState, a: RobotAction) -> tuple[SimState, str]:
+        w = s.world
+        if a.verb == "move":
+            frm = f"from the {s.robot_at} " if s.robot_at else ""
+            if a.obj is None:
+                return SimState(w, HUMAN, s.holding), f"You move {frm}to the human."
+            dest = a.obj.resolve(w, a.text)
+            if not w[dest].is_location:
+                raise _NotApplicable(f"{a.obj} is not a location")
+            return SimState(w, dest, s.holding), f"You move {frm}to the {dest}."
+        if a.verb in OTHER_VERBS:
+            raise _NotApplicable(f"{a.verb!r} does nothing in a bring-me task")
+        if a.verb == "give":
+            x = a.obj.resolve(w, a.text)
+            if s.robot_at != HUMAN:
+                raise _NotApplicable("you are not at the human (move to human first)")
+            if s.holding != x:
+                raise _NotApplicable(f"you are not holding {a.obj}")
+            if w.human_holding is not None:
+                raise _NotApplicable("the human's hands are full")
+            return SimState(w.with_human(holding=x), s.robot_at, None), f"You give the {a.obj} to the human."
+        if a.verb == "take":
+            x = a.obj.resolve(w, a.text)
+            if s.robot_at != HUMAN or w.human_holding != x or s.holding is not None:
+                raise _NotApplicable(f"you cannot take {a.obj} from the human")
+            return SimState(w.with_human(holding=None), s.robot_at, x), f"You take the {a.obj} from the human."
+        # object actions at a location
+        here = s.robot_at
+        if here is None or here == HUMAN:
+            raise _NotApplicable("you are not at a location")
+        loc = w[here]
+        x = a.obj.resolve(w, a.text)
+        if loc.openable and not loc.is_open and not (a.verb == "open" and x == here):
+            raise _NotApplicable(f"the {here} is closed (open {here} first)")
+        if a.verb in ("open", "close"):
+            o = w[x]
+            if not o.openable:
+                raise _NotApplicable(f"{a.obj} cannot be opened or closed")
+            if x != here and not (o.container == here and o.is_receptacle):
+                raise _NotApplicable(f"{a.obj} is not at the {here}")
+            want = a.verb == "open"
+            if o.is_open == want:
+                raise _NotApplicable(f"{a.obj} is already {'open' if want else 'closed'}")
+            return SimState(w.with_object(o.with_state("open", want)), here, s.holding), f"You {a.verb} the {a.obj}."
+        if a.verb == "pick":
+            if s.holding is not None:
+                raise _NotApplicable("your hand is full")
+            o = w[x]
+            if not o.movable:
+                raise _NotApplicable(f"{a.obj} cannot be picked up")
+            if a.source is None:
+                if o.container != here:
+                    raise _NotApplicable(f"{a.obj} is not directly in/on the {here}")
+            else:
+                r = a.source.resolve(w, a.text)
+                if o.container != r:
+                    raise _NotApplicable(f"{a.obj} is not in/on {a.source}")
+                ro = w[r]
+                if ro.container != here:
+                    raise _NotApplicable(f"{a.source} is not at the {here}")
+                if ro.openable and not ro.is_open:
+                    raise _NotApplicable(f"{a.source} is closed")
+            return (SimState(w.with_object(o.placed(None, None)), here, x),
+                    f"You pick up the {a.obj} from the {a.source or here}.")
+        if a.verb == "put":
+            if s.holding != x:
+                raise _NotApplicable(f"you are not holding {a.obj}")
+            r = a.dest.resolve(w, a.text)
+            ro = w[r]
+            if r != here and ro.container != here:
+                raise _NotApplicable(f"{a.dest} is not at the {here}")
+            if ro.child_relation != a.relation:
+                raise _NotApplicable(f"you cannot put things {'into' if a.relation == 'inside' else 'onto'} {a.dest}")
+            if r != here and ro.openable and not ro.is_open:
+                raise _NotApplicable(f"{a.dest} is closed")
+            prep = "into" if a.relation == "inside" else "onto"
+            return (SimState(w.with_object(w[x].placed(a.relation, r)), here, None),
+                    f"You put the {a.obj} {prep} the {a.dest}.")
+        raise _NotApplicable(f"unsupported verb {a.verb!r}")  # pragma: no cover (parser only makes known verbs)
+
+
+class _NotApplicable(Exception):
+    """A readable action whose preconditions do not hold."""

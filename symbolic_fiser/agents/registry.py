@@ -1,0 +1,93 @@
+"""The agent registry.
+
+An agent is any object with ``.name``, ``.privileged`` and ``act(observation, truth=None) -> Decision``. Register a
+class or factory with ``@register("name", privileged=False, description="...")``; ``get(name)`` builds one.
+Privileged agents (e.g. ``oracle``) are given the episode's `GroundTruth`; every other agent gets ``truth=None``.
+Every module of the ``symbolic_fiser.agents`` package is imported the first time the registry is queried, so an
+agent module only has to exist to be found.
+"""
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+
+@dataclass
+class Decision:
+    """What an agent chose: the robot's action texts, the object it means to hand over, and JSON-able details."""
+
+    actions: list[str]
+    target: str | None
+    info: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return {"actions": list(self.actions), "target": self.target, "info": self.info}
+
+
+@dataclass(frozen=True)
+class AgentEntry:
+    name: str
+    factory: Callable[..., Any]
+    privileged: bool
+    description: str
+
+
+_REGISTRY: dict[str, AgentEntry] = {}
+_loaded = False
+
+
+def register(name: str, privileged: bool = False, description: str = ""):
+    """Class/factory decorator. The built agent gets ``.name`` and ``.privileged`` if it does not set them."""
+
+    def deco(factory):
+        if name in _REGISTRY and _REGISTRY[name].factory is not factory:
+            raise ValueError(f"agent {name!r} is already registered")
+        doc = description or (factory.__doc__ or "").strip().split("\n")[0]
+        _REGISTRY[name] = AgentEntry(name, factory, privileged, doc)
+        return factory
+
+    return deco
+
+
+def _load_all() -> None:
+    global _loaded
+    if _loaded:
+        return
+    _loaded = True
+    from .. import agents
+    for info in sorted(pkgutil.iter_modules(agents.__path__), key=lambda m: m.name):
+        if info.name != "registry":
+            importlib.import_module(f"{agents.__name__}.{info.name}")
+
+
+def entry(name: str) -> AgentEntry:
+    _load_all()
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise KeyError(f"unknown agent {name!r}; known agents: {', '.join(names())}") from None
+
+
+def get(name: str, **kwargs):
+    """A new agent instance of the registered `name`."""
+    e = entry(name)
+    agent = e.factory(**kwargs)
+    if getattr(agent, "name", None) is None:
+        agent.name = e.name
+    if getattr(agent, "privileged", None) is None:
+        agent.privileged = e.privileged
+    return agent
+
+
+def names() -> list[str]:
+    _load_all()
+    return sorted(_REGISTRY)
+
+
+def listing() -> list[str]:
+    """One line per agent, privileged ones marked."""
+    _load_all()
+    return [f"{e.name}{' [privileged: reads ground truth]' if e.privileged else ''}: {e.description}"
+            for e in sorted(_REGISTRY.values(), key=lambda e: e.name)]

@@ -1,0 +1,38 @@
+"""`symbolic-fiser run EPISODE --agent NAME [--json]`: one episode, the robot's actions."""
+from __future__ import annotations
+
+import json
+import sys
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("run", help="run an agent on one episode and print its actions")
+    p.add_argument("episode", metavar="EPISODE", help="an episode JSON file")
+    p.add_argument("--agent", required=True, help="agent name (see `symbolic-fiser agents`)")
+    p.add_argument("--json", action="store_true", help="print the decision (actions, target, info) and outcome as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from ..agents import registry
+    from ..episode import EpisodeError, load_episode
+    from ..evaluation.loop import decide, simulate
+
+    try:
+        agent = registry.get(args.agent)
+        episode = load_episode(args.episode)
+    except (KeyError, EpisodeError) as e:
+        print(f"error: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)
+        return 2
+    decision = decide(agent, episode)
+    if args.json:
+        outcome = simulate(episode, list(decision.actions))
+        out = {"episode": episode.id, "agent": agent.name, **decision.to_dict(),
+               "outcome": {"success_step": outcome.success_step, "success_at_demo": outcome.success_at_demo,
+                           "success_at_40": outcome.success_at_40, "wasted_steps": outcome.wasted_steps,
+                           "handed": outcome.handed}}
+        print(json.dumps(out, indent=2))
+    else:
+        for a in decision.actions:
+            print(a)
+    return 0

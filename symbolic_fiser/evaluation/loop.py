@@ -1,0 +1,204 @@
+"""The evaluation loop: episodes → agent → simulator → metrics → per-level summary.
+
+Each episode is loaded, given to the agent (the `Observation` only; privileged agents also get the `GroundTruth`),
+and the agent's actions are replayed in the `Simulator`: success within the demo length (the primary metric) and
+within 40 steps. A file that cannot be loaded is recorded in ``failures`` and the run goes on; an agent that
+raises is recorded there too and its episode counts as not solved. With ``jobs > 1`` episodes are spread over
+processes; results come back in input order, so the output does not depend on ``jobs``.
+"""
+from __future__ import annotations
+
+import json
+import multiprocessing as mp
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable
+
+import numpy as np
+
+from ..actions.robot import Rollout, Simulator
+from ..agents import registry
+from ..agents.registry import Decision
+from ..episode import Episode, EpisodeError, load_episode
+from . import metrics as metrics_mod
+from .progress import Progress
+
+STEP_LIMIT = 40
+LEVELS = ("1", "2", "3", "4")
+
+
+@dataclass
+class Outcome:
+    """What the agent's actions did in the simulator."""
+
+    demo_length: int
+    steps_run: int  # actions executed (at most STEP_LIMIT)
+    success_step: int | None  # 1-based step at which the human first held an object of A(m)
+    wasted_steps: int  # unreadable or not applicable
+    handed: str | None  # what the human holds at the end
+    rollout: Rollout = field(repr=False, default_factory=Rollout)
+
+    @property
+    def success_at_demo(self) -> bool:
+        return self.success_step is not None and self.success_step <= self.demo_length
+
+    @property
+    def success_at_40(self) -> bool:
+        return self.success_step is not None and self.success_step <= STEP_LIMIT
+
+
+@dataclass
+class EpisodeRecord:
+    episode: str  # file name
+    level: int | None
+    actions: list[str]
+    target: str | None
+    metrics: dict[str, float | None]
+    ms: float
+    errors: list[str]
+    decision_info: dict = field(default_factory=dict)
+
+    def prediction(self) -> dict:
+        return {"episode": self.episode, "actions": self.actions, "target": self.target}
+
+
+def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
+    sim = Simulator()
+    rollout = sim.run(sim.start(episode.observation.world), actions, episode.truth.meant, limit=limit)
+    final = rollout.final
+    return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(rollout.steps),
+                   success_step=rollout.success_step,
+                   wasted_steps=sum(not s.applied for s in rollout.steps),
+                   handed=final.world.human_holding if final else None, rollout=rollout)
+
+
+def decide(agent, episode: Episode) -> Decision:
+    truth = episode.truth if getattr(agent, "privileged", False) else None
+    decision = agent.act(episode.observation, truth)
+    if not isinstance(decision, Decision):
+        raise TypeError(f"agent {agent.name!r} returned {type(decision).__name__}, not a Decision")
+    return decision
+
+
+def evaluate_episode(agent, path: str | Path) -> EpisodeRecord:
+    """Load, decide, simulate and score one episode file; errors are recorded, never raised."""
+    t0 = time.perf_counter()
+    name = Path(path).name
+    try:
+        episode = load_episode(path)
+    except EpisodeError as e:
+        return EpisodeRecord(name, None, [], None, {}, (time.perf_counter() - t0) * 1000, [str(e)])
+    errors: list[str] = []
+    try:
+        decision = decide(agent, episode)
+    except Exception as e:  # the agent's failure is this episode's failure, not the run's
+        errors.append(f"agent {getattr(agent, 'name', '?')}: {type(e).__name__}: {e}")
+        decision = Decision([], None, {})
+    outcome = simulate(episode, list(decision.actions))
+    values, metric_errors = metrics_mod.compute_all(episode, decision, outcome)
+    errors.extend(metric_errors)
+    ms = (time.perf_counter() - t0) * 1000
+    return EpisodeRecord(name, episode.truth.level, list(decision.actions), decision.target, values, ms, errors,
+                         decision.info)
+
+
+def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
+    """Files as given, folders expanded to their *.json files (sorted). A missing path is an error."""
+    out: list[Path] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            out.extend(sorted(f for f in p.glob("*.json") if f.is_file()))
+        elif p.exists():
+            out.append(p)
+        else:
+            raise FileNotFoundError(f"no such file or folder: {p}")
+    return out
+
+
+# -- running many ------------------------------------------------------------------------------------------------
+_worker_agent = None  # one agent per worker process, built by the pool initializer
+
+
+def _init_worker(agent_name: str) -> None:
+    global _worker_agent
+    _worker_agent = registry.get(agent_name)
+
+
+def _work(path: str) -> EpisodeRecord:
+    return evaluate_episode(_worker_agent, path)
+
+
+def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit: int | None = None,
+             progress: bool | None = None) -> list[EpisodeRecord]:
+    files = collect_paths(paths)
+    if limit is not None:
+        files = files[:limit]
+    registry.entry(agent_name)  # fail early on an unknown agent
+    bar = Progress(len(files), f"eval {agent_name}", enabled=progress)
+    records: list[EpisodeRecord] = []
+    if jobs <= 1 or len(files) < 2:
+        agent = registry.get(agent_name)
+        for f in files:
+            records.append(evaluate_episode(agent, f))
+            bar.update()
+    else:
+        ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name,)) as pool:
+            for rec in pool.imap(_work, [str(f) for f in files], chunksize=4):
+                records.append(rec)
+                bar.update()
+    bar.close()
+    return records
+
+
+# -- summary -----------------------------------------------------------------------------------------------------
+def _mean(values: list) -> float | None:
+    vals = [v for v in values if v is not None]
+    return float(np.mean(vals)) if vals else None
+
+
+def summarize(records: list[EpisodeRecord], agent_name: str) -> dict:
+    scored = [r for r in records if r.level is not None]
+    keys = list(dict.fromkeys(k for r in scored for k in r.metrics))
+    for k in ("success_at_demo", "success_at_40"):
+        if k not in keys:
+            keys.insert(0, k)
+
+    def block(rs: list[EpisodeRecord]) -> dict:
+        out: dict = {"n": len(rs)}
+        for k in keys:
+            out[k] = _mean([r.metrics.get(k) for r in rs]) if rs else None
+        return out
+
+    levels = {lv: block([r for r in scored if str(r.level) == lv]) for lv in LEVELS}
+    levels["all"] = block(scored)
+    ms = np.array([r.ms for r in scored]) if scored else np.array([0.0])
+    failures = [{"episode": r.episode, "error": e} for r in records for e in r.errors]
+    return {"agent": agent_name, "n": len(scored), "levels": levels,
+            "ms_per_episode": {"median": round(float(np.median(ms)), 3),
+                               "p95": round(float(np.percentile(ms, 95)), 3)},
+            "failures": failures}
+
+
+def format_table(summary: dict) -> str:
+    levels = summary["levels"]
+    keys = [k for k in levels["all"] if k != "n"]
+    head = ["level", "n"] + keys
+    rows = [head]
+    for lv in (*LEVELS, "all"):
+        b = levels[lv]
+        rows.append([lv, str(b["n"])] + ["-" if b[k] is None else f"{b[k]:.3f}" for k in keys])
+    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    ms = summary["ms_per_episode"]
+    lines.append(f"agent {summary['agent']}: {summary['n']} episodes, {ms['median']:.2f} ms median, "
+                 f"{ms['p95']:.2f} ms p95 per episode; {len(summary['failures'])} failure(s)")
+    return "\n".join(lines)
+
+
+def write_predictions(records: list[EpisodeRecord], path: str | Path) -> None:
+    with open(path, "w") as fh:
+        for r in records:
+            fh.write(json.dumps(r.prediction()) + "\n")

@@ -1,0 +1,131 @@
+import json
+import shutil
+
+import pytest
+
+from symbolic_fiser.cli import main
+from symbolic_fiser.demo import DEFAULT_AGENT, embedded_episodes
+from symbolic_fiser.evaluation import metrics as metrics_mod
+from symbolic_fiser.evaluation import run_eval, summarize
+from conftest import DEV, needs_dev
+
+
+@pytest.fixture
+def folder(tmp_path):
+    d = tmp_path / "episodes"
+    d.mkdir()
+    for p in embedded_episodes():
+        shutil.copy(p, d / p.name)
+    (d / "zz-broken.json").write_text("{oops")
+    return d
+
+
+def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
+    out, summ = tmp_path / "pred.jsonl", tmp_path / "s.json"
+    assert main(["eval", str(folder), "--agent", "oracle", "--out", str(out), "--json", str(summ)]) == 0
+    s = json.loads(summ.read_text())
+    assert set(s) == {"agent", "n", "levels", "ms_per_episode", "failures"}
+    assert s["agent"] == "oracle" and s["n"] == 3
+    assert set(s["levels"]) == {"1", "2", "3", "4", "all"}
+    assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0}
+    assert s["levels"]["4"] == {"n": 0, "success_at_demo": None, "success_at_40": None}
+    assert set(s["ms_per_episode"]) == {"median", "p95"}
+    assert len(s["failures"]) == 1 and s["failures"][0]["episode"] == "zz-broken.json"
+    assert "<json>" in s["failures"][0]["error"]
+    lines = [json.loads(l) for l in out.read_text().splitlines()]
+    assert [l["episode"] for l in lines] == sorted(p.name for p in folder.glob("*.json"))
+    assert all(set(l) == {"episode", "actions", "target"} for l in lines)
+    table = capsys.readouterr().out
+    assert "success_at_demo" in table and "  all" in table
+
+
+def test_jobs_and_limit_do_not_change_results(folder):
+    one = run_eval([folder], "random", jobs=1, progress=False)
+    two = run_eval([folder], "random", jobs=2, progress=False)
+    assert [r.prediction() for r in one] == [r.prediction() for r in two]
+    assert len(run_eval([folder], "random", limit=2, progress=False)) == 2
+
+
+def test_extra_registered_metric_is_averaged_per_level(folder):
+    @metric_named("plan_steps")
+    def plan_steps(episode, decision, outcome):
+        return {"plan_steps": float(len(decision.actions)), "never": None}
+
+    try:
+        s = summarize(run_eval([folder], "oracle", progress=False), "oracle")
+    finally:
+        metrics_mod.METRICS.pop("plan_steps")
+    assert s["levels"]["all"]["plan_steps"] == pytest.approx(5.0)
+    assert s["levels"]["all"]["never"] is None
+
+
+def metric_named(name):
+    return metrics_mod.metric(name=name)
+
+
+def test_broken_metric_and_agent_are_recorded_not_raised(folder):
+    @metric_named("broken")
+    def broken(episode, decision, outcome):
+        raise RuntimeError("boom")
+
+    try:
+        s = summarize(run_eval([folder], "oracle", progress=False), "oracle")
+    finally:
+        metrics_mod.METRICS.pop("broken")
+    assert s["levels"]["all"]["success_at_demo"] == 1.0
+    assert sum("metric broken: RuntimeError: boom" in f["error"] for f in s["failures"]) == 3
+
+
+def test_progress_bar_goes_to_stderr(folder, capsys):
+    assert main(["eval", str(folder), "--agent", "random", "--progress"]) == 0
+    err = capsys.readouterr().err
+    assert "eval random [" in err and "4/4" in err
+
+
+def test_eval_unknown_agent_or_path(folder, capsys):
+    assert main(["eval", str(folder), "--agent", "nobody"]) == 2
+    assert main(["eval", str(folder / "missing.json"), "--agent", "oracle"]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_run_command(capsys):
+    ep = embedded_episodes()[0]
+    assert main(["run", str(ep), "--agent", "oracle"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[-1].startswith("give ") and len(lines) >= 4
+    assert main(["run", str(ep), "--agent", "oracle", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["actions"] == lines and d["outcome"]["success_at_demo"] is True and "info" in d
+
+
+def test_demo_command(capsys):
+    assert main(["demo"]) == 0
+    out = capsys.readouterr().out
+    assert f"agent: {DEFAULT_AGENT}" in out
+    assert out.count("== demo-") == len(embedded_episodes()) >= 2
+    assert "said:" in out and "chose:" in out and "did:" in out
+    assert f"{len(embedded_episodes())}/{len(embedded_episodes())} episodes solved" in out
+
+
+def test_embedded_episodes_are_rebuilt_identically(tmp_path):
+    from symbolic_fiser.demo.build import build
+    for p in build(tmp_path):
+        shipped = next(e for e in embedded_episodes() if e.name == p.name)
+        assert p.read_text() == shipped.read_text(), p.name
+
+
+def test_embedded_episodes_have_the_v2_keys():
+    keys = {"goal_idx", "task_idx", "initial_object_dict", "current_object_dict", "_goal", "action_list",
+            "_meaning", "utterance", "_possible_solution", "_objects_in_utterance", "_objects_in_meaning",
+            "_useful_objects", "level", "_rsa_meaning", "_objects_in_rsa_meaning", "_subgoal", "demo_actions",
+            "demo_observations_partially", "demo_observations_fully", "task_description"}
+    for p in embedded_episodes():
+        assert set(json.loads(p.read_text())) == keys, p.name
+
+
+@needs_dev
+def test_oracle_solves_every_dev_episode_in_two_jobs():
+    s = summarize(run_eval([DEV], "oracle", jobs=2, progress=False), "oracle")
+    assert s["n"] == 668 and not s["failures"]
+    for lv in ("1", "2", "3", "4", "all"):
+        assert s["levels"][lv]["success_at_demo"] == 1.0, lv
