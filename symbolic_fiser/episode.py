@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from .actions.human import ActionError, HumanAction, rewind
-from .world import CLASSES, World, obj_from_dict, world_from_dict
+from .world import CLASSES, World, make_obj, world_from_dict
 
 SENTENCE_MARK = "Human stops and says, '"
 
@@ -123,50 +123,73 @@ def _require(raw: Mapping, key: str, typ, path) -> Any:
     return value
 
 
+_CLASS_SET = frozenset(CLASSES)
+_CONTAINER_CLASSES = frozenset(("LOCATION", "RECEPTACLE"))
+
+
 def parse_objects(objects: Any, path, field_name: str) -> World:
-    """Validate a name → object dict and build a World (human position not set)."""
+    """Validate a name → object dict and build a World (human position not set).
+
+    One pass builds and checks each object (the common, valid case costs a few type checks); a second pass checks
+    containers; a third, over receptacles only, looks for cycles (locations have no container, and only locations
+    and receptacles can contain, so a cycle can only run through receptacles)."""
     if not isinstance(objects, dict):
         raise EpisodeError(path, field_name, f"expected an object, got {type(objects).__name__}")
     built = {}
     for name, d in objects.items():
-        where = f"{field_name}.{name}"
-        if not isinstance(d, dict):
-            raise EpisodeError(path, where, f"expected an object, got {type(d).__name__}")
-        for key in ("class", "subclass", "type"):
-            if not isinstance(d.get(key), str):
-                raise EpisodeError(path, f"{where}.{key}", "missing or not a string")
-        if d["class"] not in CLASSES:
-            raise EpisodeError(path, f"{where}.class", f"unknown class {d['class']!r}")
-        if not isinstance(d.get("ability", []), list):
-            raise EpisodeError(path, f"{where}.ability", "expected a list")
-        if not isinstance(d.get("states", {}), dict):
-            raise EpisodeError(path, f"{where}.states", "expected an object")
-        if "inside" in d and "ontop" in d:
-            raise EpisodeError(path, where, "both 'inside' and 'ontop'")
-        for rel in ("inside", "ontop"):
-            if rel in d and not isinstance(d[rel], str):
-                raise EpisodeError(path, f"{where}.{rel}", "expected a container name")
-        built[name] = obj_from_dict(name, d)
+        if type(d) is not dict:
+            raise EpisodeError(path, f"{field_name}.{name}", f"expected an object, got {type(d).__name__}")
+        cls, sub, typ = d.get("class"), d.get("subclass"), d.get("type")
+        ability, states = d.get("ability", ()), d.get("states", {})
+        if not (type(cls) is str and type(sub) is str and type(typ) is str and cls in _CLASS_SET
+                and type(ability) is list and type(states) is dict):
+            _object_error(path, f"{field_name}.{name}", d)
+        if "inside" in d:
+            relation, container = "inside", d["inside"]
+            if "ontop" in d:
+                raise EpisodeError(path, f"{field_name}.{name}", "both 'inside' and 'ontop'")
+        elif "ontop" in d:
+            relation, container = "ontop", d["ontop"]
+        else:
+            relation = container = None
+        if relation is not None and type(container) is not str:
+            raise EpisodeError(path, f"{field_name}.{name}.{relation}", "expected a container name")
+        built[name] = make_obj(name, cls, sub, typ, tuple(ability), relation, container, dict(states))
+    receptacles_inside = []
     for obj in built.values():
         if obj.container is None:
             continue
-        where = f"{field_name}.{obj.name}.{obj.relation}"
-        if obj.is_location:
-            raise EpisodeError(path, where, "a location cannot be inside or on another object")
         container = built.get(obj.container)
-        if container is None:
-            raise EpisodeError(path, where, f"unknown container {obj.container!r}")
-        if not (container.is_location or container.is_receptacle):
+        if container is None or container.cls not in _CONTAINER_CLASSES or obj.cls == "LOCATION":
+            where = f"{field_name}.{obj.name}.{obj.relation}"
+            if obj.cls == "LOCATION":
+                raise EpisodeError(path, where, "a location cannot be inside or on another object")
+            if container is None:
+                raise EpisodeError(path, where, f"unknown container {obj.container!r}")
             raise EpisodeError(path, where, f"container {obj.container!r} is a {container.cls}, not a receptacle")
-    for obj in built.values():  # cycles and depth
+        if obj.cls == "RECEPTACLE" and container.cls == "RECEPTACLE":
+            receptacles_inside.append(obj)
+    for obj in receptacles_inside:  # cycles
         seen = [obj.name]
         cur = obj
         while cur.container is not None:
             cur = built[cur.container]
             if cur.name in seen:
-                raise EpisodeError(path, f"{field_name}.{obj.name}", "containment cycle: " + " -> ".join(seen + [cur.name]))
+                raise EpisodeError(path, f"{field_name}.{obj.name}",
+                                   "containment cycle: " + " -> ".join(seen + [cur.name]))
             seen.append(cur.name)
     return World(built)
+
+
+def _object_error(path, where: str, d: dict):
+    for key in ("class", "subclass", "type"):
+        if not isinstance(d.get(key), str):
+            raise EpisodeError(path, f"{where}.{key}", "missing or not a string")
+    if d["class"] not in CLASSES:
+        raise EpisodeError(path, f"{where}.class", f"unknown class {d['class']!r}")
+    if not isinstance(d.get("ability", []), list):
+        raise EpisodeError(path, f"{where}.ability", "expected a list")
+    raise EpisodeError(path, f"{where}.states", "expected an object")
 
 
 def _sentence(description: str, path) -> str:

@@ -216,6 +216,29 @@ class World:
         return o.container == container and o.relation == "ontop"
 
 
+# Fast construction: the frozen dataclass __init__ goes through object.__setattr__ once per field; loading an
+# episode builds ~240 objects, so set the slots directly (same result, about 40 % cheaper).
+_new_obj = object.__new__
+(_set_name, _set_cls, _set_subclass, _set_type, _set_abilities, _set_relation, _set_container,
+ _set_states) = (Obj.__dict__[f].__set__ for f in ("name", "cls", "subclass", "type", "abilities", "relation",
+                                                    "container", "states"))
+
+
+def make_obj(name: str, cls: str, subclass: str, type_: str, abilities: tuple, relation: str | None,
+             container: str | None, states: dict) -> Obj:
+    """``Obj(...)`` without the frozen-dataclass overhead (no copying, no checks: callers pass fresh values)."""
+    o = _new_obj(Obj)
+    _set_name(o, name)
+    _set_cls(o, cls)
+    _set_subclass(o, subclass)
+    _set_type(o, type_)
+    _set_abilities(o, abilities)
+    _set_relation(o, relation)
+    _set_container(o, container)
+    _set_states(o, states)
+    return o
+
+
 def obj_from_dict(name: str, d: Mapping) -> Obj:
     """Build an Obj from the benchmark's object dict (no validation: see episode.py)."""
     if "inside" in d:
@@ -224,9 +247,8 @@ def obj_from_dict(name: str, d: Mapping) -> Obj:
         relation, container = "ontop", d["ontop"]
     else:
         relation, container = None, None
-    return Obj(name=name, cls=d["class"], subclass=d["subclass"], type=d["type"],
-               abilities=tuple(d.get("ability", ())), relation=relation, container=container,
-               states=dict(d.get("states", {})))
+    return make_obj(name, d["class"], d["subclass"], d["type"], tuple(d.get("ability", ())), relation, container,
+                    dict(d.get("states", {})))
 
 
 def obj_to_dict(obj: Obj) -> dict:

@@ -8,6 +8,7 @@ import pytest
 
 from symbolic_fiser.demo import embedded_episodes
 from symbolic_fiser.episode import EpisodeError, GroundTruth, Observation, load_episode
+from conftest import dev_files
 
 DEMO = embedded_episodes()[0]
 
@@ -127,7 +128,7 @@ def _truth_values(raw):
     return hidden, strings
 
 
-@pytest.mark.parametrize("path", embedded_episodes(), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", embedded_episodes() + dev_files()[::200], ids=lambda p: p.name)
 def test_observation_holds_no_truth(path):
     ep = load_episode(path)
     obs = ep.observation
@@ -160,3 +161,34 @@ def test_leak_detector_would_catch_a_leak():
     object.__setattr__(leaky2, "sentence", json.loads(DEMO.read_text())["_goal"])
     _, strings = _truth_values(json.loads(DEMO.read_text()))
     assert any(isinstance(o, str) and o in strings for o in _reachable(leaky2))
+
+
+@pytest.mark.parametrize("mutate,field,fragment", [
+    (lambda o: o["notebook#0"].update({"class": "ANIMAL"}), "current_object_dict.notebook#0.class", "ANIMAL"),
+    (lambda o: o["notebook#0"].update({"ability": "x"}), "current_object_dict.notebook#0.ability", "list"),
+    (lambda o: o["notebook#0"].update({"states": []}), "current_object_dict.notebook#0.states", "object"),
+    (lambda o: o["notebook#0"].update({"inside": "box#0"}), "current_object_dict.notebook#0", "both"),
+    (lambda o: o["notebook#0"].update({"ontop": 5}), "current_object_dict.notebook#0.ontop", "container name"),
+    (lambda o: o["bed"].update({"ontop": "floor"}), "current_object_dict.bed.ontop", "location cannot"),
+    (lambda o: o["sock#0"].update({"ontop": "apple#0"}), "current_object_dict.sock#0.ontop", "not a receptacle"),
+    (lambda o: o.update({"sock#0": 3}), "current_object_dict.sock#0", "expected an object"),
+])
+def test_ill_formed_objects(tmp_path, mutate, field, fragment):
+    raw = _raw()
+    mutate(raw["current_object_dict"])
+    e = _error(tmp_path, raw)
+    assert e.field == field and fragment in str(e)
+
+
+def test_fast_objects_equal_dataclass_objects():
+    from symbolic_fiser.world import Obj, obj_from_dict
+    raw = _raw()["current_object_dict"]
+    for name, d in raw.items():
+        fast = obj_from_dict(name, d)
+        rel = "inside" if "inside" in d else "ontop" if "ontop" in d else None
+        slow = Obj(name, d["class"], d["subclass"], d["type"], tuple(d["ability"]), rel, d.get(rel),
+                   dict(d["states"]))
+        assert fast == slow and repr(fast) == repr(slow)
+        assert fast.states is not d["states"]
+    with pytest.raises(AttributeError):
+        fast.name = "x"

@@ -1,0 +1,76 @@
+"""Foundation figures on the dev set: ms per episode for load_episode, for load + plan(A(m)), and the wall time
+of a whole `eval --agent oracle` run.
+
+    python3 benchmarks/bench_foundation.py [DEV_DIR] [--jobs 2] [--repeat 3]
+
+Files are read once before timing (warm page cache); each figure is the best of --repeat passes over the set.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from symbolic_fiser.episode import load_episode  # noqa: E402
+from symbolic_fiser.evaluation import run_eval, summarize  # noqa: E402
+from symbolic_fiser.planning.bfs import plan_handover  # noqa: E402
+
+
+def per_episode(files, fn) -> list[float]:
+    out = []
+    for f in files:
+        t = time.perf_counter()
+        fn(f)
+        out.append((time.perf_counter() - t) * 1000)
+    return out
+
+
+def best_pass(files, fn, repeat) -> tuple[float, float]:
+    """(mean, median) ms per episode of the fastest pass."""
+    passes = [per_episode(files, fn) for _ in range(repeat)]
+    best = min(passes, key=sum)
+    return statistics.fmean(best), statistics.median(best)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser()
+    p.add_argument("dev", nargs="?", default=str(ROOT.parent / "shared" / "data" / "hmt-v2-dev"))
+    p.add_argument("--jobs", type=int, default=2)
+    p.add_argument("--repeat", type=int, default=3)
+    args = p.parse_args()
+    files = sorted(Path(args.dev).glob("*.json"))
+    if not files:
+        print(f"no episodes in {args.dev}", file=sys.stderr)
+        return 2
+    for f in files:
+        f.read_bytes()
+
+    json_mean, json_med = best_pass(files, lambda f: json.loads(f.read_bytes()), args.repeat)
+    load_mean, load_med = best_pass(files, load_episode, args.repeat)
+
+    def load_plan(f):
+        ep = load_episode(f)
+        plan_handover(ep.observation.world, ep.truth.meant)
+
+    lp_mean, lp_med = best_pass(files, load_plan, args.repeat)
+    t = time.perf_counter()
+    summary = summarize(run_eval([args.dev], "oracle", jobs=args.jobs, progress=False), "oracle")
+    wall = time.perf_counter() - t
+
+    print(f"episodes: {len(files)}  ({args.dev})")
+    print(f"json.loads alone        : {json_mean:6.3f} ms/episode mean, {json_med:6.3f} median")
+    print(f"load_episode            : {load_mean:6.3f} ms/episode mean, {load_med:6.3f} median  (target 3 ms)")
+    print(f"load + plan_handover(A(m)): {lp_mean:6.3f} ms/episode mean, {lp_med:6.3f} median")
+    print(f"eval --agent oracle --jobs {args.jobs}: {wall:6.2f} s wall for {summary['n']} episodes "
+          f"(target 60 s); success_at_demo all = {summary['levels']['all']['success_at_demo']}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
