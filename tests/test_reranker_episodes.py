@@ -146,3 +146,46 @@ def test_train_reranker_cli_errors(tmp_path, capsys):
     assert "none" in capsys.readouterr().err
     assert main(["train-reranker", "--data", str(tmp_path), "--out", "w.npz", "--candidates", "nope"]) == 2
     assert "MODULE:FUNC" in capsys.readouterr().err
+
+
+def test_candidates_from_listener_order_and_features(tmp_path):
+    from types import SimpleNamespace
+    from symbolic_fiser.episode import episode_from_dict
+    from symbolic_fiser.language.reranker.data import (F_LISTENER_PROB, F_LITERAL_PROB, F_P_USEFUL,
+                                                       F_PARSE_FAILED, F_PRIOR_PROB, candidates_from_listener)
+    obs = episode_from_dict(episode_dict()).observation
+    res = SimpleNamespace(names=("book#0", "book#1", "book#2", "apple#0"),
+                          pragmatic=np.array([0.7, 0.3, 0.0, 0.0]), literal=np.array([0.6, 0.4, 0.0, 0.0]),
+                          prior=np.array([0.2, 0.3, 0.5, 0.0]), in_utterance=np.array([True, True, False, False]),
+                          mode="pragmatic")
+    c = candidates_from_listener(obs, res, p_useful={"book#0": 0.9}, plan_lengths={"book#0": 5}, k=5)
+    assert [x.name for x in c] == ["book#0", "book#1", "book#2"]  # apple: all zero, left out
+    f = c[0].features
+    assert f[F_LISTENER_PROB] == pytest.approx(0.7) and f[F_LITERAL_PROB] == pytest.approx(0.6)
+    assert f[F_PRIOR_PROB] == pytest.approx(0.2) and f[F_P_USEFUL] == pytest.approx(0.9) and f[F_PARSE_FAILED] == 0
+    assert c[1].features[F_P_USEFUL] == 0.5  # neutral where unknown
+    res.mode = "literal-fallback"
+    assert candidates_from_listener(obs, res, k=1)[0].features[F_PARSE_FAILED] == 1
+
+
+def test_rerank_agent_hands_over_the_best_candidate(tmp_path):
+    from symbolic_fiser.episode import episode_from_dict
+    from symbolic_fiser.language.reranker.agent import RerankAgent, load_default
+    from symbolic_fiser.language.reranker.model import DEFAULT_CONFIG, param_shapes
+    from symbolic_fiser.language.reranker import NumpyReranker, Tokenizer
+    from symbolic_fiser.language.reranker.data import F_LISTENER_PROB
+
+    tok = Tokenizer.build([])
+    params = {k: np.zeros(s, np.float32) for k, s in param_shapes(DEFAULT_CONFIG, len(tok)).items()}
+    params["feat_std"][:] = 1
+    params["lin_w"][F_LISTENER_PROB] = 1.0  # a hand-set model: score = listener probability
+    rr = NumpyReranker(params, tok.vocab, DEFAULT_CONFIG)
+    obs = episode_from_dict(episode_dict()).observation
+    from symbolic_fiser.language.reranker.data import candidates_for
+    agent = RerankAgent(lambda o: candidates_for(o, ["book#1", "book#0"], listener_prob={"book#0": .8, "book#1": .2}), rr)
+    d = agent.act(obs)
+    assert d.target == "book#0" and d.info["reranker"]["changed"] is True
+    assert d.actions[-1] == "give book 0 to human" and "open cabinet" in d.actions
+    assert RerankAgent(lambda o: [], rr).act(obs).target is None
+    with pytest.raises(FileNotFoundError, match="train-reranker"):
+        load_default(tmp_path / "missing.npz")

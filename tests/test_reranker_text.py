@@ -20,6 +20,14 @@ def test_vocabulary_from_domain_words():
         Tokenizer(["book"])
 
 
+def test_domain_vocabulary():
+    from symbolic_fiser.language.reranker.tokenizer import domain_words
+    ws = domain_words()
+    assert {"carving_knife", "paper_product", "thing", "refrigerator", "box"} <= set(ws)
+    tok = Tokenizer.build(ws)
+    assert tok.lookup("carving_knife")[0] != tok.index["[UNK]"]
+
+
 def test_typo_shares_hashed_ngrams_with_the_original():
     tok = Tokenizer.build(["refrigerator", "notebook", "newspaper", "cabinet"])
     rng = random.Random(0)

@@ -56,6 +56,7 @@ def _inside_shared(path: Path) -> bool:
 
 def run(args) -> int:
     from ..language.reranker.episodes import episode_files, examples_from_episodes, recall_at
+    from ..language.reranker.tokenizer import domain_words
     from ..language.reranker.train import TORCH_HINT, train
 
     try:
@@ -95,7 +96,8 @@ def run(args) -> int:
             "command": command}
     try:
         result = train(examples, epochs=args.epochs, seed=args.seed, out=args.out, batch_size=args.batch_size,
-                       lr=args.lr, threads=args.threads, progress=not args.no_progress, card=card)
+                       lr=args.lr, threads=args.threads, progress=not args.no_progress, card=card,
+                       vocab_words=domain_words())
     except ValueError as e:
         print(f"train-reranker: {e}", file=sys.stderr)
         return 2

@@ -18,28 +18,31 @@ from ...world import World
 
 # -- the fixed feature order ---------------------------------------------------------------------------------------
 #: Index constants (use these, not bare numbers).
-F_LISTENER_PROB = 0  # P(object meant | sentence, actions) from the pragmatic listener
+F_LISTENER_PROB = 0  # P(object in A(m) | sentence, actions) from the pragmatic listener (L_depth)
 F_LISTENER_LOGPROB = 1  # log max(P, 1e-6) of the same
-F_PRIOR_PROB = 2  # P(object meant | actions) before the sentence (the listener's context prior)
-F_P_USEFUL = 3  # plan recognition's P(useful) for the object
-F_PLAN_LENGTH = 4  # robot's plan length (steps) to hand the object over
-F_LITERAL = 5  # 1 if the sentence is literally true of the object (in A(u)), else 0
-F_WORD_OVERLAP = 6  # number of the sentence's content words found in the object's description
-F_OVERLAP_FRAC = 7  # that number / number of content words of the sentence (0 when it has none)
-F_TYPE_HANDLED = 8  # 1 if the human picked up an object of this type, else 0
-F_TOUCHED = 9  # 1 if the human itself picked up or put this very object, else 0
+F_LITERAL_PROB = 2  # the same under the literal listener L_0 (context prior x literal truth)
+F_PRIOR_PROB = 3  # P(object in A(m) | actions) before the sentence (the listener's context prior)
+F_P_USEFUL = 4  # plan recognition's P(useful) for the object
+F_PLAN_LENGTH = 5  # robot's plan length (steps) to hand the object over
+F_LITERAL = 6  # 1 if the sentence is literally true of the object (in A(u)), else 0
+F_PARSE_FAILED = 7  # 1 if the symbolic parser could not read the sentence (listener fell back), same for all
+F_WORD_OVERLAP = 8  # number of the sentence's content words found in the object's description
+F_OVERLAP_FRAC = 9  # that number / number of content words of the sentence (0 when it has none)
+F_TYPE_HANDLED = 10  # 1 if the human picked up an object of this type, else 0
+F_TOUCHED = 11  # 1 if the human itself picked up or put this very object, else 0
 
 FEATURE_NAMES: tuple[str, ...] = (
-    "listener_prob", "listener_logprob", "prior_prob", "p_useful", "plan_length",
-    "literal_match", "word_overlap", "overlap_frac", "type_handled", "touched",
+    "listener_prob", "listener_logprob", "literal_prob", "prior_prob", "p_useful", "plan_length",
+    "literal_match", "parse_failed", "word_overlap", "overlap_frac", "type_handled", "touched",
 )
 N_FEATURES = len(FEATURE_NAMES)
 #: The value a stage writes for a feature it cannot compute.
 FEATURE_NEUTRAL: dict[str, float] = {
-    "listener_prob": 0.0, "listener_logprob": math.log(1e-6), "prior_prob": 0.0, "p_useful": 0.5,
-    "plan_length": 4.0, "literal_match": 0.0, "word_overlap": 0.0, "overlap_frac": 0.0,
-    "type_handled": 0.0, "touched": 0.0,
+    "listener_prob": 0.0, "listener_logprob": math.log(1e-6), "literal_prob": 0.0, "prior_prob": 0.0,
+    "p_useful": 0.5, "plan_length": 4.0, "literal_match": 0.0, "parse_failed": 0.0, "word_overlap": 0.0,
+    "overlap_frac": 0.0, "type_handled": 0.0, "touched": 0.0,
 }
+assert tuple(FEATURE_NEUTRAL) == FEATURE_NAMES
 
 # -- words of the benchmark's surface language ---------------------------------------------------------------------
 #: State words as the benchmark writes them (spec section 5, step 7): key → (word when True, word when False).
@@ -189,8 +192,9 @@ def estimate_plan_length(world: World, name: str) -> int:
 
 
 def candidate_from_object(observation, name: str, *, listener_prob: float | None = None,
-                          prior_prob: float | None = None, p_useful: float | None = None,
-                          plan_length: float | None = None, literal_match: float | None = None,
+                          literal_prob: float | None = None, prior_prob: float | None = None,
+                          p_useful: float | None = None, plan_length: float | None = None,
+                          literal_match: float | None = None, parse_failed: bool = False,
                           _handled: tuple[set[str], set[str]] | None = None,
                           _sentence_words: list[str] | None = None) -> Candidate:
     """Build a Candidate for object `name` of the observation's world. Pass the symbolic stages' numbers you have;
@@ -206,6 +210,8 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
     if listener_prob is not None:
         f[F_LISTENER_PROB] = listener_prob
         f[F_LISTENER_LOGPROB] = math.log(max(float(listener_prob), 1e-6))
+    if literal_prob is not None:
+        f[F_LITERAL_PROB] = literal_prob
     if prior_prob is not None:
         f[F_PRIOR_PROB] = prior_prob
     if p_useful is not None:
@@ -213,6 +219,7 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
     f[F_PLAN_LENGTH] = plan_length if plan_length is not None else estimate_plan_length(world, name)
     if literal_match is not None:
         f[F_LITERAL] = literal_match
+    f[F_PARSE_FAILED] = float(bool(parse_failed))
     f[F_WORD_OVERLAP] = overlap
     f[F_OVERLAP_FRAC] = overlap / len(set(cw)) if cw else 0.0
     f[F_TYPE_HANDLED] = float(world[name].type in types)
@@ -220,13 +227,46 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
     return Candidate(name, desc, f)
 
 
-def candidates_for(observation, names: Iterable[str], **per_name: Mapping[str, float]) -> list[Candidate]:
+def candidates_for(observation, names: Iterable[str], *, parse_failed: bool = False,
+                   **per_name: Mapping[str, float] | None) -> list[Candidate]:
     """Candidates for several objects; keyword arguments map a feature argument of `candidate_from_object`
-    (listener_prob, prior_prob, p_useful, plan_length, literal_match) to a dict name → value."""
+    (listener_prob, literal_prob, prior_prob, p_useful, plan_length, literal_match) to a dict name → value
+    (a name missing from a dict gets the neutral value)."""
     hd = handled(observation)
     cw = content_words(observation.sentence)
     out = []
     for n in names:
         kw = {k: float(v[n]) for k, v in per_name.items() if v is not None and n in v}
-        out.append(candidate_from_object(observation, n, _handled=hd, _sentence_words=cw, **kw))
+        out.append(candidate_from_object(observation, n, parse_failed=parse_failed, _handled=hd,
+                                         _sentence_words=cw, **kw))
     return out
+
+
+def candidates_from_listener(observation, result, *, p_useful: Mapping[str, float] | None = None,
+                             plan_lengths: Mapping[str, float] | None = None, k: int = 8,
+                             parse_failed: bool | None = None) -> list[Candidate]:
+    """The seam to the fiser agent: the listener's top-`k` objects as Candidates, with every symbolic feature.
+
+    `result` is a `symbolic_fiser.language.ListenerResult` (read duck-typed: ``names``, ``pragmatic``,
+    ``literal``, ``prior``, ``in_utterance``, ``mode``); `p_useful` from ``GoalPosterior.useful_objects()``;
+    `plan_lengths` from ``planning.bfs.plan_lengths``. Order: pragmatic, then literal, then prior probability
+    (the listener's own table order), objects with all three 0 left out; the first candidate is the listener's
+    choice. `parse_failed` defaults to "the listener did not find the sentence among its utterances"
+    (``result.mode != 'pragmatic'``); pass True when the sentence did not parse and the agent fell back to an
+    uninformative reading.
+    """
+    prag = np.asarray(result.pragmatic, dtype=float)
+    lit = np.asarray(result.literal, dtype=float)
+    prior = np.asarray(result.prior, dtype=float)
+    order = np.lexsort((-prior, -lit, -prag))
+    chosen = [int(i) for i in order if prag[i] > 0 or lit[i] > 0 or prior[i] > 0][:k]
+    names = [result.names[i] for i in chosen]
+    if parse_failed is None:
+        parse_failed = getattr(result, "mode", "pragmatic") != "pragmatic"
+    return candidates_for(
+        observation, names, parse_failed=bool(parse_failed),
+        listener_prob={result.names[i]: prag[i] for i in chosen},
+        literal_prob={result.names[i]: lit[i] for i in chosen},
+        prior_prob={result.names[i]: prior[i] for i in chosen},
+        literal_match={result.names[i]: float(result.in_utterance[i]) for i in chosen},
+        p_useful=p_useful, plan_length=plan_lengths)

@@ -7,8 +7,8 @@ episodes (training data); never train on ../shared data.
 
 `literal_candidates` is a PLACEHOLDER candidate function, built from the world and the sentence alone: the
 movable objects whose description shares a content word with the sentence (most shared first), topped up with
-objects of the types the human picked up; features are the generic ones (word overlap, handled type, touched,
-estimated plan length). The lead replaces it with the fiser agent's top candidates (listener probability,
+objects of the types the human picked up; features are the generic ones (word overlap, handled type, touched)
+and the breadth-first planner's plan length; the listener features keep their neutral values. The lead replaces it with the fiser agent's top candidates (listener probability,
 P(useful), plan length from the real stages): see docs/reranker.md, "Wiring the fiser agent".
 """
 from __future__ import annotations
@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Sequence
 
 from ...episode import Observation, load_episode
+from ...planning.bfs import plan_lengths
 from .data import Candidate, RerankExample, candidates_for, content_words, describe_object, handled
 
 CandidateFn = Callable[[Observation], list[Candidate]]
@@ -57,7 +58,7 @@ def literal_candidates(observation: Observation, max_candidates: int = 10) -> li
     pool = pool[:max_candidates]
     names = [r[3] for r in pool]
     literal = {r[3]: float(bool(cw) and r[0] == len(cw)) for r in pool}
-    return candidates_for(observation, names, literal_match=literal)
+    return candidates_for(observation, names, literal_match=literal, plan_length=plan_lengths(world, names))
 
 
 def examples_from_episodes(paths: Iterable[str | os.PathLike], candidate_fn: CandidateFn = literal_candidates, *,

@@ -36,6 +36,17 @@ def _base_words() -> tuple[str, ...]:
 BASE_WORDS = _base_words()
 
 
+def domain_words(domain=None) -> list[str]:
+    """Every class, subclass, type and location name of a goal domain (default: the HandMeThat domain of
+    ``symbolic_fiser.logic.load_domain()``), lower-cased, for the vocabulary."""
+    if domain is None:
+        from ...logic import load_domain
+        domain = load_domain()
+    ws = [c.lower() for c in domain.classes] + list(domain.subclass_types) + list(domain.type_subclass)
+    ws += list(domain.locations)
+    return sorted(set(w.lower() for w in ws))
+
+
 class Tokenizer:
     """Maps words to (vocabulary id, hashed n-gram buckets). Immutable apart from a per-instance memo."""
 

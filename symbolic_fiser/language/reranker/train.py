@@ -15,7 +15,7 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Mapping, Sequence
+from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -103,10 +103,11 @@ def _split(n: int, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarr
 def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, out: str | Path | None = None, *,
           config: Mapping | None = None, lr: float = 2e-3, batch_size: int = 32, dropout: float = 0.1,
           weight_decay: float = 0.01, val_fraction: float = 0.1, threads: int = 1, progress: bool = True,
-          card: Mapping | None = None, stream=None) -> TrainResult:
+          card: Mapping | None = None, vocab_words: Iterable[str] = (), stream=None) -> TrainResult:
     """Train a reranker on labelled examples (those without positives are ignored); deterministic for `seed`.
     With `out`, writes the weights (.npz) and the model card next to it; `card` adds fields to the card (data,
-    command...)."""
+    command...). The vocabulary: `BASE_WORDS`, `vocab_words` (e.g. `tokenizer.domain_words()`) and every word of
+    the candidates' descriptions."""
     torch = _import_torch()
     from .torch_model import TorchReranker, set_of_positives_loss
 
@@ -118,7 +119,8 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     tr_idx, va_idx = _split(len(labelled), val_fraction, seed)
     train_ex = [labelled[i] for i in tr_idx]
     val_ex = [labelled[i] for i in va_idx]
-    tok = Tokenizer.build((w.lower() for e in labelled for c in e.candidates for w in c.description_tokens),
+    desc_words = {w.lower() for e in labelled for c in e.candidates for w in c.description_tokens}
+    tok = Tokenizer.build(desc_words | {w.lower() for w in vocab_words},
                           n_buckets=cfg["n_buckets"], ngram_sizes=cfg["ngram_sizes"], max_ngrams=cfg["max_ngrams"])
     feats = np.concatenate([e.feature_matrix() for e in train_ex]).astype(np.float64)
     mean = feats.mean(0)
