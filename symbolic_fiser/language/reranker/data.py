@@ -92,6 +92,7 @@ class RerankExample:
     label: int | None = None
     positives: tuple[int, ...] = ()
     episode: str = ""  # where it came from (file name), for reports
+    level: int | None = None  # the episode's hardness level (training/evaluation data only), for reports
 
     def __post_init__(self):
         if not self.candidates:

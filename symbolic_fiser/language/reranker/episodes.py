@@ -91,7 +91,8 @@ def examples_from_episodes(paths: Iterable[str | os.PathLike], candidate_fn: Can
                 counts["unlabelled"] += 1
                 if not keep_unlabelled:
                     continue
-            out.append(RerankExample(o.sentence, list(cands), pos[0] if pos else None, pos, episode=path.name))
+            out.append(RerankExample(o.sentence, list(cands), pos[0] if pos else None, pos, episode=path.name,
+                                     level=ep.truth.level))
             counts["examples"] += 1
     if stats is not None:
         stats.update(counts)

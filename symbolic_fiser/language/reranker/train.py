@@ -1,7 +1,7 @@
 """Training (torch, optional extra: ``pip install torch==2.13.0``), deterministic for a seed, exported to .npz.
 
 `train(examples, epochs, seed, out)`: builds the vocabulary from the examples' candidate descriptions, fixes the
-feature standardisation from the training candidates, holds out a deterministic validation share, trains with
+feature standardisation from the training candidates, holds out a deterministic share of the episodes, trains with
 Adam on the success set's log-probability, prints a progress bar with the loss on stderr, and writes the weights
 (.npz, numpy only to read) and a model card (``<out stem>.card.json``). Determinism: ``torch.manual_seed(seed)``,
 ``torch.use_deterministic_algorithms(True)``, a fixed number of threads (1 by default), numpy's seeded generator
@@ -15,11 +15,12 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterable, Mapping, Sequence
+from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
-from .data import F_LISTENER_PROB, FEATURE_NAMES, RerankExample
+from .data import FEATURE_NAMES, RerankExample
+from .evaluate import baseline_scorers, evaluate, top1_accuracy
 from .model import DEFAULT_CONFIG, NumpyReranker, count_parameters, encode, save_weights
 from .tokenizer import Tokenizer
 
@@ -59,22 +60,6 @@ class Progress:
         self.stream.flush()
 
 
-def top1_accuracy(examples: Sequence[RerankExample], scores: Callable[[RerankExample], np.ndarray]) -> float:
-    """Share of labelled examples whose highest-scoring candidate (first on ties) is a right one."""
-    ex = [e for e in examples if e.positives]
-    if not ex:
-        return float("nan")
-    return float(np.mean([int(np.argmax(scores(e))) in e.positives for e in ex]))
-
-
-def baseline_scores() -> dict[str, Callable[[RerankExample], np.ndarray]]:
-    """Symbolic baselines the reranker is compared with: the candidates' own order, and the listener feature."""
-    return {
-        "first_candidate": lambda e: -np.arange(len(e.candidates), dtype=float),
-        "listener_prob": lambda e: e.feature_matrix()[:, F_LISTENER_PROB],
-    }
-
-
 @dataclass
 class TrainResult:
     params: dict[str, np.ndarray]
@@ -93,11 +78,17 @@ def card_path(out: str | Path) -> Path:
     return out.with_name(out.stem + ".card.json")
 
 
-def _split(n: int, val_fraction: float, seed: int) -> tuple[np.ndarray, np.ndarray]:
-    rng = np.random.default_rng([seed, 1])
-    perm = rng.permutation(n)
-    n_val = int(round(n * val_fraction)) if n >= 20 and val_fraction > 0 else 0
-    return np.sort(perm[n_val:]), np.sort(perm[:n_val])
+def _split(examples: Sequence[RerankExample], val_fraction: float, seed: int) -> tuple[list[int], list[int]]:
+    """Hold out a share of the *episodes* (an episode's paraphrases stay on one side), deterministic for seed."""
+    groups: dict[str, list[int]] = {}
+    for i, e in enumerate(examples):
+        groups.setdefault(e.episode or f"#{i}", []).append(i)
+    keys = sorted(groups)
+    perm = np.random.default_rng([seed, 1]).permutation(len(keys))
+    n_val = int(round(len(keys) * val_fraction)) if len(keys) >= 20 and val_fraction > 0 else 0
+    val = sorted(i for k in perm[:n_val] for i in groups[keys[k]])
+    train = sorted(i for k in perm[n_val:] for i in groups[keys[k]])
+    return train, val
 
 
 def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, out: str | Path | None = None, *,
@@ -116,7 +107,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     if not labelled:
         raise ValueError("no labelled examples to train on (every example has label None)")
     cfg = {**DEFAULT_CONFIG, **dict(config or {})}
-    tr_idx, va_idx = _split(len(labelled), val_fraction, seed)
+    tr_idx, va_idx = _split(labelled, val_fraction, seed)
     train_ex = [labelled[i] for i in tr_idx]
     val_ex = [labelled[i] for i in va_idx]
     desc_words = {w.lower() for e in labelled for c in e.candidates for w in c.description_tokens}
@@ -184,8 +175,9 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
                      "train_top1": top1_accuracy(train_ex, rr.score)}
     if val_ex:
         metrics["val_top1"] = top1_accuracy(val_ex, rr.score)
-        for name, fn in baseline_scores().items():
+        for name, fn in baseline_scorers().items():
             metrics[f"val_top1_{name}"] = top1_accuracy(val_ex, fn)
+        metrics["val_by_level"] = evaluate(val_ex, {"reranker": rr.score, **baseline_scorers()})
     metrics["final_train_loss"] = history[-1]["train_loss"] if history else None
     result.metrics = metrics
     result.card = {
