@@ -85,19 +85,27 @@ class Batch:
     positives: np.ndarray  # (B, C) bool
 
 
-def encode(examples: Sequence[RerankExample], tok: Tokenizer, config: Mapping) -> Batch:
+Prepared = list  # per candidate: (words, segments, match flags)
+
+
+def prepare(ex: RerankExample, tok: Tokenizer, config: Mapping) -> Prepared:
+    """The example's token sequences (the Python-heavy part of encoding; training caches it per example)."""
     ms, md = int(config["max_sentence"]), int(config["max_description"])
+    sw = words(ex.sentence)[:ms]
+    head = [CLS] + sw + [SEP]
+    per = []
+    for c in ex.candidates:
+        dw = [w.lower() for w in c.description_tokens][:md]
+        match = [0] + [_match(w, dw, tok) for w in sw] + [0] + [_match(w, sw, tok) for w in dw]
+        per.append((head + dw, [0] * len(head) + [1] * len(dw), match))
+    return per
+
+
+def encode(examples: Sequence[RerankExample], tok: Tokenizer, config: Mapping,
+           prepared: Sequence[Prepared] | None = None) -> Batch:
+    """Examples as one padded batch (`prepared`: their `prepare` results, if already computed)."""
     table: dict[str, int] = {PAD: 0}
-    seqs: list[list[tuple[list[str], list[int], list[int]]]] = []
-    for ex in examples:
-        sw = words(ex.sentence)[:ms]
-        head = [CLS] + sw + [SEP]
-        per = []
-        for c in ex.candidates:
-            dw = [w.lower() for w in c.description_tokens][:md]
-            match = [0] + [_match(w, dw, tok) for w in sw] + [0] + [_match(w, sw, tok) for w in dw]
-            per.append((head + dw, [0] * len(head) + [1] * len(dw), match))
-        seqs.append(per)
+    seqs = list(prepared) if prepared is not None else [prepare(ex, tok, config) for ex in examples]
     B = len(examples)
     C = max(len(ex.candidates) for ex in examples)
     T = max(len(t[0]) for per in seqs for t in per)

@@ -21,7 +21,7 @@ import numpy as np
 
 from .data import FEATURE_NAMES, RerankExample
 from .evaluate import baseline_scorers, evaluate, top1_accuracy
-from .model import DEFAULT_CONFIG, NumpyReranker, count_parameters, encode, save_weights
+from .model import DEFAULT_CONFIG, NumpyReranker, count_parameters, encode, prepare, save_weights
 from .tokenizer import Tokenizer
 
 TORCH_HINT = "training the reranker needs torch: pip install torch==2.13.0 (exactly that version)"
@@ -137,6 +137,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
                 return lr * (step + 1) / warm
             return lr * 0.5 * (1 + math.cos(math.pi * (step - warm) / max(1, total - warm)))
 
+        prepared = [prepare(e, tok, cfg) for e in train_ex]
         rng = np.random.default_rng([seed, 2])
         bar = Progress(total, stream=stream) if progress else None
         history: list[dict] = []
@@ -146,7 +147,8 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
             order = rng.permutation(len(train_ex))
             losses = []
             for s in range(0, len(order), batch_size):
-                batch = encode([train_ex[i] for i in order[s:s + batch_size]], tok, cfg)
+                idx = order[s:s + batch_size]
+                batch = encode([train_ex[i] for i in idx], tok, cfg, [prepared[i] for i in idx])
                 for g in opt.param_groups:
                     g["lr"] = lr_at(step)
                 loss = set_of_positives_loss(model(batch), batch)
@@ -164,6 +166,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
             history.append(rec)
         if bar:
             bar.close()
+        train_loss, train_top1 = _evaluate_torch(model, train_ex, tok, cfg, 128, prepared)
         params = model.export()
     finally:
         torch.set_num_threads(old_threads)
@@ -172,7 +175,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     result = TrainResult(params, list(tok.vocab), cfg, {}, history)
     rr = result.reranker()
     metrics: dict = {"n_train": len(train_ex), "n_val": len(val_ex),
-                     "train_top1": top1_accuracy(train_ex, rr.score)}
+                     "train_top1": train_top1, "train_loss_eval": train_loss}
     if val_ex:
         metrics["val_top1"] = top1_accuracy(val_ex, rr.score)
         for name, fn in baseline_scorers().items():
@@ -196,7 +199,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     return result
 
 
-def _evaluate_torch(model, examples, tok, cfg, batch_size) -> tuple[float, float]:
+def _evaluate_torch(model, examples, tok, cfg, batch_size, prepared=None) -> tuple[float, float]:
     import torch
     from .torch_model import set_of_positives_loss
 
@@ -205,7 +208,7 @@ def _evaluate_torch(model, examples, tok, cfg, batch_size) -> tuple[float, float
     with torch.no_grad():
         for s in range(0, len(examples), batch_size):
             chunk = examples[s:s + batch_size]
-            batch = encode(chunk, tok, cfg)
+            batch = encode(chunk, tok, cfg, prepared[s:s + batch_size] if prepared is not None else None)
             scores = model(batch)
             total += float(set_of_positives_loss(scores, batch)) * len(chunk)
             best = scores.argmax(dim=1).numpy()
