@@ -1,1 +1,20 @@
-"""language."""
+"""Language: the sentence parser, literal semantics A(u), the meaning space and the RSA listener/speaker.
+
+    sentence ──parse_sentence──▶ Utterance ──literal_objects──▶ A(u)
+    world + rewards per goal ──MeaningSpace / meaning_prior──▶ P(m | g) ──rsa──▶ listen() ▶ ListenerResult
+"""
+from .listener import ListenerResult, listen
+from .meanings import MeaningSpace, WorldFeatures, meaning_prior, meaning_priors, mixture_prior
+from .parser import SentenceError, parse_sentence, resolve
+from .rsa import (Pragmatics, RSATables, UtteranceSet, rsa_listener, rsa_speaker, rsa_tables, sample_meaning,
+                  speaker)
+from .semantics import literal_objects, satisfies
+from .surface import surface_text
+from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
+
+__all__ = [
+    "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Taxonomy",
+    "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "listen", "literal_objects", "meaning_prior",
+    "meaning_priors", "mixture_prior", "parse_sentence", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
+    "sample_meaning", "satisfies", "speaker", "surface_text",
+]

@@ -1,0 +1,252 @@
+"""The meaning space of a scene and the prior P(m | g) (spec section 5, step 5).
+
+A meaning is a constraint set, like a description: for one non-location object, any subset of {category,
+position (its direct container), each of its state keys}, the category at the class, subclass or type level.
+Meanings are deduplicated by content, so two objects that share a description share the meaning. Its extension
+A(m) is the set of non-location objects it matches; the benchmark's usefulness check also looks at locations
+(``dusty: True`` matches a dusty floor, which can never be handed over), so `MeaningSpace.touches_location`
+records whether a location matches too.
+
+Everything is vectorised: a constraint is a *feature* ``(key, value)`` with an id; each object has a packed bit
+row over features; a meaning is a short row of feature ids; its extension is the AND of its features' object
+masks. P(m | g) > 0 needs every matched object useful, and a meaning matches the object it was made from, so
+meanings made from objects without a reward always get 0: `MeaningSpace(world, generators=useful names)`
+enumerates only those, which is exact for the prior and much smaller than the full space.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Iterable, Mapping, Sequence
+
+import numpy as np
+
+from ..world import World
+from .utterance import Utterance
+
+BETA = 3.0  # rationality of the meaning choice (benchmark: BETA_query1)
+KEY_COST = 0.5  # cost per extra key in P(m | g) (benchmark: C1)
+THRESHOLD = 1e-3  # meanings under this after normalising are dropped
+
+# feature kinds
+CLASS, SUBCLASS, TYPE, POSITION, STATE = 1, 2, 3, 4, 5
+_KIND = {"class": CLASS, "subclass": SUBCLASS, "type": TYPE, "inside": POSITION, "ontop": POSITION}
+LEVEL_NAMES = (None, "class", "subclass", "type")
+MAX_STATES = 4  # a receptacle has at most open, dusty, colour, size
+
+
+class WorldFeatures:
+    """Features of one world: ids for (key, value) constraints and, per feature, the packed set of objects
+    that have it. Objects are ordered non-locations first (``names``), then locations."""
+
+    def __init__(self, world: World):
+        movables = [o for o in world if not o.is_location]
+        locations = [o for o in world if o.is_location]
+        self.world = world
+        self.names: tuple[str, ...] = tuple(o.name for o in movables)
+        self.n_movable = len(movables)
+        self.n_objects = len(movables) + len(locations)
+        ids: dict[tuple[str, object], int] = {}
+        kinds: list[int] = []
+        members: list[list[int]] = []
+        # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
+        attrs = np.full((self.n_movable, 4 + MAX_STATES), -1, dtype=np.int64)
+        self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
+
+        def fid(key: str, value) -> int:
+            k = (key, value)
+            i = ids.get(k)
+            if i is None:
+                i = ids[k] = len(kinds)
+                kinds.append(_KIND.get(key, STATE))
+                members.append([])
+            return i
+
+        for j, o in enumerate(movables + locations):
+            row = [fid("class", o.cls), fid("subclass", o.subclass), fid("type", o.type)]
+            self.parent.setdefault(row[2], row[1])
+            self.parent.setdefault(row[1], row[0])
+            pos = fid(o.relation, o.container) if o.relation is not None else -1
+            st = [fid(k, v) for k, v in o.states.items()]
+            for i in row + ([pos] if pos >= 0 else []) + st:
+                members[i].append(j)
+            if j < self.n_movable:
+                if len(st) > MAX_STATES:
+                    raise ValueError(f"{o.name}: more than {MAX_STATES} states")
+                attrs[j, :4] = row + [pos]
+                attrs[j, 4:4 + len(st)] = st
+        self.ids = ids
+        self.keys: list[tuple[str, object]] = list(ids)
+        self.n_features = len(kinds)
+        self.pad = self.n_features  # the "no constraint" feature: every object has it
+        self.kind = np.array(kinds + [0], dtype=np.int8)
+        member = np.zeros((self.n_features + 1, self.n_objects), dtype=bool)
+        for i, js in enumerate(members):
+            member[i, js] = True
+        member[self.pad] = True
+        self.member = member
+        self.packed = np.packbits(member, axis=1, bitorder="little")
+        self.attrs = np.where(attrs < 0, self.pad, attrs)
+        self.index = {n: i for i, n in enumerate(self.names)}
+        anc = np.full((self.n_features + 1, 2), self.pad, dtype=np.int64)  # (subclass, class) above a feature
+        for f, p in self.parent.items():
+            if self.kind[f] == TYPE:
+                anc[f] = (p, self.parent[p])
+            elif self.kind[f] == SUBCLASS:
+                anc[f, 1] = p
+        self.ancestors = anc
+
+    def extension_packed(self, rows: np.ndarray) -> np.ndarray:
+        """Packed object sets (rows × bytes) of feature-id rows (PAD = no constraint)."""
+        return np.bitwise_and.reduce(self.packed[rows], axis=1)
+
+    def unpack(self, packed: np.ndarray) -> np.ndarray:
+        return np.unpackbits(packed, axis=1, count=self.n_objects, bitorder="little").astype(bool)
+
+    def row_of(self, description: Mapping[str, object] | Utterance) -> np.ndarray | None:
+        """Sorted feature-id row of a concrete description, or None if a constraint is not in this world."""
+        d = description.to_dict() if isinstance(description, Utterance) else description
+        out = []
+        for k, v in d.items():
+            i = self.ids.get((k, v))
+            if i is None:
+                return None
+            out.append(i)
+        return np.array(sorted(out), dtype=np.int64)
+
+    def describe(self, row: Iterable[int]) -> Utterance:
+        return Utterance.from_dict({self.keys[i][0]: self.keys[i][1] for i in row if i != self.pad})
+
+
+def _template(n_cat: int, n_rest: int) -> np.ndarray:
+    """Index rows into [PAD, cat1..cat_n_cat, rest1..rest_n_rest]: one category option (or none) and any
+    subset of the rest."""
+    rows = []
+    for c in range(n_cat + 1):
+        for mask in range(1 << n_rest):
+            r = [c]
+            r += [1 + n_cat + j if mask >> j & 1 else 0 for j in range(n_rest)]
+            rows.append(r)
+    return np.array(rows, dtype=np.int64)
+
+
+_MEANING_TEMPLATE = _template(3, 1 + MAX_STATES)  # category ∈ {none, class, subclass, type}; position; states
+
+
+def _unique_rows(rows: np.ndarray) -> np.ndarray:
+    """Sort each row (PAD, the largest id, goes last) and drop repeated rows; order: lexicographic."""
+    rows = np.sort(rows, axis=1)
+    if len(rows) == 0:
+        return rows
+    bits = max(int(rows.max()).bit_length(), 1)
+    if bits * rows.shape[1] <= 63:  # pack a row into one integer: 1-D unique is much faster
+        shifts = np.arange(rows.shape[1] - 1, -1, -1, dtype=np.int64) * bits
+        codes = np.unique((rows << shifts).sum(axis=1))
+        return (codes[:, None] >> shifts) & ((1 << bits) - 1)
+    return np.unique(rows, axis=0)
+
+
+class MeaningSpace:
+    """Every meaning of a scene (or those made from `generators` only), with extensions.
+
+    Attributes: ``rows`` (M × K feature ids, PAD-filled), ``n_keys`` (M,), ``level`` (M,: 0 none, 1 class,
+    2 subclass, 3 type), ``extension`` (M × N bool over ``names``, the non-location objects),
+    ``touches_location`` (M,).
+    """
+
+    def __init__(self, world: World, generators: Iterable[str] | None = None,
+                 features: WorldFeatures | None = None):
+        fx = features if features is not None else WorldFeatures(world)
+        self.features = fx
+        self.world = world
+        self.names = fx.names
+        if generators is None:
+            gen = np.arange(fx.n_movable)
+        else:
+            gen = np.array(sorted({fx.index[n] for n in generators if n in fx.index}), dtype=np.int64)
+        pad = np.full((len(gen), 1), fx.pad, dtype=np.int64)
+        values = np.concatenate([pad, fx.attrs[gen]], axis=1)  # [PAD, class, subclass, type, pos, states...]
+        rows = values[:, _MEANING_TEMPLATE].reshape(-1, _MEANING_TEMPLATE.shape[1])
+        self.rows = _unique_rows(rows)
+        kind = fx.kind[self.rows]
+        self.n_keys = (self.rows != fx.pad).sum(axis=1)
+        self.level = np.where(kind <= TYPE, kind, 0).max(axis=1).astype(np.int64)
+        packed = fx.extension_packed(self.rows)
+        full = fx.unpack(packed)
+        self.extension = full[:, :fx.n_movable]
+        self.touches_location = full[:, fx.n_movable:].any(axis=1)
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def description(self, i: int) -> Utterance:
+        return self.features.describe(self.rows[i])
+
+    @cached_property
+    def _lookup(self) -> dict[tuple[int, ...], int]:
+        pad = self.features.pad
+        return {tuple(int(x) for x in r if x != pad): i for i, r in enumerate(self.rows)}
+
+    def index(self, description: Mapping[str, object] | Utterance) -> int | None:
+        row = self.features.row_of(description)
+        return None if row is None else self._lookup.get(tuple(int(x) for x in row))
+
+    def objects(self, i: int) -> list[str]:
+        return [self.names[j] for j in np.flatnonzero(self.extension[i])]
+
+
+def _reward_matrix(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]]) -> np.ndarray:
+    R = np.full((len(rewards_list), len(space.names)), np.nan)
+    index = space.features.index
+    for g, rewards in enumerate(rewards_list):
+        for name, r in rewards.items():
+            j = index.get(name)
+            if j is not None:
+                R[g, j] = float(r)
+    return R
+
+
+def meaning_priors(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]],
+                   beta: float = BETA, key_cost: float = KEY_COST, threshold: float = THRESHOLD) -> np.ndarray:
+    """P(m | g) for several goals at once: (G × M). A goal with no possible meaning gets a row of zeros."""
+    M = len(space)
+    if not rewards_list:
+        return np.zeros((0, M))
+    R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
+    useful = ~np.isnan(R)
+    ext = space.extension.astype(np.float64)
+    count = ext.sum(axis=1)  # ≥ 1: a meaning matches the object it was made from
+    useless_hits = ext @ (~useful).T.astype(np.float64)  # M × G
+    mean = (ext @ np.where(useful, R, 0.0).T) / count[:, None]
+    possible = (useless_hits == 0) & ~space.touches_location[:, None]
+    logit = beta * (mean - key_cost * (space.n_keys[:, None] - 1))
+    logit = np.where(possible, logit, -np.inf)
+    top = logit.max(axis=0)
+    top = np.where(np.isfinite(top), top, 0.0)
+    p = np.exp(logit - top)
+    total = p.sum(axis=0)
+    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
+    p[p < threshold] = 0.0
+    total = p.sum(axis=0)
+    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
+    return p.T
+
+
+def meaning_prior(space: MeaningSpace, rewards: Mapping[str, float], beta: float = BETA,
+                  key_cost: float = KEY_COST, threshold: float = THRESHOLD) -> np.ndarray:
+    """P(m | g) ∝ exp(β · (mean reward of A(m) − 0.5 · (keys − 1))) for meanings whose every match is useful
+    (has a reward), 0 otherwise; under `threshold` after normalising → 0, then renormalised. Shape (M,)."""
+    return meaning_priors(space, [rewards], beta, key_cost, threshold)[0]
+
+
+def mixture_prior(space: MeaningSpace, mixture: Sequence[tuple[float, Mapping[str, float]]],
+                  **kw) -> np.ndarray:
+    """Σ_g w_g · P(m | g), normalised over the goals that have a possible meaning. Shape (M,)."""
+    if not mixture:
+        return np.zeros(len(space))
+    w = np.array([float(wt) for wt, _ in mixture])
+    P = meaning_priors(space, [r for _, r in mixture], **kw)
+    w = np.where(P.sum(axis=1) > 0, w, 0.0)
+    if w.sum() <= 0:
+        return np.zeros(len(space))
+    return (w / w.sum()) @ P

@@ -1,0 +1,250 @@
+"""Sentence → `Utterance`: a lark grammar of the benchmark's surface language, plus checks against the scene.
+
+``parse_sentence("Please give me the dusty one in the large red box (box 1).", world)`` gives
+``Utterance(states=(("dusty", True),), relation="inside", container="box#1")``. The opening words (politeness,
+verb) are read and dropped: the benchmark re-draws them, they carry nothing. A sentence that cannot be read
+raises `SentenceError` naming the column and what was expected there; nothing else is ever raised for a string.
+
+With a `world` (or a `Taxonomy`) the category word is checked and resolved to its level (class / subclass /
+type; a word naming both a subclass and a type, like "box", gets the subclass, the cheaper word for the
+benchmark's speaker, and keeps the other in ``other_levels``). With a world the container is checked too: it
+must exist, hold things the way the preposition says, and have the size and colour the sentence gives it; a
+receptacle named without its id ("the small tray") must be the only one of its type that fits.
+"""
+from __future__ import annotations
+
+from functools import lru_cache
+from importlib import resources
+
+from lark import Lark, Token, Tree
+from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from ..world import World
+from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
+
+_STATE_RULES = {
+    "dusty": ("dusty", True), "stained": ("stained", True), "clean": (CLEAN, True),
+    "open": ("open", True), "closed": ("open", False),
+    "cooked": ("cooked", True), "uncooked": ("cooked", False),
+    "frozen": ("frozen", True), "unfrozen": ("frozen", False),
+    "sliced": ("sliced", True), "unsliced": ("sliced", False),
+    "soaked": ("soaked", True), "not_soaked": ("soaked", False),
+    # the benchmark writes toggled=True as "toggled-off" and toggled=False as "toggled-on" (sic)
+    "toggled_off": ("toggled", True), "toggled_on": ("toggled", False),
+}
+_READABLE = {"WORD": "a category word", "INT": "a number", "$END": "end of sentence", "COMMA": '","',
+             "PERIOD": '"."', "LPAR": '"("', "RPAR": '")"', "HASH": '"#"'}
+
+
+class SentenceError(ValueError):
+    """A sentence that cannot be read: the text, the column (0-based) and what was expected there."""
+
+    def __init__(self, text: str, position: int | None, message: str, expected: tuple[str, ...] = ()):
+        self.text = text
+        self.position = position
+        self.message = message
+        self.expected = expected
+        where = f" at column {position + 1}" if position is not None else ""
+        exp = f"; expected {', '.join(expected)}" if expected else ""
+        caret = f"\n  {text}\n  {' ' * position}^" if position is not None and len(text) < 200 else ""
+        super().__init__(f"cannot read sentence {text!r}{where}: {message}{exp}{caret}")
+
+
+@lru_cache(maxsize=1)
+def _lark() -> Lark:
+    grammar = resources.files(__package__).joinpath("sentence.lark").read_text(encoding="utf-8")
+    return Lark(grammar, parser="lalr", start="start")
+
+
+def _expected(e: UnexpectedInput, fallback) -> tuple[str, ...]:
+    """What the parser would have accepted (the lexer's own list folds keywords into WORD)."""
+    names = set(fallback or ())
+    ip = getattr(e, "interactive_parser", None)
+    if ip is not None:
+        try:
+            names = set(ip.accepts())
+        except Exception:  # noqa: BLE001 - only for a better message; keep the lexer's list
+            pass
+    return _readable(names)
+
+
+def _readable(names) -> tuple[str, ...]:
+    lark = _lark()
+    out = set()
+    for name in names:
+        if name in _READABLE:
+            out.add(_READABLE[name])
+            continue
+        try:
+            term = lark.get_terminal(name)
+        except (KeyError, AttributeError):
+            out.add(name.lower())
+            continue
+        if term.pattern.type == "str":
+            out.add(f'"{term.pattern.value}"')
+        else:
+            out.add(name.lower())
+    return tuple(sorted(out))
+
+
+def parse_sentence(text: str, world: World | None = None, taxonomy: Taxonomy | None = None) -> Utterance:
+    """Read a bring-me sentence. Raises `SentenceError` (column, expected) if it cannot be read."""
+    if not isinstance(text, str):
+        raise TypeError(f"a sentence is a string, got {type(text).__name__}")
+    if taxonomy is None and world is not None:
+        taxonomy = Taxonomy.from_world(world)
+    low = text.lower()
+    try:
+        tree = _lark().parse(low)
+    except UnexpectedCharacters as e:
+        raise SentenceError(text, e.pos_in_stream, f"unexpected character {low[e.pos_in_stream]!r}",
+                            _expected(e, e.allowed)) from None
+    except UnexpectedEOF as e:
+        raise SentenceError(text, len(text), "the sentence stops too early", _expected(e, e.expected)) from None
+    except UnexpectedToken as e:
+        if e.token.type == "$END":
+            raise SentenceError(text, len(text), "the sentence stops too early", _expected(e, e.expected)) from None
+        pos = e.token.start_pos if e.token.start_pos is not None else len(text)
+        raise SentenceError(text, pos, f"unexpected {str(e.token)!r}", _expected(e, e.expected)) from None
+    except UnexpectedInput as e:  # any other lark input error
+        raise SentenceError(text, getattr(e, "pos_in_stream", None), str(e).splitlines()[0]) from None
+    except LarkError as e:
+        raise SentenceError(text, None, str(e).splitlines()[0]) from None
+    try:
+        return _build(tree, text, world, taxonomy)
+    except UtteranceError as e:
+        raise SentenceError(text, None, str(e)) from None
+
+
+def _start(tok: Token) -> int | None:
+    return tok.start_pos
+
+
+def _build(tree: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Utterance:
+    description = next(c for c in tree.children if isinstance(c, Tree) and c.data in ("that", "the"))
+    if description.data == "that":
+        return Utterance()
+    states: dict[str, bool | str] = {}
+    category = level = None
+    other_levels: tuple[str, ...] = ()
+    relation = container = None
+    for part in description.children:
+        if not isinstance(part, Tree):
+            continue
+        if part.data == "states":
+            for st in part.children:
+                if not isinstance(st, Tree):
+                    continue
+                if st.data == "state":  # colour / size: a sub-rule
+                    st = st.children[0]
+                tok = st.children[0]
+                if st.data in ("color", "size"):
+                    key, value = st.data, str(tok)
+                else:
+                    key, value = _STATE_RULES[st.data]
+                if key in states:
+                    clash = "given twice" if states[key] == value else "contradicts an earlier state word"
+                    raise SentenceError(text, _start(tok), f"state word {str(tok)!r} {clash}")
+                states[key] = value
+        elif part.data == "one":
+            pass
+        elif part.data == "category":
+            tok = part.children[0]
+            category, level, other_levels = _category(str(tok), text, _start(tok), taxonomy)
+        elif part.data == "position":
+            relation, container = _position(part, text, world)
+    if CLEAN in states and "dusty" in states and "stained" in states:
+        raise SentenceError(text, None, "'clean' contradicts both 'dusty' and 'stained'")
+    return Utterance(category, level, relation, container, tuple(states.items()), other_levels)
+
+
+def _category(word: str, text: str, pos: int | None, taxonomy: Taxonomy | None):
+    if taxonomy is None:
+        levels = Taxonomy({}, {}).levels(word)  # class words are known without a scene
+        if levels:
+            return levels[0][1], "class", ()
+        if "-" in word:
+            raise SentenceError(text, pos, f"{word!r} is not a category word")
+        return word, None, ()  # resolved later against a world
+    levels = taxonomy.levels(word)
+    if not levels:
+        raise SentenceError(text, pos, f"unknown category word {word!r}: not a class, subclass or type of "
+                            "any object in the scene")
+    if len({name for _, name in levels}) > 1:  # a class word that is also a subclass/type name: keep the class
+        levels = levels[:1]
+    return levels[0][1], levels[0][0], tuple(lv for lv, _ in levels[1:])
+
+
+def _position(part: Tree, text: str, world: World | None) -> tuple[str, str]:
+    prep = part.children[0]
+    relation = "inside" if prep.type == "IN" else "ontop"
+    cont = next(c for c in part.children if isinstance(c, Tree) and c.data == "container")
+    size = color = None
+    word_tok = None
+    label = None
+    for c in cont.children:
+        if isinstance(c, Tree) and c.data == "size":
+            size = str(c.children[0])
+        elif isinstance(c, Tree) and c.data == "color":
+            color = str(c.children[0])
+        elif isinstance(c, Tree) and c.data == "label":
+            label = c
+        elif isinstance(c, Token) and c.type == "WORD":
+            word_tok = c
+    ctype = str(word_tok)
+    name = ctype
+    if label is not None:
+        ltype = next(t for t in label.children if isinstance(t, Token) and t.type == "WORD")
+        lnum = next(t for t in label.children if isinstance(t, Token) and t.type == "INT")
+        if str(ltype) != ctype:
+            raise SentenceError(text, _start(ltype), f"the id ({ltype} {lnum}) does not name a {ctype}")
+        name = f"{ctype}#{int(str(lnum))}"
+    if world is None:
+        return relation, name
+    return relation, _resolve_container(world, text, word_tok, ctype, name, label is not None, relation, size, color)
+
+
+def _resolve_container(world: World, text: str, tok: Token, ctype: str, name: str, has_label: bool,
+                       relation: str, size: str | None, color: str | None) -> str:
+    pos = _start(tok)
+    if has_label or name in world:
+        if name not in world:
+            raise SentenceError(text, pos, f"no container {name!r} in the scene")
+        candidates = [name]
+    else:
+        candidates = [n for n in world.of_type(ctype)
+                      if (size is None or world[n].states.get("size") == size)
+                      and (color is None or world[n].states.get("color") == color)]
+        if not candidates:
+            raise SentenceError(text, pos, f"no {' '.join(w for w in (size, color, ctype) if w)} in the scene")
+        if len(candidates) > 1:
+            raise SentenceError(text, pos, f"{ctype!r} names {len(candidates)} objects; an id like "
+                                f"'({ctype} 0)' is needed")
+    obj = world[candidates[0]]
+    for key, want in (("size", size), ("color", color)):
+        if want is not None and obj.states.get(key) != want:
+            raise SentenceError(text, pos, f"{obj.name} is not {want}")
+    holds = obj.child_relation
+    if holds is None:
+        raise SentenceError(text, pos, f"{obj.name} is not a container")
+    if holds != relation:
+        prep = "in" if holds == "inside" else "on"
+        raise SentenceError(text, pos, f"things are {prep} the {ctype}, not {'in' if relation == 'inside' else 'on'} it")
+    return obj.name
+
+
+def resolve(utterance: Utterance, world: World) -> Utterance:
+    """Resolve what a world-less parse left open (category level, a container named by its bare type)."""
+    category, level, other = utterance.category, utterance.level, utterance.other_levels
+    if category is not None and level is None:
+        levels = Taxonomy.from_world(world).levels(category)
+        if not levels:
+            raise SentenceError(str(utterance), None, f"unknown category word {category!r}")
+        category, level, other = levels[0][1], levels[0][0], tuple(lv for lv, _ in levels[1:])
+    container = utterance.container
+    if container is not None and container not in world:
+        found = world.of_type(container)
+        if len(found) != 1:
+            raise SentenceError(str(utterance), None, f"container {container!r} does not name one object")
+        container = found[0]
+    return Utterance(category, level, utterance.relation, container, utterance.states, other)
