@@ -30,6 +30,7 @@ from .rsa import ALPHA, DEPTH, Pragmatics
 from .semantics import literal_objects
 from .utterance import Utterance
 
+TIE_TOL = 1e-9  # scores this close (relatively) are a tie
 MIN_WEIGHT = 1e-9  # goals lighter than this (relative to the heaviest) are left out of the mixture
 
 
@@ -51,12 +52,18 @@ class ListenerResult:
     n_utterances: int = 0
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
 
-    def best(self, which: str = "pragmatic") -> str | None:
-        """The object most likely in A(m) (ties: the first in world order); None if every score is 0."""
+    def top(self, which: str = "pragmatic", rel_tol: float = TIE_TOL) -> list[str]:
+        """The objects tied for the highest score (within `rel_tol`, so rounding does not break a tie), in
+        world order; empty if every score is 0."""
         scores = getattr(self, which)
         if len(scores) == 0 or scores.max() <= 0:
-            return None
-        return self.names[int(np.argmax(scores))]
+            return []
+        return [self.names[i] for i in np.flatnonzero(scores >= scores.max() * (1 - rel_tol))]
+
+    def best(self, which: str = "pragmatic") -> str | None:
+        """The object most likely in A(m) (ties: the first in world order); None if every score is 0."""
+        top = self.top(which)
+        return top[0] if top else None
 
     def ranked(self, which: str = "pragmatic") -> list[tuple[str, float]]:
         scores = getattr(self, which)
@@ -124,12 +131,10 @@ def listen(utterance: Utterance | str, world: World,
                               n_meanings=len(prag.kept), n_utterances=len(us))
 
     cols = np.array(found)
-    truth = us.truth[:, cols].sum(axis=1).astype(np.float64)  # S_0 summed over readings
-    lit = prag.prior * truth
-    lit = lit / lit.sum()
-    speak = prag.tables.speaker[:, cols].sum(axis=1)
-    pr = prag.prior * speak
-    pr = pr / pr.sum() if pr.sum() > 0 else lit
+    lit = prag.tables.listener_at(cols, pragmatic=False)  # L_0(m | readings)
+    pr = prag.tables.listener_at(cols, pragmatic=True)  # L_depth(m | readings)
+    if pr.sum() <= 0:
+        pr = lit
     ext = space.extension[prag.kept].T.astype(np.float64)  # N × Mk
     top = np.argsort(-pr)[:10]
     meanings = [(str(space.description(int(prag.kept[j]))), float(pr[j])) for j in top if pr[j] > 0]

@@ -47,42 +47,43 @@ class WorldFeatures:
         self.n_movable = len(movables)
         self.n_objects = len(movables) + len(locations)
         ids: dict[tuple[str, object], int] = {}
-        kinds: list[int] = []
-        members: list[list[int]] = []
         # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
         attrs = np.full((self.n_movable, 4 + MAX_STATES), -1, dtype=np.int64)
         self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
-
-        def fid(key: str, value) -> int:
-            k = (key, value)
-            i = ids.get(k)
-            if i is None:
-                i = ids[k] = len(kinds)
-                kinds.append(_KIND.get(key, STATE))
-                members.append([])
-            return i
-
+        feat_of: list[int] = []  # (feature, object) pairs of the membership matrix
+        obj_of: list[int] = []
+        get = ids.get
         for j, o in enumerate(movables + locations):
-            row = [fid("class", o.cls), fid("subclass", o.subclass), fid("type", o.type)]
-            self.parent.setdefault(row[2], row[1])
-            self.parent.setdefault(row[1], row[0])
-            pos = fid(o.relation, o.container) if o.relation is not None else -1
-            st = [fid(k, v) for k, v in o.states.items()]
-            for i in row + ([pos] if pos >= 0 else []) + st:
-                members[i].append(j)
+            keys = [("class", o.cls), ("subclass", o.subclass), ("type", o.type)]
+            if o.relation is not None:
+                keys.append((o.relation, o.container))
+            keys += o.states.items()
+            row = []
+            for k in keys:
+                i = get(k)
+                if i is None:
+                    i = ids[k] = len(ids)
+                row.append(i)
+            feat_of += row
+            obj_of += [j] * len(row)
+            self.parent[row[2]] = row[1]
+            self.parent[row[1]] = row[0]
             if j < self.n_movable:
+                st = row[4:] if o.relation is not None else row[3:]
                 if len(st) > MAX_STATES:
                     raise ValueError(f"{o.name}: more than {MAX_STATES} states")
-                attrs[j, :4] = row + [pos]
+                attrs[j, :3] = row[:3]
+                if o.relation is not None:
+                    attrs[j, 3] = row[3]
                 attrs[j, 4:4 + len(st)] = st
+        kinds = [_KIND.get(k, STATE) for k, _ in ids]
+        member = np.zeros((len(ids) + 1, self.n_objects), dtype=bool)
+        member[feat_of, obj_of] = True
         self.ids = ids
         self.keys: list[tuple[str, object]] = list(ids)
         self.n_features = len(kinds)
         self.pad = self.n_features  # the "no constraint" feature: every object has it
         self.kind = np.array(kinds + [0], dtype=np.int8)
-        member = np.zeros((self.n_features + 1, self.n_objects), dtype=bool)
-        for i, js in enumerate(members):
-            member[i, js] = True
         member[self.pad] = True
         self.member = member
         self.packed = np.packbits(member, axis=1, bitorder="little")

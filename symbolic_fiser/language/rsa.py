@@ -16,57 +16,75 @@ S ∝ L^α · e^{−α·Cost}, which needs no logarithm: each step renormalises,
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 
-from .meanings import CLASS, SUBCLASS, TYPE, MeaningSpace, _template, _unique_rows
+from .meanings import CLASS, SUBCLASS, TYPE, MeaningSpace
 from .utterance import Utterance
 
 ALPHA = 2.0  # speaker rationality (benchmark: BETA_query2)
 DEPTH = 10
 LEVEL_COSTS = np.array([0.0, 0.0, 1.0, 2.0])  # none, class, subclass, type
 
-_RELAX_TEMPLATE = _template(3, 5)  # category ∈ {none, class, subclass, type}; any subset of 5 other keys
+_SUBSETS = np.array([[mask >> j & 1 for j in range(5)] for mask in range(32)], dtype=bool)  # of ≤ 5 other keys
 
 
-@dataclass(frozen=True)
 class RSATables:
-    """The recursion's results, all (meanings × utterances): L_0, L_depth, S_depth."""
+    """The recursion's results, all (meanings × utterances): ``speaker`` = S_depth; ``literal`` = L_0 and
+    ``pragmatic`` = L_depth are formed on first use (`listener_at` gives a few columns only)."""
 
-    literal: np.ndarray
-    pragmatic: np.ndarray
-    speaker: np.ndarray
+    def __init__(self, prior: np.ndarray, truth: np.ndarray, speaker: np.ndarray, depth: int):
+        self.prior = prior
+        self.truth = truth
+        self.speaker = speaker
+        self.depth = depth
+
+    def _listener(self, S: np.ndarray) -> np.ndarray:
+        L = self.prior[:, None] * S
+        col = L.sum(axis=0)
+        return L / np.where(col > 0, col, 1.0)[None, :]
+
+    @cached_property
+    def literal(self) -> np.ndarray:
+        return self._listener(self.truth)
+
+    @cached_property
+    def pragmatic(self) -> np.ndarray:
+        return self._listener(self.speaker) if self.depth else self.literal
+
+    def listener_at(self, columns, pragmatic: bool = True) -> np.ndarray:
+        """L(m | said) for a said text whose readings are `columns`: ∝ P(m) · Σ_readings S(u | m)."""
+        S = self.speaker if pragmatic and self.depth else self.truth
+        v = self.prior * S[:, list(columns)].sum(axis=1)
+        total = v.sum()
+        return v / total if total > 0 else v
 
 
 def rsa_tables(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
                depth: int = DEPTH) -> RSATables:
     """The RSA recursion. `prior_m` (M,), `truth` (M × U, truth[m, u] = u ⊨ m), `costs` (U,).
 
-    Meanings with prior 0 get zero rows; an utterance true of no meaning with prior gets a zero column."""
-    P = np.asarray(prior_m, dtype=np.float64)[:, None]
-    S = np.asarray(truth, dtype=np.float64)
-    weight = np.exp(-alpha * np.asarray(costs, dtype=np.float64))[None, :]
+    Meanings with prior 0 get zero rows; an utterance true of no meaning with prior gets a zero column.
+    Computed without forming every L_k: with c_k(u) = Σ_m P(m) S_k(u | m),
+    S_{k+1}(u | m) ∝ (P(m) S_k(u | m) / c_k(u))^α e^{−α Cost(u)} ∝ S_k(u | m)^α · e^{−α Cost(u)} / c_k(u)^α
+    (P(m)^α is constant along a row and goes with the row normalisation)."""
+    P = np.asarray(prior_m, dtype=np.float64)
+    live = P > 0
+    S0 = np.asarray(truth, dtype=np.float64) * live[:, None]
+    S = S0
+    weight = np.exp(-alpha * np.asarray(costs, dtype=np.float64))
     square = alpha == 2.0
-    literal = None
-    for _ in range(depth):
-        L = P * S
-        col = L.sum(axis=0, keepdims=True)
-        L = np.divide(L, col, out=np.zeros_like(L), where=col > 0)
-        if literal is None:
-            literal = L
-        S = (L * L if square else L ** alpha) * weight
-        row = S.sum(axis=1, keepdims=True)
-        S = np.divide(S, row, out=np.zeros_like(S), where=row > 0)
-    L = P * S
-    col = L.sum(axis=0, keepdims=True)
-    L = np.divide(L, col, out=np.zeros_like(L), where=col > 0)
-    if literal is None:  # depth 0
-        literal = L
-        row = S.sum(axis=1, keepdims=True)
-        S = np.divide(S, row, out=np.zeros_like(S), where=row > 0)
-    return RSATables(literal, L, S)
+    for k in range(depth):
+        c = P @ S
+        scale = np.where(c > 0, weight / np.where(c > 0, c, 1.0) ** alpha, 0.0)
+        S = (S * S if square else S ** alpha) * scale[None, :]
+        row = S.sum(axis=1)
+        S /= np.where(row > 0, row, 1.0)[:, None]
+    if depth == 0:  # the literal speaker, normalised for sampling
+        row = S.sum(axis=1)
+        S = S / np.where(row > 0, row, 1.0)[:, None]
+    return RSATables(P, S0, S, depth)
 
 
 def rsa_listener(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
@@ -102,44 +120,59 @@ class UtteranceSet:
         sub = np.where(cat_kind == SUBCLASS, cat, np.where(cat_kind == TYPE, anc[:, 0], pad))
         typ = np.where(cat_kind == TYPE, cat, pad)
         cls = np.where(cat_kind >= CLASS, cls, pad)
-        values = np.concatenate([np.full((len(mrows), 1), pad), cls[:, None], sub[:, None], typ[:, None], rest],
-                                axis=1)
-        rows = values[:, _RELAX_TEMPLATE].reshape(-1, _RELAX_TEMPLATE.shape[1]) if len(mrows) else \
-            np.zeros((0, _RELAX_TEMPLATE.shape[1]), dtype=np.int64)
-        self.rows = _unique_rows(rows)
+        # Each relaxation is a set of features: a bit code over the features these meanings use (no sorting).
+        every = np.concatenate([mrows, cls[:, None], sub[:, None]], axis=1)  # all a meaning implies
+        used = np.unique(every[every != pad])
+        col = np.full(pad + 1, -1, dtype=np.int64)
+        col[used] = np.arange(len(used))
+        n_words = max(1, -(-len(used) // 64))
+
+        def code(fids: np.ndarray) -> np.ndarray:  # (..., k) feature ids → (..., n_words) uint64 bit sets
+            c = col[fids]
+            out = np.zeros(fids.shape[:-1] + (n_words,), dtype=np.uint64)
+            for w in range(n_words):
+                inw = (c >= 64 * w) & (c < 64 * (w + 1))
+                bits = np.left_shift(np.uint64(1), np.where(inw, c - 64 * w, 0).astype(np.uint64))
+                out[..., w] = np.bitwise_or.reduce(np.where(inw, bits, np.uint64(0)), axis=-1)
+            return out
+
+        cat_codes = code(np.stack([np.full(len(mrows), pad), cls, sub, typ], axis=1)[:, :, None])  # Mk × 4 × W
+        rest_bits = code(rest[:, :, None])  # Mk × 5 × W
+        rest_codes = np.bitwise_or.reduce(np.where(_SUBSETS[None, :, :, None], rest_bits[:, None, :, :],
+                                                   np.uint64(0)), axis=2)  # Mk × 32 × W
+        all_codes = (cat_codes[:, :, None, :] | rest_codes[:, None, :, :]).reshape(-1, n_words)
+        codes = np.unique(all_codes[:, 0]) [:, None] if n_words == 1 else np.unique(all_codes, axis=0)
+        bits = np.unpackbits(np.ascontiguousarray(codes.astype("<u8")).view(np.uint8), axis=1, bitorder="little")
+        bits = bits[:, :len(used)].astype(bool)  # U × F: the features of each utterance
+        r, c = np.nonzero(bits)
+        n_keys = bits.sum(axis=1)
+        K = max(int(n_keys.max(initial=0)), 1)
+        rows = np.full((len(bits), K), pad, dtype=np.int64)
+        slot = np.arange(len(c)) - np.searchsorted(r, r)  # position of each feature within its row
+        rows[r, slot] = used[c]
+        self.rows = np.sort(rows, axis=1)
         ukind = fx.kind[self.rows]
-        n_keys = (self.rows != pad).sum(axis=1)
         level = np.where(ukind <= TYPE, ukind, 0).max(axis=1) if len(self.rows) else np.zeros(0, dtype=np.int64)
         self.n_keys = n_keys
         self.level = level
         self.costs = (n_keys - 1) + LEVEL_COSTS[level]
-        # truth: features of u ⊆ features implied by m (its own + the ancestors of its category)
-        used = np.unique(self.rows[self.rows != pad])
-        col = np.full(pad + 1, -1, dtype=np.int64)
-        col[used] = np.arange(len(used))
-        U = np.zeros((len(self.rows), len(used)), dtype=np.float32)
-        r, c = np.nonzero(self.rows != pad)
-        U[r, col[self.rows[r, c]]] = 1.0
-        implied = np.zeros((len(mrows), len(used)), dtype=np.float32)
-        every = np.concatenate([mrows, cls[:, None], sub[:, None]], axis=1)
-        keep = (every != pad) & (col[every] >= 0)
-        r, c = np.nonzero(keep)
-        implied[r, col[every[r, c]]] = 1.0
-        self.truth = ((1.0 - implied) @ U.T) == 0  # Mk × U: no feature of u missing from m
+        # truth: the features of u ⊆ the features implied by m (its own + the ancestors of its category)
+        implied = code(every)  # Mk × W
+        self.truth = ~np.any((~implied)[:, None, :] & codes[None, :, :], axis=2)  # Mk × U
         self._col = col
 
     def __len__(self) -> int:
         return len(self.rows)
 
-    @cached_property
-    def _lookup(self) -> dict[tuple[int, ...], int]:
-        pad = self.space.features.pad
-        return {tuple(int(x) for x in r if x != pad): i for i, r in enumerate(self.rows)}
-
     def index(self, utterance: Utterance) -> int | None:
         """Index of a concrete utterance (one reading), or None if it is not among the relaxations."""
         row = self.space.features.row_of(utterance)
-        return None if row is None else self._lookup.get(tuple(int(x) for x in row))
+        if row is None or len(row) > self.rows.shape[1] or len(self.rows) == 0:
+            return None
+        full = np.full(self.rows.shape[1], self.space.features.pad, dtype=np.int64)
+        full[:len(row)] = row
+        hit = np.flatnonzero((self.rows == full).all(axis=1))
+        return int(hit[0]) if len(hit) else None
 
     def utterance(self, i: int) -> Utterance:
         return self.space.features.describe(self.rows[i])
