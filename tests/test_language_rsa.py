@@ -234,3 +234,24 @@ def test_speaker_samples_from_s_depth():
 def _A(u):
     from symbolic_fiser.language import literal_objects
     return literal_objects(u, W)
+
+
+def test_listen_observation_and_posterior_adapter():
+    from symbolic_fiser.episode import Observation
+    from symbolic_fiser.language import listen_observation, mixture_from_posterior
+
+    class Posterior:  # the shape plan recognition will give
+        goals = ["g1", "g2"]
+        probs = np.array([0.75, 0.25])
+
+        def rewards(self, g):
+            return {"g1": {"book#0": 1.0, "book#1": 0.5}, "g2": {"apple#0": 1.0}}[g]
+
+    assert mixture_from_posterior(Posterior()) == [(0.75, {"book#0": 1.0, "book#1": 0.5}), (0.25, {"apple#0": 1.0})]
+    obs = Observation("hand-made", W, (), "Please give me the dusty one.")
+    res = listen_observation(obs, Posterior())
+    assert res.sentence_error is None and res.best() == "book#0"
+    bad = Observation("hand-made", W, (), "Please give me the flux capacitor.")
+    res = listen_observation(bad, Posterior())
+    assert "flux" in res.sentence_error and res.utterance.is_that and res.best() in ("book#0", "book#1")
+    assert res.to_info()["sentence_error"] == res.sentence_error

@@ -125,3 +125,16 @@ def test_meaning_extensions_and_usefulness_on_dev(dev_episodes):
         assert set(space.objects(i)) <= set(t.useful) and not space.touches_location[i], ep.id
         r = Utterance.from_dict(t.rsa_meaning)
         assert sorted(literal_objects(r, w)) == sorted(t.in_rsa_meaning), ep.id
+
+
+@needs_dev
+def test_listener_with_true_useful_objects_solves_levels_1_and_2(dev_episodes):
+    """Diagnostics on truth (tests only): with the true A(g), whatever the rewards, every meaning with prior mass
+    lies inside A(g) ∩ A(u), which is A(m) on levels 1-2: the top object must be in A(m)."""
+    from symbolic_fiser.language import listen
+    for ep in dev_episodes:
+        t = ep.truth
+        if t.level > 2:
+            continue
+        res = listen(ep.observation.sentence, ep.observation.world, [(1.0, {n: 1.0 for n in t.useful})])
+        assert res.best() in t.meant, ep.id

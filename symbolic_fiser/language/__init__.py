@@ -3,7 +3,7 @@
     sentence ──parse_sentence──▶ Utterance ──literal_objects──▶ A(u)
     world + rewards per goal ──MeaningSpace / meaning_prior──▶ P(m | g) ──rsa──▶ listen() ▶ ListenerResult
 """
-from .listener import ListenerResult, listen
+from .listener import ListenerResult, listen, listen_observation, mixture_from_posterior
 from .meanings import MeaningSpace, WorldFeatures, meaning_prior, meaning_priors, mixture_prior
 from .parser import SentenceError, parse_sentence, resolve
 from .rsa import (Pragmatics, RSATables, UtteranceSet, rsa_listener, rsa_speaker, rsa_tables, sample_meaning,
@@ -14,7 +14,7 @@ from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
 __all__ = [
     "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Taxonomy",
-    "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "listen", "literal_objects", "meaning_prior",
-    "meaning_priors", "mixture_prior", "parse_sentence", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
+    "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "listen", "listen_observation", "literal_objects", "meaning_prior",
+    "meaning_priors", "mixture_from_posterior", "mixture_prior", "parse_sentence", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
     "sample_meaning", "satisfies", "speaker", "surface_text",
 ]

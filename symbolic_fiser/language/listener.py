@@ -25,7 +25,7 @@ import numpy as np
 
 from ..world import World
 from .meanings import MeaningSpace, WorldFeatures, mixture_prior
-from .parser import parse_sentence
+from .parser import SentenceError, parse_sentence
 from .rsa import ALPHA, DEPTH, Pragmatics
 from .semantics import literal_objects
 from .utterance import Utterance
@@ -51,6 +51,7 @@ class ListenerResult:
     n_meanings: int = 0
     n_utterances: int = 0
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
+    sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
 
     def top(self, which: str = "pragmatic", rel_tol: float = TIE_TOL) -> list[str]:
         """The objects tied for the highest score (within `rel_tol`, so rounding does not break a tie), in
@@ -88,6 +89,7 @@ class ListenerResult:
                 or self.utterance.category is None else str(self.utterance),
                 "mode": self.mode, "utterance_index": self.utterance_index,
                 "n_meanings": self.n_meanings, "n_utterances": self.n_utterances,
+                "sentence_error": self.sentence_error,
                 "table": self.table(k), "meanings": self.meaning_posterior[:k]}
 
 
@@ -141,3 +143,30 @@ def listen(utterance: Utterance | str, world: World,
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
                           n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings)
+
+
+def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float, Mapping[str, float]]]:
+    """``[(P(g | obs), rewards_g), ...]`` from a plan-recognition posterior (anything with ``.goals``, ``.probs``
+    and ``.rewards(goal)``; duck-typed, so this module does not depend on the inference code)."""
+    out = []
+    for goal, p in zip(posterior.goals, np.asarray(posterior.probs, dtype=np.float64)):
+        if p > min_prob:
+            out.append((float(p), posterior.rewards(goal)))
+    return out
+
+
+def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH) -> ListenerResult:
+    """`listen` on an `Observation`'s sentence and current world. `context` is a mixture
+    ``[(weight, rewards), ...]`` or a plan-recognition posterior (see `mixture_from_posterior`).
+
+    A sentence that cannot be read is not fatal here: the listener reads it as "that" (the uninformative
+    description, so the goal prior decides alone) and says so in ``sentence_error``."""
+    mixture = context if isinstance(context, (list, tuple)) else mixture_from_posterior(context)
+    error = None
+    try:
+        utterance = parse_sentence(observation.sentence, observation.world)
+    except SentenceError as e:
+        utterance, error = Utterance(), str(e)
+    result = listen(utterance, observation.world, mixture, alpha, depth)
+    result.sentence_error = error
+    return result

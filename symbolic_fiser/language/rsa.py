@@ -99,6 +99,19 @@ def rsa_speaker(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha
     return rsa_tables(prior_m, truth, costs, alpha, depth).speaker
 
 
+def _unique_codes(codes: np.ndarray) -> np.ndarray:
+    """Distinct rows of a (n × words) uint64 array (lexicographic order)."""
+    if codes.shape[1] == 1:
+        return np.unique(codes[:, 0])[:, None]
+    if len(codes) == 0:
+        return codes
+    order = np.lexsort(codes.T[::-1])
+    ordered = codes[order]
+    keep = np.ones(len(ordered), dtype=bool)
+    keep[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
+    return ordered[keep]
+
+
 class UtteranceSet:
     """Every relaxation of the given meanings of a space: ``rows`` (U × K feature ids), ``costs`` (U,),
     ``truth`` (len(meanings) × U): u ⊨ m."""
@@ -141,7 +154,7 @@ class UtteranceSet:
         rest_codes = np.bitwise_or.reduce(np.where(_SUBSETS[None, :, :, None], rest_bits[:, None, :, :],
                                                    np.uint64(0)), axis=2)  # Mk × 32 × W
         all_codes = (cat_codes[:, :, None, :] | rest_codes[:, None, :, :]).reshape(-1, n_words)
-        codes = np.unique(all_codes[:, 0]) [:, None] if n_words == 1 else np.unique(all_codes, axis=0)
+        codes = _unique_codes(all_codes)
         bits = np.unpackbits(np.ascontiguousarray(codes.astype("<u8")).view(np.uint8), axis=1, bitorder="little")
         bits = bits[:, :len(used)].astype(bool)  # U × F: the features of each utterance
         r, c = np.nonzero(bits)
