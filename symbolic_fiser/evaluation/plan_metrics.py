@@ -1,0 +1,76 @@
+"""Plan-recognition metrics (issue 4), per episode: f(episode, decision, outcome) -> dict[str, float | None].
+
+They read the posterior digest an agent leaves in ``decision.info["plan"]`` (see `plan_digest`) and compare it
+with the episode's truth (`_goal`, `_subgoal`, `_useful_objects`); evaluation may read truth, agents never do.
+
+* qsvo_accuracy: the top-1 QSVO of the remaining sub-goal equals the QSVO of `_subgoal`.
+* goal_top1 / goal_top5: the true goal (as a set of sub-goals) is the most probable / among the 5 most probable.
+* useful_precision / useful_recall: objects with P(useful) >= 0.5 against `_useful_objects` (A(g)).
+"""
+from __future__ import annotations
+
+from ..logic.subgoal import Subgoal
+
+USEFUL_THRESHOLD = 0.5
+
+
+def subgoal_row(s: Subgoal) -> list:
+    return [s.quantifier, s.subject_type, s.relation, s.target, s.target_type, s.target_closed]
+
+
+def plan_digest(posterior, k: int = 5) -> dict:
+    """What an agent stores in Decision.info["plan"]: JSON-serialisable, enough for the metrics below."""
+    d = posterior.summary(k)
+    d["top_goals"] = [dict(row, subgoals=[subgoal_row(s) for s in g.subgoals])
+                      for row, (g, _) in zip(d["top_goals"], posterior.top(k))]
+    d["useful"] = {x: p for x, p in posterior.useful_objects().items() if p >= 0.01}
+    return d
+
+
+def _truth_subgoals(truth):
+    from ..logic import read_benchmark_goal, read_benchmark_subgoal
+    return frozenset(read_benchmark_goal(truth.goal)), read_benchmark_subgoal(truth.subgoal)
+
+
+def metrics_from_digest(digest: dict, truth) -> dict[str, float | None]:
+    if truth is None or truth.goal is None:
+        return {k: None for k in ("qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall")}
+    goal, sub = _truth_subgoals(truth)
+    tops = [frozenset(Subgoal(*row) for row in g["subgoals"]) for g in digest["top_goals"]]
+    qsvo = digest["qsvo"]
+    pred_q = tuple(qsvo[0]["qsvo"]) if qsvo else None
+    useful = {x for x, p in digest["useful"].items() if p >= USEFUL_THRESHOLD}
+    true_useful = set(truth.useful)
+    tp = len(useful & true_useful)
+    return {
+        "qsvo_accuracy": float(pred_q == sub.qsvo),
+        "goal_top1": float(bool(tops) and tops[0] == goal),
+        "goal_top5": float(goal in tops[:5]),
+        "useful_precision": tp / len(useful) if useful else None,
+        "useful_recall": tp / len(true_useful) if true_useful else None,
+    }
+
+
+def _digest(decision):
+    info = getattr(decision, "info", None) or {}
+    return info.get("plan")
+
+
+def _one(name):
+    def metric(episode, decision, outcome=None):
+        d = _digest(decision)
+        if d is None:
+            return {name: None}
+        return {name: metrics_from_digest(d, episode.truth)[name]}
+    metric.__name__ = name
+    metric.__doc__ = f"{name} from decision.info['plan'] (see module doc)."
+    return metric
+
+
+qsvo_accuracy = _one("qsvo_accuracy")
+goal_top1 = _one("goal_top1")
+goal_top5 = _one("goal_top5")
+useful_precision = _one("useful_precision")
+useful_recall = _one("useful_recall")
+
+PLAN_METRICS = (qsvo_accuracy, goal_top1, goal_top5, useful_precision, useful_recall)

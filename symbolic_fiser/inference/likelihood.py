@@ -1,0 +1,231 @@
+"""P(observed human actions | goal): a near-rational, sub-goal-by-sub-goal human (spec section 5, step 3).
+
+The model works on pick-and-place *chunks* (walk, open, pick x, walk, open, put x into/onto C), which is the
+level at which the human's choices carry information; the walks and opens inside a chunk follow from the object
+and the container. Under a goal g:
+
+* Which sub-goal the human serves: the one in progress if it is not finished (the benchmark plans sub-goals one
+  after another, in a random order), otherwise any unfinished one, uniformly.
+* Which object: Boltzmann over the sub-goal's objects still to place, ∝ exp(−β · cost of fetching it from where
+  the human stands), since the rest of the sub-goal's plan costs about the same whichever object comes first.
+* Where it goes: the sub-goal's target (for "some y of type B": the box already in use, or any such box).
+  Moving a target receptacle itself (carrying the ashcan to the cans) is a less likely, allowed chunk.
+* A chunk no sub-goal explains (or one that undoes progress) gets the noise floor η · P(any object, anywhere),
+  so one odd action never zeroes a goal.
+* The end of the trajectory: a trailing walk with an empty hand is the first step of the next fetch (it must lead
+  to an object the goal still needs); stopping right after finishing a ∀ sub-goal is only possible when an ∃x
+  sub-goal comes next (the benchmark never stops just before a new ∀ sub-goal); a goal already achieved is
+  (nearly) impossible; and the cut-off rule ties the number of observed actions n to the whole plan length
+  L = n + remaining cost: the stop step is uniform on [⌊(L−4)/2⌋, L−5] and the human stops at the first
+  empty-handed step after it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..actions.human import replay
+from ..planning.cost import CostModel
+
+
+@dataclass(frozen=True)
+class ModelConfig:
+    beta: float = 1.0  # human's rationality over which object to fetch next (per action of extra cost)
+    noise: float = 0.02  # η: share of chunks not explained by the goal
+    put_slip: float = 0.01  # a fetched object put somewhere else than the sub-goal's target
+    target_move: float = 0.2  # chance that a chunk carries a target receptacle rather than an object
+    done_floor: float = 1e-4  # likelihood of a goal that is already achieved when the human stops
+    cutoff: bool = True  # use the cut-off rule on the trajectory length
+    cutoff_noise: float = 0.05
+    reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
+    prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
+
+
+class Trajectory:
+    """The observed actions with every intermediate world and its cost model (shared by all goals)."""
+
+    def __init__(self, observation):
+        self.actions = tuple(observation.actions)
+        world = observation.world
+        start = observation.initial_world
+        if self.actions and start.human_at is None:
+            start = start.with_human(at=self.actions[0].location)
+        self.states = replay(start.with_human(holding=None), self.actions)
+        # the last state's human position comes from the actions; keep the observed world's objects
+        self.final = world
+        self.models = [CostModel(w) for w in self.states]
+        self.n = len(self.actions)
+        w0 = self.states[0]
+        self.n_movable = max(1, len(w0.movables))
+        self.n_containers = max(1, sum(1 for o in w0 if o.child_relation is not None))
+        self.n_locations = max(1, len(w0.locations))
+        self.n_openable = max(1, sum(1 for o in w0 if o.openable))
+        holding = [w.human_holding is not None for w in self.states]
+        self.hand_empty = [not h for h in holding]
+        puts = [i for i, a in enumerate(self.actions) if a.verb == "put"]
+        self.last_put = puts[-1] if puts else -1
+        # chunk starts: the state index where each fetch begins (after the previous put)
+        self.chunk_start: dict[int, int] = {}
+        start_i = 0
+        for i, a in enumerate(self.actions):
+            if a.verb == "pick":
+                self.chunk_start[i] = start_i
+            elif a.verb == "put":
+                start_i = i + 1
+
+    def noise_chunk(self) -> float:
+        return 1.0 / self.n_movable / self.n_containers
+
+
+def _softmax_fetch(model: CostModel, needed, at, beta) -> dict[str, float]:
+    if not needed:
+        return {}
+    costs = np.array([model.fetch_cost(x, at) for x in needed], dtype=float)
+    w = np.exp(-beta * (costs - costs.min()))
+    w /= w.sum()
+    return dict(zip(needed, w.tolist()))
+
+
+def _current(parts, active) -> dict[int, float]:
+    unsat = [j for j, p in enumerate(parts) if not p.satisfied]
+    if active is not None and active in unsat:
+        return {active: 1.0}
+    if not unsat:
+        return {}
+    return {j: 1.0 / len(unsat) for j in unsat}
+
+
+def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
+    """Per-action log-likelihood contributions for one goal (length n; the end terms go on the last action)."""
+    n = traj.n
+    out = np.zeros(n)
+    subs = goal.subgoals
+    eta = cfg.noise
+    active: int | None = None
+    pick_mass: dict[tuple[int, str], float] = {}
+    pick_total = 0.0
+    completed_last = False
+    for i, a in enumerate(traj.actions):
+        if a.verb == "pick":
+            s0 = traj.chunk_start[i]
+            m0 = traj.models[s0]
+            parts = m0.parts(goal)
+            at = traj.states[s0].human_at
+            cur = _current(parts, active)
+            pick_mass = {}
+            for j, pj in cur.items():
+                p = parts[j]
+                soft = _softmax_fetch(m0, p.needed, at, cfg.beta)
+                if a.target in soft:
+                    pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
+                cands = subs[j].candidate_targets(traj.states[s0])
+                if a.target in cands and traj.states[s0][a.target].movable:
+                    pick_mass[(j, "carry")] = pj * cfg.target_move / len(cands)
+            pick_total = sum(pick_mass.values())
+            p_pick = (1 - eta) * pick_total + eta / traj.n_movable
+            out[i] = math.log(p_pick)
+        elif a.verb == "put":
+            m_before = traj.models[i]
+            m_after = traj.models[i + 1]
+            parts_b = None
+            joint = {}
+            for (j, kind), mass in pick_mass.items():
+                sub = subs[j]
+                if kind == "carry":
+                    pp = 1.0 / traj.n_locations if traj.states[i][a.container].is_location else cfg.put_slip
+                else:
+                    pp = _put_prob(sub, a, traj.states[i], m_before, cfg)
+                joint[(j, kind)] = mass * pp
+            chunk = sum(joint.values())
+            p_pick = (1 - eta) * pick_total + eta / traj.n_movable
+            p_all = (1 - eta) * chunk + eta * traj.noise_chunk()
+            out[i] = math.log(p_all) - math.log(p_pick)
+            completed_last = False
+            if joint:
+                (jbest, kind), best = max(joint.items(), key=lambda kv: kv[1])
+                if (1 - eta) * best > eta * traj.noise_chunk():
+                    parts_a = m_after.parts(goal)
+                    if kind == "carry":
+                        active = jbest
+                    elif parts_a[jbest].satisfied:
+                        active = None
+                        completed_last = True
+                    else:
+                        active = jbest
+            pick_mass, pick_total = {}, 0.0
+            del parts_b
+        elif a.verb == "close":
+            parts = traj.models[i].parts(goal)
+            ok = any(subs[j].target_closed and p.target == a.target and not p.needed
+                     for j, p in enumerate(parts))
+            out[i] = math.log((1 - eta) * ok + eta / traj.n_openable)
+    if n == 0:
+        return out
+    final_model = traj.models[-1]
+    parts_f = final_model.parts(goal)
+    end = 0.0
+    if all(p.satisfied for p in parts_f):
+        end += math.log(cfg.done_floor)
+    else:
+        k = traj.last_put
+        if k < n - 1:  # a trailing walk / opens with an empty hand: the start of the next fetch
+            s0 = k + 1
+            m0 = traj.models[s0]
+            parts = m0.parts(goal)
+            at = traj.states[s0].human_at
+            dest = traj.states[-1].human_at
+            cur = _current(parts, active)
+            p = 0.0
+            for j, pj in cur.items():
+                soft = _softmax_fetch(m0, parts[j].needed, at, cfg.beta)
+                p += pj * sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
+            end += math.log((1 - eta) * p + eta / traj.n_locations)
+        elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
+            unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
+            share = sum(1 for j in unsat if subs[j].quantifier == "exists") / max(1, len(unsat))
+            end += math.log((1 - eta) * share + eta)
+        if cfg.cutoff:
+            end += math.log(_cutoff_prob(traj, final_model.plan_cost(goal), cfg))
+    out[n - 1] += end
+    return out
+
+
+def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
+    c = a.container
+    if a.relation != sub.relation:
+        return cfg.put_slip
+    if sub.target is not None:
+        return 1 - cfg.put_slip if c == sub.target else cfg.put_slip
+    if world[c].type != sub.target_type:
+        return cfg.put_slip
+    cands = [t for t in sub.candidate_targets(world) if t != a.target]
+    used = [t for t in cands if any(model.placed(x, sub, t) for x in world.of_type(sub.subject_type))]
+    if used:
+        return 1 - cfg.put_slip if c in used else cfg.put_slip
+    return (1 - cfg.put_slip) / max(1, len(cands))
+
+
+def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig) -> float:
+    n = traj.n
+    prev = max((m for m in range(n) if traj.hand_empty[m]), default=-1)
+    total = 0.0
+    weights = {-2: 1, -1: 2, 0: 3, 1: 2, 2: 1}
+    for d, wgt in weights.items():
+        L = n + max(0, remaining + d)
+        lo = int((L - 4) / 2)
+        hi = max(lo, L - 5)
+        if L < 5:
+            lo = hi = 0
+        hits = max(0, min(hi, n) - max(lo, prev + 1) + 1)
+        total += wgt * hits / (hi - lo + 1)
+    p = total / sum(weights.values())
+    return (1 - cfg.cutoff_noise) * p + cfg.cutoff_noise * 0.02
+
+
+def loglik_matrix(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
+    """(n_actions, n_goals) per-action log-likelihood contributions."""
+    if not goals:
+        return np.zeros((traj.n, 0))
+    return np.stack([goal_loglik(g, traj, cfg) for g in goals], axis=1)

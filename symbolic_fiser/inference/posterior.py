@@ -1,0 +1,166 @@
+"""The posterior over grounded goals, and what follows from it: sub-goal QSVO, useful objects, rewards."""
+from __future__ import annotations
+
+from collections import Counter
+from dataclasses import dataclass, field, fields
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from ..planning.cost import CostModel
+from .likelihood import ModelConfig, Trajectory, loglik_matrix
+
+
+@dataclass
+class Step:
+    """The belief after one human action (index −1: the prior, before any action)."""
+
+    index: int
+    action: str
+    log_probs: np.ndarray  # normalised log posterior over goals
+
+    def top(self, goals, k: int = 3) -> list[tuple[str, float]]:
+        order = np.argsort(-self.log_probs, kind="stable")[:k]
+        return [(goals[i].key, float(np.exp(self.log_probs[i]))) for i in order]
+
+
+@dataclass
+class GoalPosterior:
+    goals: list
+    probs: np.ndarray
+    log_prior: np.ndarray
+    log_likelihood: np.ndarray
+    history: list[Step]
+    config: ModelConfig
+    model: CostModel = field(repr=False)  # cost facts of the current world
+
+    # -- goals -----------------------------------------------------------------------------------------------
+    def top(self, k: int = 5) -> list[tuple[Any, float]]:
+        order = np.argsort(-self.probs, kind="stable")[:k]
+        return [(self.goals[i], float(self.probs[i])) for i in order]
+
+    def _live(self, mass: float = 1 - 1e-6) -> list[int]:
+        """Indices of the most probable goals that together hold `mass` of the posterior."""
+        order = np.argsort(-self.probs, kind="stable")
+        cum = np.cumsum(self.probs[order])
+        k = int(np.searchsorted(cum, mass)) + 1
+        return [int(i) for i in order[:k]]
+
+    # -- per-goal consequences -------------------------------------------------------------------------------
+    def rewards(self, goal) -> dict[str, float]:
+        """name → hand-over reward (1 − the goal's relaxed cost after handing it to the human) for each object
+        useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
+        return {k: float(v) for k, v in self.model.handover(goal).items()}
+
+    def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
+        """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
+        weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
+        rewards = self.model.handover(goal)
+        parts = self.model.parts(goal)
+        serve: dict[str, list[int]] = {}
+        for j, p in enumerate(parts):
+            if not p.satisfied:
+                for x in p.needed:
+                    if x in rewards:
+                        serve.setdefault(x, []).append(j)
+        if not serve:
+            unsat = [j for j, p in enumerate(parts) if not p.satisfied]
+            return [(goal.subgoals[j], 1.0 / len(unsat)) for j in unsat]
+        beta = self.config.reward_beta
+        top = max(rewards[x] for x in serve)
+        weight: dict[int, float] = {}
+        for x, js in serve.items():
+            w = float(np.exp(beta * (rewards[x] - top))) / len(js)
+            for j in js:
+                weight[j] = weight.get(j, 0.0) + w
+        z = sum(weight.values())
+        return [(goal.subgoals[j], w / z) for j, w in sorted(weight.items())]
+
+    # -- marginals -------------------------------------------------------------------------------------------
+    def qsvo(self) -> dict[tuple[str, str, str, str], float]:
+        """Posterior over the QSVO of the sub-goal the meant object serves (the remaining sub-goal)."""
+        out: Counter = Counter()
+        for i in self._live():
+            for sub, w in self.subgoal_weights(self.goals[i]):
+                out[sub.qsvo] += float(self.probs[i]) * w
+        z = sum(out.values()) or 1.0
+        return dict(sorted(((k, v / z) for k, v in out.items()), key=lambda kv: -kv[1]))
+
+    def useful_objects(self) -> dict[str, float]:
+        """name → P(useful): posterior mass of the goals under which handing the object over is useful."""
+        out: Counter = Counter()
+        for i in self._live():
+            for x in self.model.handover(self.goals[i]):
+                out[x] += float(self.probs[i])
+        return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+
+    def summary(self, k: int = 5) -> dict:
+        """A JSON-serialisable digest (for Decision.info and explain --json)."""
+        q = self.qsvo()
+        return {
+            "top_goals": [{"key": g.key, "name": getattr(g, "name", g.key), "p": p} for g, p in self.top(k)],
+            "qsvo": [{"qsvo": list(s), "p": p} for s, p in list(q.items())[:k]],
+            "useful": {x: p for x, p in self.useful_objects().items() if p >= 1e-3},
+        }
+
+
+def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
+    n = len(goals)
+    if n == 0:
+        return np.zeros(0)
+    if kind == "uniform":
+        return np.full(n, -np.log(n))
+    if kind != "template":
+        raise ValueError(f"unknown prior {kind!r}: use 'template' or 'uniform'")
+    tids = [getattr(g, "template_id", None) for g in goals]
+    counts = Counter(tids)
+    n_t = len(counts)
+    return np.array([-np.log(n_t) - np.log(counts[t]) for t in tids])
+
+
+def _config(config: dict) -> ModelConfig:
+    names = {f.name for f in fields(ModelConfig)}
+    unknown = set(config) - names
+    if unknown:
+        raise TypeError(f"unknown plan-recognition option(s) {sorted(unknown)}; known: {sorted(names)}")
+    return ModelConfig(**config)
+
+
+def infer_goals(observation, domain=None, goals: Sequence | None = None,
+                callback: Callable[[Step, list], None] | None = None, **config) -> GoalPosterior:
+    """P(goal | the human's actions) over every grounded goal of the domain on the observation's world.
+
+    `goals`: the candidate goals (anything with `.subgoals` and `.key`); by default every grounding of the
+    domain's templates (``logic.ground_all``). `callback(step, goals)` is called after each human action, in the
+    manner of InversePlanning.jl's callbacks. Options (`**config`): the fields of `ModelConfig`.
+    """
+    cfg = _config(config)
+    if goals is None:
+        from .. import logic  # the goal language; imported lazily so the inference core does not need it
+
+        if domain is None:
+            domain = logic.load_domain()
+        goals = logic.ground_all(domain, observation.world)
+    goals = list(goals)
+    traj = Trajectory(observation)
+    log_prior = template_log_prior(goals, cfg.prior)
+    contrib = loglik_matrix(goals, traj, cfg)
+    history: list[Step] = []
+    running = log_prior.copy()
+    history.append(Step(-1, "(prior)", _normalise(running)))
+    for i, a in enumerate(traj.actions):
+        running = running + contrib[i]
+        step = Step(i, a.text(traj.states[i]), _normalise(running))
+        history.append(step)
+        if callback is not None:
+            callback(step, goals)
+    logpost = history[-1].log_probs
+    probs = np.exp(logpost) if len(goals) else np.zeros(0)
+    return GoalPosterior(goals, probs, log_prior, contrib.sum(axis=0), history, cfg, traj.models[-1])
+
+
+def _normalise(logp: np.ndarray) -> np.ndarray:
+    if logp.size == 0:
+        return logp
+    m = logp.max()
+    return logp - (m + np.log(np.exp(logp - m).sum()))

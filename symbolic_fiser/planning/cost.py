@@ -1,0 +1,214 @@
+"""The human's cost to go: how many actions a goal still needs from a world.
+
+Two estimates, both built from per-object "fetch" facts (where the object rests, which closed containers stand
+between the human and it) that are computed once per world and shared by every goal:
+
+* `relaxed_cost` — a delete-relaxation count in the spirit of the benchmark's FF heuristic (spec section 5,
+  step 4): one pick and one put per object still to place, one move per distinct location to visit (the human
+  never "leaves" a location in the relaxation), one open per distinct closed container on the way. It scores
+  hand-overs: an object is *useful* when handing it to the human does not raise this cost, and its reward is
+  ``1 - cost after the hand-over`` (the benchmark's scale: about -2 to -15 for useful objects).
+* `plan_cost` — a sequential estimate of the real plan (each object: walk to it, open what is closed, pick,
+  walk to the target, open it, put), sub-goals one after another. It sizes the whole plan for the cut-off rule.
+
+A goal is anything with ``.subgoals`` (a tuple of `Subgoal`); per-sub-goal facts are cached in a `CostModel`,
+one per world, so the hundreds of groundings of a scene, which share most of their sub-goals, cost little.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+from ..logic.subgoal import Subgoal
+from ..world import World
+
+
+@dataclass(frozen=True, slots=True)
+class Fetch:
+    """What reaching one object takes in a world."""
+
+    name: str
+    location: str | None  # None when held
+    closed: frozenset[str]  # closed openable containers on its chain (receptacle, location)
+
+
+@dataclass(frozen=True, slots=True)
+class SubgoalCost:
+    """One sub-goal's remaining work in one world (targets already chosen for ∃y / ∃x shapes)."""
+
+    satisfied: bool
+    target: str | None  # the (chosen) target container
+    target_location: str | None
+    needed: tuple[str, ...]  # objects still to place
+    target_closed: frozenset[str]  # closed containers to open to put into the target
+    extra: int  # actions beyond pick/put/move/open (closing a box for goal 54)
+    plan: int  # sequential plan estimate for this sub-goal alone, from the human's position
+
+
+class CostModel:
+    """Cost facts for one world. Cheap to build; everything is computed lazily and cached."""
+
+    def __init__(self, world: World):
+        self.world = world
+        self._fetch: dict[str, Fetch] = {}
+        self._sub: dict[Subgoal, SubgoalCost] = {}
+
+    # -- objects ---------------------------------------------------------------------------------------------
+    def fetch(self, name: str) -> Fetch:
+        f = self._fetch.get(name)
+        if f is None:
+            w = self.world
+            closed = []
+            obj = w[name]
+            while obj.container is not None:
+                c = w[obj.container]
+                if c.openable and not c.is_open:
+                    closed.append(c.name)
+                obj = c
+            loc = obj.name if obj.is_location and obj.name != name else None
+            f = Fetch(name, loc, frozenset(closed))
+            self._fetch[name] = f
+        return f
+
+    def access(self, container: str) -> tuple[str | None, frozenset[str]]:
+        """Location of a container and the closed containers to open to put something into it."""
+        w = self.world
+        obj = w[container]
+        closed = [container] if obj.openable and not obj.is_open and obj.child_relation == "inside" else []
+        while obj.container is not None:
+            c = w[obj.container]
+            if c.openable and not c.is_open:
+                closed.append(c.name)
+            obj = c
+        loc = obj.name if obj.is_location else None
+        return loc, frozenset(closed)
+
+    def fetch_cost(self, name: str, at: str | None) -> int:
+        """Actions to get an object into the hand from location `at` (move if elsewhere, opens, pick)."""
+        f = self.fetch(name)
+        return int(f.location != at) + len(f.closed) + 1
+
+    @cached_property
+    def human_at(self) -> str | None:
+        return self.world.human_at
+
+    # -- sub-goals -------------------------------------------------------------------------------------------
+    def placed(self, name: str, sub: Subgoal, target: str) -> bool:
+        o = self.world[name]
+        return o.container == target and o.relation == sub.relation
+
+    def subgoal(self, sub: Subgoal) -> SubgoalCost:
+        c = self._sub.get(sub)
+        if c is None:
+            c = self._subgoal(sub)
+            self._sub[sub] = c
+        return c
+
+    def _for_target(self, sub: Subgoal, target: str, subjects: list[str]) -> SubgoalCost:
+        needed = tuple(x for x in subjects if x != target and not self.placed(x, sub, target))
+        loc, tclosed = self.access(target)
+        extra = 0
+        if sub.target_closed and (needed or self.world[target].is_open):
+            extra = 1  # close the box at the end
+        if not needed and not extra:
+            return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
+        plan = self._plan(needed, loc, tclosed) + extra
+        return SubgoalCost(False, target, loc, needed, tclosed if needed else frozenset(), extra, plan)
+
+    def _plan(self, needed: tuple[str, ...], target_loc: str | None, tclosed: frozenset[str]) -> int:
+        if not needed:
+            return 0
+        at = self.human_at
+        opens = set(tclosed)
+        total = 0
+        best_first = None
+        for x in needed:
+            f = self.fetch(x)
+            opens |= f.closed
+            away = int(f.location != target_loc)
+            total += 2 + 2 * away
+            delta = int(f.location != at) - away  # the first fetch starts at the human, not the target
+            best_first = delta if best_first is None else min(best_first, delta)
+        return total + len(opens) + (best_first or 0)
+
+    def _subgoal(self, sub: Subgoal) -> SubgoalCost:
+        w = self.world
+        subjects = w.of_type(sub.subject_type)
+        targets = sub.candidate_targets(w)
+        if not targets or not subjects:
+            return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
+        if sub.quantifier == "exists":
+            # ∃x: one object of the type in/on the target; the cheapest object if none is.
+            target = targets[0]
+            loc, tclosed = self.access(target)
+            if any(self.placed(x, sub, target) for x in subjects):
+                return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
+            best = min(subjects, key=lambda x: (self._plan((x,), loc, tclosed), x))
+            return SubgoalCost(False, target, loc, (best,), tclosed, 0, self._plan((best,), loc, tclosed))
+        options = [self._for_target(sub, t, subjects) for t in targets if t not in subjects]
+        if not options:
+            return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
+        return min(options, key=lambda c: (not c.satisfied, c.plan, len(c.needed)))
+
+    # -- goals -----------------------------------------------------------------------------------------------
+    def parts(self, goal) -> list[SubgoalCost]:
+        return [self.subgoal(s) for s in goal.subgoals]
+
+    def relaxed_cost(self, goal, holding: str | None = None) -> int:
+        """Delete-relaxed cost of the whole goal; `holding`: an object the human holds (a hand-over)."""
+        parts = [p for p in self.parts(goal) if not p.satisfied]
+        return _relaxed(self, parts, holding)
+
+    def plan_cost(self, goal) -> int:
+        """Sequential estimate of the human's whole remaining plan."""
+        return sum(p.plan for p in self.parts(goal) if not p.satisfied)
+
+    def handover(self, goal) -> dict[str, int]:
+        """name → reward (1 − relaxed cost after handing it to the human) for every useful object of `goal`:
+        the objects whose hand-over does not raise the goal's relaxed cost."""
+        parts = [p for p in self.parts(goal) if not p.satisfied]
+        if not parts:
+            return {}
+        before = _relaxed(self, parts, None)
+        out: dict[str, int] = {}
+        for p in parts:
+            for x in p.needed:
+                if x in out:
+                    continue
+                after = _relaxed(self, parts, x)
+                if after <= before:
+                    out[x] = 1 - after
+        return out
+
+
+def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) -> int:
+    at = model.human_at
+    locations: set[str] = set()
+    opens: set[str] = set()
+    acts = 0
+    for p in parts:
+        if p.target_location is not None:
+            locations.add(p.target_location)
+        opens |= p.target_closed
+        acts += p.extra
+        for x in p.needed:
+            acts += 1  # put
+            if x == holding:
+                continue
+            f = model.fetch(x)
+            acts += 1  # pick
+            if f.location is not None:
+                locations.add(f.location)
+            opens |= f.closed
+    if holding is not None and not any(holding in p.needed for p in parts):
+        acts += 1  # the human must put the handed object down first
+    locations.discard(at)
+    return acts + len(locations) + len(opens)
+
+
+def plan_cost(goal, world: World) -> int:
+    return CostModel(world).plan_cost(goal)
+
+
+def relaxed_cost(goal, world: World) -> int:
+    return CostModel(world).relaxed_cost(goal)

@@ -1,0 +1,90 @@
+import numpy as np
+import pytest
+
+from symbolic_fiser.inference import infer_goals
+from symbolic_fiser.planning.cost import CostModel
+
+from inference_helpers import allin, goal, house, move, observe, pick, put_on
+
+
+def books_to_shelf_obs():
+    w = house()
+    acts = [move("table", "floor"), pick("book#0", "floor"), move("floor", "shelf"), put_on("book#0", "shelf"),
+            move("shelf", "floor")]
+    return observe(w, acts)
+
+
+def test_cost_to_go_counts_pick_place_and_moves():
+    w = house().with_human(at="floor")
+    m = CostModel(w)
+    g = goal(1, allin("book", "shelf"))
+    # three books on the floor, human at the floor: relaxed = 3 picks + 3 puts + move to shelf
+    assert m.relaxed_cost(g) == 7
+    # sequential: first book from here (pick, move, put), two more round trips (move, pick, move, put)
+    assert m.plan_cost(g) == 3 + 4 + 4
+    g2 = goal(2, allin("cup", "cabinet", "inside"))
+    # cups on the table, cabinet closed: move table, 2 picks, move cabinet, open, 2 puts
+    assert m.relaxed_cost(g2) == 1 + 2 + 1 + 1 + 2
+
+
+def test_obvious_goal_wins():
+    obs = books_to_shelf_obs()
+    goals = [goal(1, allin("book", "shelf")), goal(2, allin("book", "table")), goal(3, allin("cup", "shelf")),
+             goal(4, allin("pen", "cabinet", "inside"))]
+    post = infer_goals(obs, goals=goals)
+    (best, p), *_ = post.top(4)
+    assert best.key == goals[0].key and p > 0.9
+    assert max(post.qsvo(), key=post.qsvo().get) == ("forall", "book", "ontop", "shelf")
+    useful = post.useful_objects()
+    assert useful["book#1"] > 0.9 and useful["book#2"] > 0.9
+    assert useful.get("book#0", 0) < 0.1  # already on the shelf
+    assert useful.get("cup#0", 0) < 0.1
+    # rewards are on the benchmark's scale: 1 - remaining relaxed cost after the hand-over
+    r = post.rewards(best)
+    assert set(r) == {"book#1", "book#2"} and all(v < 0 for v in r.values())
+
+
+def test_history_has_a_step_per_action_and_moves_towards_the_goal():
+    obs = books_to_shelf_obs()
+    goals = [goal(1, allin("book", "shelf")), goal(2, allin("book", "table")), goal(3, allin("cup", "shelf"))]
+    seen = []
+    post = infer_goals(obs, goals=goals, callback=lambda step, gs: seen.append(step.index))
+    assert len(post.history) == len(obs.actions) + 1 and seen == list(range(len(obs.actions)))
+    p_true = [np.exp(s.log_probs[0]) for s in post.history]
+    assert p_true[-1] > p_true[0]
+    assert np.allclose(np.exp(post.history[-1].log_probs), post.probs)
+
+
+def test_two_goals_that_fit_equally_split_evenly():
+    # books go to the shelf; the other sub-goal (cups or pens into the cabinet) has not started and the cups
+    # and pens sit symmetrically on the table: the two groundings explain the actions equally well.
+    obs = books_to_shelf_obs()
+    a = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    b = goal(7, allin("book", "shelf"), allin("pen", "cabinet", "inside"))
+    c = goal(8, allin("cup", "shelf"))
+    post = infer_goals(obs, goals=[a, b, c])
+    pa, pb, pc = post.probs
+    assert pa == pytest.approx(pb, rel=1e-9)
+    assert pa > 0.45 and pc < 0.1
+
+
+def test_noise_floor_keeps_every_goal_alive():
+    obs = books_to_shelf_obs()
+    goals = [goal(1, allin("cup", "table")), goal(2, allin("pen", "shelf"))]
+    post = infer_goals(obs, goals=goals)
+    assert np.all(post.probs > 0) and np.isclose(post.probs.sum(), 1.0)
+
+
+def test_undoing_progress_counts_against_a_goal():
+    w = house()
+    acts = [move("table", "floor"), pick("book#0", "floor"), move("floor", "shelf"), put_on("book#0", "shelf"),
+            pick("book#0", "shelf"), move("shelf", "table"), put_on("book#0", "table")]
+    obs = observe(w, acts)
+    shelf, table = goal(1, allin("book", "shelf")), goal(2, allin("book", "table"))
+    post = infer_goals(obs, goals=[shelf, table])
+    assert post.probs[1] > post.probs[0]
+
+
+def test_unknown_option_is_an_error():
+    with pytest.raises(TypeError, match="unknown plan-recognition option"):
+        infer_goals(books_to_shelf_obs(), goals=[goal(1, allin("book", "shelf"))], betta=2)
