@@ -20,8 +20,8 @@ def test_cost_to_go_counts_pick_place_and_moves():
     g = goal(1, allin("book", "shelf"))
     # three books on the floor, human at the floor: relaxed = 3 picks + 3 puts + move to shelf
     assert m.relaxed_cost(g) == 7
-    # sequential: first book from here (pick, move, put), two more round trips (move, pick, move, put)
-    assert m.plan_cost(g) == 3 + 4 + 4
+    # sequential: each book a round trip from the target (move, pick, move, put)
+    assert m.plan_cost(g) == 3 * 4
     g2 = goal(2, allin("cup", "cabinet", "inside"))
     # cups on the table, cabinet closed: move table, 2 picks, move cabinet, open, 2 puts
     assert m.relaxed_cost(g2) == 1 + 2 + 1 + 1 + 2
@@ -88,3 +88,19 @@ def test_undoing_progress_counts_against_a_goal():
 def test_unknown_option_is_an_error():
     with pytest.raises(TypeError, match="unknown plan-recognition option"):
         infer_goals(books_to_shelf_obs(), goals=[goal(1, allin("book", "shelf"))], betta=2)
+
+
+def test_vectorised_likelihood_equals_the_goal_by_goal_reference():
+    from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
+    w = house()
+    acts = [move("table", "floor"), pick("book#0", "floor"), move("floor", "shelf"), put_on("book#0", "shelf"),
+            move("shelf", "table"), pick("cup#0", "table"), move("table", "shelf"), put_on("cup#0", "shelf"),
+            move("shelf", "floor")]
+    obs = observe(w, acts)
+    goals = [goal(1, allin("book", "shelf")), goal(2, allin("book", "shelf"), allin("cup", "shelf")),
+             goal(3, allin("cup", "cabinet", "inside")), goal(4, allin("pen", "table"), allin("book", "shelf"))]
+    cfg = ModelConfig()
+    a = loglik_matrix(goals, Trajectory(obs), cfg)
+    b = loglik_matrix_fast(goals, Trajectory(obs), cfg)
+    assert np.allclose(a, b)
+    assert a.sum(axis=0).argmin() == 2  # cups into the cabinet explains nothing

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions.human import replay
-from ..planning.cost import CostModel
+from ..planning.cost import CostModel, type_index
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,10 @@ class Trajectory:
         self.states = replay(start.with_human(holding=None), self.actions)
         # the last state's human position comes from the actions; keep the observed world's objects
         self.final = world
-        self.models = [CostModel(w) for w in self.states]
+        by_type = type_index(self.states[0])
+        self.models = [CostModel(self.states[0], by_type)]
+        for a, w in zip(self.actions, self.states[1:]):
+            self.models.append(CostModel(w, by_type, self.models[-1], _changed(a, w)))
         self.n = len(self.actions)
         w0 = self.states[0]
         self.n_movable = max(1, len(w0.movables))
@@ -79,6 +82,15 @@ class Trajectory:
         return 1.0 / self.n_movable / self.n_containers
 
 
+def _changed(action, world) -> frozenset[str] | None:
+    """Objects whose placement an action changes (None: it may change facts of many objects)."""
+    if action.verb == "move":
+        return frozenset()
+    if action.verb in ("pick", "put") and not world[action.target].is_receptacle:
+        return frozenset([action.target])
+    return None
+
+
 def _softmax_fetch(model: CostModel, needed, at, beta) -> dict[str, float]:
     if not needed:
         return {}
@@ -98,7 +110,8 @@ def _current(parts, active) -> dict[int, float]:
 
 
 def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
-    """Per-action log-likelihood contributions for one goal (length n; the end terms go on the last action)."""
+    """Per-action log-likelihood contributions for one goal (length n; the end terms go on the last action).
+    The reference form, goal by goal; `loglik_matrix_fast` computes the same for all goals at once."""
     n = traj.n
     out = np.zeros(n)
     subs = goal.subgoals
@@ -120,7 +133,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 soft = _softmax_fetch(m0, p.needed, at, cfg.beta)
                 if a.target in soft:
                     pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
-                cands = subs[j].candidate_targets(traj.states[s0])
+                cands = m0.candidate_targets(subs[j])
                 if a.target in cands and traj.states[s0][a.target].movable:
                     pick_mass[(j, "carry")] = pj * cfg.target_move / len(cands)
             pick_total = sum(pick_mass.values())
@@ -200,8 +213,8 @@ def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
         return 1 - cfg.put_slip if c == sub.target else cfg.put_slip
     if world[c].type != sub.target_type:
         return cfg.put_slip
-    cands = [t for t in sub.candidate_targets(world) if t != a.target]
-    used = [t for t in cands if any(model.placed(x, sub, t) for x in world.of_type(sub.subject_type))]
+    cands = [t for t in model.candidate_targets(sub) if t != a.target]
+    used = [t for t in cands if any(model.placed(x, sub, t) for x in model.of_type(sub.subject_type))]
     if used:
         return 1 - cfg.put_slip if c in used else cfg.put_slip
     return (1 - cfg.put_slip) / max(1, len(cands))
@@ -229,3 +242,137 @@ def loglik_matrix(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if not goals:
         return np.zeros((traj.n, 0))
     return np.stack([goal_loglik(g, traj, cfg) for g in goals], axis=1)
+
+
+# -- the vectorised form: the same model, sub-goals interned once, goals as index sets ---------------------------
+class GoalIndex:
+    """Goals as rows of sub-goal ids (padded with −1), over the distinct sub-goals of all goals."""
+
+    def __init__(self, goals):
+        ids: dict = {}
+        rows = []
+        for g in goals:
+            rows.append([ids.setdefault(s, len(ids)) for s in g.subgoals])
+        self.subgoals = list(ids)
+        k = max((len(r) for r in rows), default=1)
+        self.G = np.full((len(rows), max(k, 1)), -1, dtype=np.int64)
+        for i, r in enumerate(rows):
+            self.G[i, :len(r)] = r
+        self.valid = self.G >= 0
+        self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
+        self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])
+
+    def gather(self, per_sub: np.ndarray, fill=0):
+        return np.where(self.valid, per_sub[self.Gc], fill)
+
+
+def _sat(models: CostModel, subs) -> np.ndarray:
+    return np.array([models.subgoal(s).satisfied for s in subs] or [True])
+
+
+def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
+    """P(current sub-goal column) per goal: the active column if still unfinished, else uniform over unfinished."""
+    n, k = unsat.shape
+    rows = np.arange(n)
+    act_ok = (active >= 0) & unsat[rows, np.maximum(active, 0)]
+    count = unsat.sum(axis=1, keepdims=True)
+    w = np.where(count > 0, unsat / np.maximum(count, 1), 0.0)
+    onehot = np.zeros((n, k))
+    onehot[rows[act_ok], active[act_ok]] = 1.0
+    return np.where(act_ok[:, None], onehot, w)
+
+
+def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
+    """(n_actions, n_goals) per-action log-likelihood contributions; equal to `loglik_matrix`, vectorised."""
+    n = traj.n
+    ng = len(goals)
+    out = np.zeros((n, ng))
+    if ng == 0 or n == 0:
+        return out
+    idx = GoalIndex(goals)
+    subs = idx.subgoals
+    eta = cfg.noise
+    rows = np.arange(ng)
+    active = np.full(ng, -1, dtype=np.int64)
+    completed = np.zeros(ng, dtype=bool)
+    f_fetch = f_carry = None
+    pick_total = np.zeros(ng)
+    w_pick = None
+    for i, a in enumerate(traj.actions):
+        if a.verb == "pick":
+            s0 = traj.chunk_start[i]
+            m0 = traj.models[s0]
+            w0 = traj.states[s0]
+            at = w0.human_at
+            ff = np.zeros(len(subs))
+            fc = np.zeros(len(subs))
+            for sid, s in enumerate(subs):
+                c = m0.subgoal(s)
+                if a.target in c.needed:
+                    ff[sid] = _softmax_fetch(m0, c.needed, at, cfg.beta)[a.target] * (1 - cfg.target_move)
+                cands = m0.candidate_targets(s)
+                if a.target in cands and w0[a.target].movable:
+                    fc[sid] = cfg.target_move / len(cands)
+            unsat = idx.valid & ~idx.gather(_sat(m0, subs), True)
+            w_pick = _weights(unsat, active)
+            f_fetch, f_carry = idx.gather(ff), idx.gather(fc)
+            pick_total = (w_pick * (f_fetch + f_carry)).sum(axis=1)
+            out[i] = np.log((1 - eta) * pick_total + eta / traj.n_movable)
+        elif a.verb == "put":
+            if w_pick is None:
+                continue
+            m_b, w_b = traj.models[i], traj.states[i]
+            pf = np.array([_put_prob(s, a, w_b, m_b, cfg) for s in subs])
+            pc = 1.0 / traj.n_locations if w_b[a.container].is_location else cfg.put_slip
+            jf = w_pick * f_fetch * idx.gather(pf)
+            jc = w_pick * f_carry * pc
+            chunk = (jf + jc).sum(axis=1)
+            p_pick = (1 - eta) * pick_total + eta / traj.n_movable
+            out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
+            bf, bc = jf.max(axis=1), jc.max(axis=1)
+            jbf, jbc = jf.argmax(axis=1), jc.argmax(axis=1)
+            explained = (1 - eta) * np.maximum(bf, bc) > eta * traj.noise_chunk()
+            carry = bc > bf
+            sat_after = idx.gather(_sat(traj.models[i + 1], subs), True)
+            done_f = sat_after[rows, jbf]
+            new_active = np.where(carry, jbc, np.where(done_f, -1, jbf))
+            active = np.where(explained, new_active, active)
+            completed = explained & ~carry & done_f
+            w_pick = None
+        elif a.verb == "close":
+            m = traj.models[i]
+            ok_s = np.array([s.target_closed and m.subgoal(s).target == a.target and not m.subgoal(s).needed
+                             for s in subs])
+            ok = idx.gather(ok_s, False).any(axis=1)
+            out[i] = np.log((1 - eta) * ok + eta / traj.n_openable)
+    mf = traj.models[-1]
+    sat_f = idx.gather(_sat(mf, subs), True)
+    unsat_f = idx.valid & ~sat_f
+    all_done = ~unsat_f.any(axis=1)
+    end = np.zeros(ng)
+    k = traj.last_put
+    if k < n - 1:
+        s0 = k + 1
+        m0 = traj.models[s0]
+        at = traj.states[s0].human_at
+        dest = traj.states[-1].human_at
+        tr = np.zeros(len(subs))
+        for sid, s in enumerate(subs):
+            c = m0.subgoal(s)
+            if c.needed:
+                soft = _softmax_fetch(m0, c.needed, at, cfg.beta)
+                tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
+        unsat0 = idx.valid & ~idx.gather(_sat(m0, subs), True)
+        p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
+        end += np.log((1 - eta) * p + eta / traj.n_locations)
+    else:
+        share = (unsat_f & idx.gather(idx.exists, False)).sum(axis=1) / np.maximum(1, unsat_f.sum(axis=1))
+        end += np.where(completed, np.log((1 - eta) * share + eta), 0.0)
+    if cfg.cutoff:
+        plan = np.array([mf.subgoal(s).plan if not mf.subgoal(s).satisfied else 0 for s in subs] or [0])
+        remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
+        table = {r: math.log(_cutoff_prob(traj, int(r), cfg)) for r in np.unique(remaining)}
+        end += np.array([table[r] for r in remaining])
+    end = np.where(all_done, math.log(cfg.done_floor), end)
+    out[n - 1] += end
+    return out

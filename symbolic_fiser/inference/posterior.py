@@ -8,7 +8,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..planning.cost import CostModel
-from .likelihood import ModelConfig, Trajectory, loglik_matrix
+from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 
 
 @dataclass
@@ -39,7 +39,7 @@ class GoalPosterior:
         order = np.argsort(-self.probs, kind="stable")[:k]
         return [(self.goals[i], float(self.probs[i])) for i in order]
 
-    def _live(self, mass: float = 1 - 1e-6) -> list[int]:
+    def _live(self, mass: float = 1 - 1e-4) -> list[int]:
         """Indices of the most probable goals that together hold `mass` of the posterior."""
         order = np.argsort(-self.probs, kind="stable")
         cum = np.cumsum(self.probs[order])
@@ -144,7 +144,7 @@ def infer_goals(observation, domain=None, goals: Sequence | None = None,
     goals = list(goals)
     traj = Trajectory(observation)
     log_prior = template_log_prior(goals, cfg.prior)
-    contrib = loglik_matrix(goals, traj, cfg)
+    contrib = loglik_matrix_fast(goals, traj, cfg)
     history: list[Step] = []
     running = log_prior.copy()
     history.append(Step(-1, "(prior)", _normalise(running)))

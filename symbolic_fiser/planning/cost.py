@@ -42,20 +42,36 @@ class SubgoalCost:
     needed: tuple[str, ...]  # objects still to place
     target_closed: frozenset[str]  # closed containers to open to put into the target
     extra: int  # actions beyond pick/put/move/open (closing a box for goal 54)
-    plan: int  # sequential plan estimate for this sub-goal alone, from the human's position
+    plan: int  # sequential plan estimate for this sub-goal alone (each fetch from the target's location)
 
 
 class CostModel:
     """Cost facts for one world. Cheap to build; everything is computed lazily and cached."""
 
-    def __init__(self, world: World):
+    def __init__(self, world: World, by_type: dict[str, list[str]] | None = None,
+                 parent: "CostModel | None" = None, changed: frozenset[str] | None = None):
+        """`parent`: the model of the world one action earlier, `changed`: the objects that action moved (None:
+        anything may have changed). Facts that do not involve a changed object are taken from the parent."""
         self.world = world
+        # objects by type never change along a trajectory: share one index between its worlds
+        self._by_type = by_type if by_type is not None else type_index(world)
         self._fetch: dict[str, Fetch] = {}
         self._sub: dict[Subgoal, SubgoalCost] = {}
+        self._parent = parent if changed is not None else None
+        self._changed = changed or frozenset()
+        self._changed_types = frozenset(world[x].type for x in self._changed)
+
+    def _inherits(self, sub: Subgoal) -> bool:
+        if self._parent is None:
+            return False
+        ct = self._changed_types
+        return not (sub.subject_type in ct or sub.target_type in ct or sub.target in self._changed)
 
     # -- objects ---------------------------------------------------------------------------------------------
     def fetch(self, name: str) -> Fetch:
         f = self._fetch.get(name)
+        if f is None and self._parent is not None and name not in self._changed:
+            f = self._fetch[name] = self._parent.fetch(name)
         if f is None:
             w = self.world
             closed = []
@@ -100,7 +116,7 @@ class CostModel:
     def subgoal(self, sub: Subgoal) -> SubgoalCost:
         c = self._sub.get(sub)
         if c is None:
-            c = self._subgoal(sub)
+            c = self._parent.subgoal(sub) if self._inherits(sub) else self._subgoal(sub)
             self._sub[sub] = c
         return c
 
@@ -118,23 +134,23 @@ class CostModel:
     def _plan(self, needed: tuple[str, ...], target_loc: str | None, tclosed: frozenset[str]) -> int:
         if not needed:
             return 0
-        at = self.human_at
         opens = set(tclosed)
         total = 0
-        best_first = None
         for x in needed:
             f = self.fetch(x)
             opens |= f.closed
-            away = int(f.location != target_loc)
-            total += 2 + 2 * away
-            delta = int(f.location != at) - away  # the first fetch starts at the human, not the target
-            best_first = delta if best_first is None else min(best_first, delta)
-        return total + len(opens) + (best_first or 0)
+            total += 2 + 2 * int(f.location != target_loc)  # from the target and back, pick, put
+        return total + len(opens)
+
+    def of_type(self, type_: str) -> list[str]:
+        return self._by_type.get(type_, [])
+
+    def candidate_targets(self, sub: Subgoal) -> list[str]:
+        return [sub.target] if sub.target is not None else self.of_type(sub.target_type)
 
     def _subgoal(self, sub: Subgoal) -> SubgoalCost:
-        w = self.world
-        subjects = w.of_type(sub.subject_type)
-        targets = sub.candidate_targets(w)
+        subjects = self.of_type(sub.subject_type)
+        targets = self.candidate_targets(sub)
         if not targets or not subjects:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
         if sub.quantifier == "exists":
@@ -204,6 +220,13 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
     return acts + len(locations) + len(opens)
+
+
+def type_index(world: World) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {}
+    for o in world:
+        out.setdefault(o.type, []).append(o.name)
+    return out
 
 
 def plan_cost(goal, world: World) -> int:
