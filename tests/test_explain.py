@@ -1,0 +1,63 @@
+import json
+
+import pytest
+
+from conftest import DEV, needs_dev
+
+logic = pytest.importorskip("symbolic_fiser.logic")
+needs_goals = pytest.mark.skipif(not hasattr(logic, "ground_all"), reason="the goal language is not merged yet")
+
+EPISODE = DEV / "task-bring_me-26-0-2.json"
+
+
+@needs_dev
+@needs_goals
+def test_explain_text_on_a_real_episode(capsys):
+    from symbolic_fiser.cli import main
+    assert main(["explain", str(EPISODE)]) == 0
+    out = capsys.readouterr().out
+    assert "Human actions and the belief after each" in out
+    assert "The belief moved most at action" in out
+    assert "Remaining sub-goal (QSVO)" in out and "Useful objects" in out
+
+
+@needs_dev
+@needs_goals
+def test_explain_json_on_a_real_episode(capsys):
+    from symbolic_fiser.cli import main
+    from symbolic_fiser.episode import load_episode
+    assert main(["explain", str(EPISODE), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    ep = load_episode(EPISODE)
+    assert len(rep["steps"]["steps"]) == len(ep.observation.actions)
+    assert len(rep["goals"]["top_goals"]) == 5
+    assert abs(sum(g["p"] for g in rep["goals"]["top_goals"]) - 1) < 0.5 or rep["goals"]["top_goals"][0]["p"] > 0
+    assert rep["useful"]["useful"]
+
+
+@needs_dev
+@needs_goals
+def test_explain_plot_needs_matplotlib_or_draws(tmp_path):
+    from symbolic_fiser.cli import main
+    out = tmp_path / "p.png"
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        with pytest.raises(SystemExit, match="matplotlib"):
+            main(["explain", str(EPISODE), "--plot", str(out)])
+    else:
+        assert main(["explain", str(EPISODE), "--plot", str(out)]) == 0 and out.stat().st_size > 0
+
+
+def test_explain_sections_are_extensible():
+    from symbolic_fiser.commands import explain
+    names = [n for n, _ in explain.SECTIONS]
+    assert names[:3] == ["steps", "goals", "useful"]
+
+
+def test_explain_bad_file_is_a_clear_error(tmp_path, capsys):
+    from symbolic_fiser.cli import main
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    assert main(["explain", str(bad)]) == 2
+    assert "bad.json" in capsys.readouterr().err
