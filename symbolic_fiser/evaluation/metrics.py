@@ -36,3 +36,6 @@ def compute_all(episode, decision, outcome) -> tuple[dict[str, float | None], li
 def success(episode, decision, outcome) -> dict[str, float | None]:
     """Did the human hold an object of A(m) within the demo length / within 40 steps."""
     return {"success_at_demo": float(outcome.success_at_demo), "success_at_40": float(outcome.success_at_40)}
+
+
+from . import plan_metrics  # noqa: E402,F401  (registers the plan-recognition metrics)

@@ -74,3 +74,19 @@ useful_precision = _one("useful_precision")
 useful_recall = _one("useful_recall")
 
 PLAN_METRICS = (qsvo_accuracy, goal_top1, goal_top5, useful_precision, useful_recall)
+
+
+def plan_recognition(episode, decision, outcome=None) -> dict[str, float | None]:
+    """All five plan-recognition metrics at once (None when the agent left no posterior digest)."""
+    d = _digest(decision)
+    if d is None:
+        return {k: None for k in ("qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall")}
+    return metrics_from_digest(d, episode.truth)
+
+
+def _register() -> None:
+    from .metrics import metric
+    metric(plan_recognition, name="plan_recognition")
+
+
+_register()
