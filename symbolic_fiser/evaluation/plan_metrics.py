@@ -77,10 +77,11 @@ PLAN_METRICS = (qsvo_accuracy, goal_top1, goal_top5, useful_precision, useful_re
 
 
 def plan_recognition(episode, decision, outcome=None) -> dict[str, float | None]:
-    """All five plan-recognition metrics at once (None when the agent left no posterior digest)."""
+    """All five plan-recognition metrics at once (no keys when the agent left no posterior digest, so agents
+    without plan recognition keep their summary as it was)."""
     d = _digest(decision)
     if d is None:
-        return {k: None for k in ("qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall")}
+        return {}
     return metrics_from_digest(d, episode.truth)
 
 
