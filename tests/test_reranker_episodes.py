@@ -126,6 +126,7 @@ def test_train_reranker_cli(tmp_path, capsys):
         write(data, f"e{i:02d}.json", sentence=s, meant=m)
     out = tmp_path / "w.npz"
     assert main(["train-reranker", "--data", str(data), "--out", str(out), "--epochs", "1", "--no-progress",
+                 "--candidates", "symbolic_fiser.language.reranker.episodes:literal_candidates",
                  "--paraphrases", "1"]) == 0
     assert "wrote" in capsys.readouterr().out
     card = json.loads((tmp_path / "w.card.json").read_text())
@@ -189,3 +190,25 @@ def test_rerank_agent_hands_over_the_best_candidate(tmp_path):
     assert RerankAgent(lambda o: [], rr).act(obs).target is None
     with pytest.raises(FileNotFoundError, match="train-reranker"):
         load_default(tmp_path / "missing.npz")
+
+
+def test_fiser_candidates_on_a_shipped_demo_episode():
+    from pathlib import Path
+    import symbolic_fiser
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.language.listener import listen_observation, mixture_from_posterior
+    from symbolic_fiser.language.reranker.data import F_LISTENER_PROB, F_P_USEFUL, F_PLAN_LENGTH
+    from symbolic_fiser.language.reranker.fiser_candidates import FiserCandidates
+
+    path = sorted((Path(symbolic_fiser.__file__).parent / "demo" / "episodes").glob("*.json"))[0]
+    ep = load_episode(path)
+    fc = FiserCandidates(k=5)
+    cands = fc(ep.observation)
+    assert 1 <= len(cands) <= 5
+    post = fc.posterior(ep.observation)
+    assert fc.posterior(ep.observation) is post  # cached for the same episode (paraphrases reuse it)
+    best = listen_observation(ep.observation, mixture_from_posterior(post, 1e-3)).best()
+    assert cands[0].name == best  # the listener's choice comes first
+    f = np.stack([c.features for c in cands])
+    assert (np.diff(f[:, F_LISTENER_PROB]) <= 1e-12).all()
+    assert (f[:, F_PLAN_LENGTH] >= 4).all() and ((0 <= f[:, F_P_USEFUL]) & (f[:, F_P_USEFUL] <= 1)).all()

@@ -9,7 +9,8 @@ import time
 from pathlib import Path
 
 SHARED = Path(__file__).resolve().parents[2].parent / "shared"
-DEFAULT_CANDIDATES = "symbolic_fiser.language.reranker.episodes:literal_candidates"
+DEFAULT_CANDIDATES = "symbolic_fiser.language.reranker.fiser_candidates:FiserCandidates"
+PLACEHOLDER_CANDIDATES = "symbolic_fiser.language.reranker.episodes:literal_candidates"
 
 
 def register(subparsers) -> None:
@@ -24,7 +25,9 @@ def register(subparsers) -> None:
     p.add_argument("--paraphrases", type=int, default=2, metavar="K",
                    help="paraphrased copies of each episode's sentence added to the training set (default 2)")
     p.add_argument("--candidates", default=DEFAULT_CANDIDATES, metavar="MODULE:FUNC",
-                   help="candidate function observation -> list[Candidate] (default: the literal placeholder)")
+                   help="candidate function observation -> list[Candidate], or a class whose instances are one "
+                        "(default: the fiser stages, FiserCandidates; the placeholder without plan recognition and "
+                        f"listener: {PLACEHOLDER_CANDIDATES})")
     p.add_argument("--limit", type=int, default=None, help="use only the first N episode files")
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--lr", type=float, default=2e-3)
@@ -41,6 +44,8 @@ def load_candidate_fn(spec: str):
         fn = getattr(importlib.import_module(module), attr)
     except (ImportError, AttributeError) as e:
         raise ValueError(f"--candidates {spec!r}: {e}") from None
+    if isinstance(fn, type):
+        fn = fn()
     if not callable(fn):
         raise ValueError(f"--candidates {spec!r} is not callable")
     return fn
@@ -79,8 +84,14 @@ def run(args) -> int:
         return 2
     t0 = time.time()
     stats: dict = {}
+    from ..language.reranker.train import Progress
+    bar = None if args.no_progress else Progress(len(files))
     examples = examples_from_episodes(files, fn, paraphrases=args.paraphrases, seed=args.seed,
-                                      keep_unlabelled=True, stats=stats)
+                                      keep_unlabelled=True, stats=stats,
+                                      on_episode=(lambda: bar.update(1, "train-reranker: episodes -> examples"))
+                                      if bar else None)
+    if bar:
+        bar.close()
     recall = recall_at(examples)
     print(f"{stats['episodes']} episodes -> {stats['examples']} examples ({args.paraphrases} paraphrases each); "
           f"candidates contain a member of A(m) in {recall:.1%}; {time.time() - t0:.1f} s", file=sys.stderr)

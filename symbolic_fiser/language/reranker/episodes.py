@@ -63,11 +63,13 @@ def literal_candidates(observation: Observation, max_candidates: int = 10) -> li
 
 def examples_from_episodes(paths: Iterable[str | os.PathLike], candidate_fn: CandidateFn = literal_candidates, *,
                            paraphrases: int = 0, seed: int = 0, keep_unlabelled: bool = False,
-                           stats: dict | None = None) -> list[RerankExample]:
+                           stats: dict | None = None, on_episode: Callable[[], None] | None = None
+                           ) -> list[RerankExample]:
     """One example per episode (plus `paraphrases` more with paraphrased sentences, the candidates recomputed
     from the paraphrased observation). Label: the first candidate in A(m); positives: all candidates in A(m).
     Episodes where no candidate is in A(m) are dropped unless `keep_unlabelled` (then label None). `stats`, if
-    given, receives counts: episodes, examples, unlabelled, no_candidates."""
+    given, receives counts: episodes, examples, unlabelled, no_candidates. `on_episode` is called after each
+    episode (a progress bar's update)."""
     from .paraphrase import paraphrase
 
     counts = {"episodes": 0, "examples": 0, "unlabelled": 0, "no_candidates": 0}
@@ -94,6 +96,8 @@ def examples_from_episodes(paths: Iterable[str | os.PathLike], candidate_fn: Can
             out.append(RerankExample(o.sentence, list(cands), pos[0] if pos else None, pos, episode=path.name,
                                      level=ep.truth.level))
             counts["examples"] += 1
+        if on_episode is not None:
+            on_episode()
     if stats is not None:
         stats.update(counts)
     return out
