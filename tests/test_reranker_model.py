@@ -119,3 +119,21 @@ def test_candidate_and_example_validation():
         RerankExample("give me that", [], None)
     assert RerankExample("s", [c, c], 1).positives == (1,)
     assert RerankExample("s", [c, c], 0, positives=(0, 1)).positives == (0, 1)
+
+
+def test_shipped_weights_load_and_score():
+    import json
+    from symbolic_fiser.language.reranker.agent import DEFAULT_WEIGHTS, load_default
+    from symbolic_fiser.language.reranker.train import card_path
+    from symbolic_fiser.language.reranker.toy import colour_task
+
+    if not DEFAULT_WEIGHTS.is_file():
+        pytest.fail(f"{DEFAULT_WEIGHTS} is missing: the package ships trained weights")
+    rr = load_default()
+    assert rr.n_parameters <= 1_000_000 and DEFAULT_WEIGHTS.stat().st_size < 5_000_000
+    card = json.loads(card_path(DEFAULT_WEIGHTS).read_text())
+    for key in ("data", "seed", "command", "metrics", "parameters"):
+        assert key in card, key
+    assert card["parameters"] == rr.n_parameters
+    s = rr.score(colour_task(1, seed=0, n_candidates=7)[0])
+    assert s.shape == (7,) and np.isfinite(s).all()
