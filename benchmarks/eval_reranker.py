@@ -6,7 +6,10 @@ For each episode: candidates from the fiser stages (`FiserCandidates`: plan reco
 planner), then two choices: the listener's top candidate (`listener`; a stand-in for the `fiser` agent, which
 was not on main when this was written: its tie rule may differ) and the reranker's (`reranker`). Each choice is
 planned with the breadth-first planner and run in the simulator; reported per level: success within the demo
-length and object accuracy (chosen object in A(m)), plus how often the reranker changed the choice. With
+length and object accuracy (chosen object in A(m)), plus how often the reranker changed the choice.
+`--margins 0,0.2,...` also reports gated variants (the reranker overrides the listener only when its top
+candidate's probability beats the listener choice's by more than the margin); choose a margin on generated
+validation episodes, never on the dev set. With
 `--paraphrase SEED` every sentence is first replaced by `paraphrase(sentence, Random(f"{SEED}:{file}"))`. Truth
 is read only to score.
 """
@@ -41,11 +44,15 @@ def main() -> int:
     ap.add_argument("--paraphrase", type=int, default=None, metavar="SEED")
     ap.add_argument("--limit", type=int)
     ap.add_argument("--json")
+    ap.add_argument("--margins", default="0",
+                    help="comma-separated override margins: the reranker replaces the listener's choice only when "
+                         "its probability beats the listener choice's by more than the margin (default 0)")
     a = ap.parse_args()
     rr = load_default(a.weights)
     fc = FiserCandidates()
     files = collect_paths(a.paths)[:a.limit]
     rows = []
+    margins = [float(x) for x in a.margins.split(",")]
     bar = Progress(len(files), label="eval-reranker")
     t_rr = []
     for f in files:
@@ -59,31 +66,36 @@ def main() -> int:
         choices = {"listener": cands[0].name if cands else None}
         if cands:
             t = time.perf_counter()
-            choices["reranker"] = cands[int(np.argmax(rr.score(RerankExample(obs.sentence, cands))))].name
+            p = rr.probabilities(RerankExample(obs.sentence, cands))
             t_rr.append((time.perf_counter() - t) * 1000)
+            best = int(np.argmax(p))
+            for m in margins:
+                choices[f"reranker@{m:g}"] = cands[best if p[best] - p[0] > m or best == 0 else 0].name
         else:
-            choices["reranker"] = None
+            for m in margins:
+                choices[f"reranker@{m:g}"] = None
+        done = {}
         for k, target in choices.items():
-            plan = plan_handover(obs.world, [target]) if target else None
-            out = simulate(ep, plan.actions if plan else [])
-            row[k] = {"target": target, "object": target in meant, "success": out.success_at_demo}
+            if target not in done:
+                plan = plan_handover(obs.world, [target]) if target else None
+                done[target] = simulate(ep, plan.actions if plan else []).success_at_demo
+            row[k] = {"target": target, "object": target in meant, "success": done[target]}
         rows.append(row)
         bar.update()
     bar.close()
     summary = {"paths": a.paths, "paraphrase": a.paraphrase, "n": len(rows),
                "reranker_ms": {"median": float(np.median(t_rr)), "p95": float(np.percentile(t_rr, 95))} if t_rr else None}
-    print(f"{'level':>6} {'n':>5} | {'listener succ':>13} {'reranker succ':>13} | {'listener obj':>12} "
-          f"{'reranker obj':>12} | changed")
-    for lv in ("1", "2", "3", "4", "all"):
-        sel = [r for r in rows if lv == "all" or str(r["level"]) == lv]
-        if not sel:
-            continue
-        s = {k: {m: float(np.mean([r[k][m] for r in sel])) for m in ("success", "object")} for k in ("listener", "reranker")}
-        s["n"] = len(sel)
-        s["changed"] = float(np.mean([r["listener"]["target"] != r["reranker"]["target"] for r in sel]))
-        summary[lv] = s
-        print(f"{lv:>6} {len(sel):5d} | {s['listener']['success']:13.3f} {s['reranker']['success']:13.3f} | "
-              f"{s['listener']['object']:12.3f} {s['reranker']['object']:12.3f} | {s['changed']:.3f}")
+    for k in ["listener"] + [f"reranker@{m:g}" for m in margins]:
+        print(f"{k}: success within the demo length / object accuracy / changed, by level")
+        for lv in ("1", "2", "3", "4", "all"):
+            sel = [r for r in rows if lv == "all" or str(r["level"]) == lv]
+            if not sel:
+                continue
+            s = {m: float(np.mean([r[k][m] for r in sel])) for m in ("success", "object")}
+            s["n"] = len(sel)
+            s["changed"] = float(np.mean([r["listener"]["target"] != r[k]["target"] for r in sel]))
+            summary.setdefault(k, {})[lv] = s
+            print(f"  level {lv:>3} n {len(sel):4d}: {s['success']:.3f} / {s['object']:.3f} / {s['changed']:.3f}")
     if t_rr:
         print(f"reranker scoring: median {summary['reranker_ms']['median']:.2f} ms, p95 {summary['reranker_ms']['p95']:.2f} ms per episode")
     if a.json:

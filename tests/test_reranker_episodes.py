@@ -165,6 +165,9 @@ def test_candidates_from_listener_order_and_features(tmp_path):
     assert f[F_LISTENER_PROB] == pytest.approx(0.7) and f[F_LITERAL_PROB] == pytest.approx(0.6)
     assert f[F_PRIOR_PROB] == pytest.approx(0.2) and f[F_P_USEFUL] == pytest.approx(0.9) and f[F_PARSE_FAILED] == 0
     assert c[1].features[F_P_USEFUL] == 0.5  # neutral where unknown
+    from symbolic_fiser.language.reranker.data import F_LISTENER_RATIO, F_LISTENER_TOP
+    assert [x.features[F_LISTENER_TOP] for x in c] == [1, 0, 0]
+    assert [round(float(x.features[F_LISTENER_RATIO]), 4) for x in c] == [1.0, round(0.3 / 0.7, 4), 0.0]
     res.mode = "literal-fallback"
     assert candidates_from_listener(obs, res, k=1)[0].features[F_PARSE_FAILED] == 1
 
@@ -187,6 +190,8 @@ def test_rerank_agent_hands_over_the_best_candidate(tmp_path):
     d = agent.act(obs)
     assert d.target == "book#0" and d.info["reranker"]["changed"] is True
     assert d.actions[-1] == "give book 0 to human" and "open cabinet" in d.actions
+    gated = RerankAgent(agent.candidate_fn, rr, margin=0.99).act(obs)  # softmax(.2, .8): the gap is small
+    assert gated.target == "book#1" and gated.info["reranker"]["changed"] is False
     assert RerankAgent(lambda o: [], rr).act(obs).target is None
     with pytest.raises(FileNotFoundError, match="train-reranker"):
         load_default(tmp_path / "missing.npz")

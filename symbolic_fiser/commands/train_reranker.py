@@ -22,8 +22,8 @@ def register(subparsers) -> None:
                    "goes next to it as <stem>.card.json")
     p.add_argument("--epochs", type=int, default=10)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--paraphrases", type=int, default=2, metavar="K",
-                   help="paraphrased copies of each episode's sentence added to the training set (default 2)")
+    p.add_argument("--paraphrases", type=int, default=1, metavar="K",
+                   help="paraphrased copies of each episode's sentence added to the training set (default 1)")
     p.add_argument("--candidates", default=DEFAULT_CANDIDATES, metavar="MODULE:FUNC",
                    help="candidate function observation -> list[Candidate], or a class whose instances are one "
                         "(default: the fiser stages, FiserCandidates; the placeholder without plan recognition and "

@@ -29,16 +29,23 @@ def load_default(path: str | Path | None = None) -> NumpyReranker:
     return NumpyReranker.load(p)
 
 
+#: The reranker overrides the first (symbolic) candidate only when its own choice is more probable by more than
+#: this. Chosen on generated validation episodes (docs/reranker.md), never on the dev set.
+DEFAULT_MARGIN = 0.0
+
+
 class RerankAgent:
-    """Hands over the candidate the reranker scores highest (first candidate on exact ties)."""
+    """Hands over the candidate the reranker scores highest, unless that beats the first candidate (the symbolic
+    listener's choice) by no more than `margin` in probability: then the first candidate."""
 
     privileged = False
 
     def __init__(self, candidate_fn: Callable[..., list[Candidate]], reranker: NumpyReranker,
-                 name: str = "rerank", top_k_info: int = 5):
+                 name: str = "rerank", margin: float = DEFAULT_MARGIN, top_k_info: int = 5):
         self.candidate_fn = candidate_fn
         self.reranker = reranker
         self.name = name
+        self.margin = float(margin)
         self.top_k_info = top_k_info
 
     def act(self, observation, truth=None) -> Decision:
@@ -48,10 +55,11 @@ class RerankAgent:
         ex = RerankExample(observation.sentence, list(cands), None)
         probs = self.reranker.probabilities(ex)
         order = np.argsort(-probs, kind="stable")
-        target = cands[int(order[0])].name
+        pick = int(order[0]) if probs[order[0]] - probs[0] > self.margin else 0
+        target = cands[pick].name
         plan = plan_handover(observation.world, [target])
         info = {"reranker": {
-            "candidates": len(cands), "changed": bool(order[0] != 0),
+            "candidates": len(cands), "changed": pick != 0, "margin": self.margin,
             "table": [{"object": cands[i].name, "p": round(float(probs[i]), 4), "symbolic_rank": int(i)}
                       for i in order[:self.top_k_info]]}}
         return Decision(plan.actions if plan else [], target, info)

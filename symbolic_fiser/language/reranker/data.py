@@ -30,17 +30,20 @@ F_WORD_OVERLAP = 8  # number of the sentence's content words found in the object
 F_OVERLAP_FRAC = 9  # that number / number of content words of the sentence (0 when it has none)
 F_TYPE_HANDLED = 10  # 1 if the human picked up an object of this type, else 0
 F_TOUCHED = 11  # 1 if the human itself picked up or put this very object, else 0
+F_LISTENER_TOP = 12  # 1 for the listener's own choice (its most probable object), else 0
+F_LISTENER_RATIO = 13  # listener_prob / the largest listener_prob among the candidates (0 if that is 0)
 
 FEATURE_NAMES: tuple[str, ...] = (
     "listener_prob", "listener_logprob", "literal_prob", "prior_prob", "p_useful", "plan_length",
     "literal_match", "parse_failed", "word_overlap", "overlap_frac", "type_handled", "touched",
+    "listener_top", "listener_ratio",
 )
 N_FEATURES = len(FEATURE_NAMES)
 #: The value a stage writes for a feature it cannot compute.
 FEATURE_NEUTRAL: dict[str, float] = {
     "listener_prob": 0.0, "listener_logprob": math.log(1e-6), "literal_prob": 0.0, "prior_prob": 0.0,
     "p_useful": 0.5, "plan_length": 4.0, "literal_match": 0.0, "parse_failed": 0.0, "word_overlap": 0.0,
-    "overlap_frac": 0.0, "type_handled": 0.0, "touched": 0.0,
+    "overlap_frac": 0.0, "type_handled": 0.0, "touched": 0.0, "listener_top": 0.0, "listener_ratio": 0.0,
 }
 assert tuple(FEATURE_NEUTRAL) == FEATURE_NAMES
 
@@ -196,6 +199,7 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
                           literal_prob: float | None = None, prior_prob: float | None = None,
                           p_useful: float | None = None, plan_length: float | None = None,
                           literal_match: float | None = None, parse_failed: bool = False,
+                          listener_top: float | None = None, listener_ratio: float | None = None,
                           _handled: tuple[set[str], set[str]] | None = None,
                           _sentence_words: list[str] | None = None) -> Candidate:
     """Build a Candidate for object `name` of the observation's world. Pass the symbolic stages' numbers you have;
@@ -221,6 +225,10 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
     if literal_match is not None:
         f[F_LITERAL] = literal_match
     f[F_PARSE_FAILED] = float(bool(parse_failed))
+    if listener_top is not None:
+        f[F_LISTENER_TOP] = listener_top
+    if listener_ratio is not None:
+        f[F_LISTENER_RATIO] = listener_ratio
     f[F_WORD_OVERLAP] = overlap
     f[F_OVERLAP_FRAC] = overlap / len(set(cw)) if cw else 0.0
     f[F_TYPE_HANDLED] = float(world[name].type in types)
@@ -231,7 +239,8 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
 def candidates_for(observation, names: Iterable[str], *, parse_failed: bool = False,
                    **per_name: Mapping[str, float] | None) -> list[Candidate]:
     """Candidates for several objects; keyword arguments map a feature argument of `candidate_from_object`
-    (listener_prob, literal_prob, prior_prob, p_useful, plan_length, literal_match) to a dict name → value
+    (listener_prob, literal_prob, prior_prob, p_useful, plan_length, literal_match, listener_top, listener_ratio)
+    to a dict name → value
     (a name missing from a dict gets the neutral value)."""
     hd = handled(observation)
     cw = content_words(observation.sentence)
@@ -262,6 +271,7 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
     order = np.lexsort((-prior, -lit, -prag))
     chosen = [int(i) for i in order if prag[i] > 0 or lit[i] > 0 or prior[i] > 0][:k]
     names = [result.names[i] for i in chosen]
+    top = prag[chosen].max() if chosen else 0.0
     if parse_failed is None:
         parse_failed = getattr(result, "mode", "pragmatic") != "pragmatic"
     return candidates_for(
@@ -270,4 +280,6 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
         literal_prob={result.names[i]: lit[i] for i in chosen},
         prior_prob={result.names[i]: prior[i] for i in chosen},
         literal_match={result.names[i]: float(result.in_utterance[i]) for i in chosen},
+        listener_top={n: float(j == 0) for j, n in enumerate(names)},
+        listener_ratio={result.names[i]: (prag[i] / top if top > 0 else 0.0) for i in chosen},
         p_useful=p_useful, plan_length=plan_lengths)
