@@ -82,7 +82,7 @@ def test_utterance_set_relaxations_costs_truth():
 
 
 # -- a brute-force reference, written straight from the spec's definitions ----------------------------------
-def _reference_listen(world, rewards, said: dict, alpha=2.0, depth=10):
+def _reference_listen(world, rewards, said: dict, alpha=2.0, depth=10, joint=False):
     objs = {o.name: o for o in world}
 
     def obj_dict(o):
@@ -157,6 +157,11 @@ def _reference_listen(world, rewards, said: dict, alpha=2.0, depth=10):
         with np.errstate(divide="ignore"):
             S = np.exp(alpha * (np.log(L) - cost)).T
         S = (S / S.sum(axis=0)).T
+    if joint:  # P(m | g) · S_depth(u | m), unnormalised; by meaning content
+        if said not in utts:
+            return {}
+        u = utts.index(said)
+        return {frozenset(m.items()): pk[i] * S[i, u] for i, m in enumerate(kept)}
     L = pk[:, None] * S
     L = L / L.sum(axis=0)
     u = utts.index(said)
@@ -255,3 +260,50 @@ def test_listen_observation_and_posterior_adapter():
     res = listen_observation(bad, Posterior())
     assert "flux" in res.sentence_error and res.utterance.is_that and res.best() in ("book#0", "book#1")
     assert res.to_info()["sentence_error"] == res.sentence_error
+
+
+def test_per_goal_speakers_one_goal_equals_mixture():
+    rewards = {"book#0": 1.0, "book#1": 0.6, "box#0": 0.2}
+    a = listen("Give me that.", W, [(1.0, rewards)])
+    b = listen("Give me that.", W, [(1.0, rewards)], speakers="per-goal")
+    assert np.allclose(a.pragmatic, b.pragmatic) and np.allclose(b.goal_posterior, [1.0])
+
+
+def test_per_goal_speakers_equal_brute_force():
+    goals = [(0.6, {"book#0": 1.0, "book#1": 0.6, "box#0": 0.2}), (0.3, {"apple#0": 1.0, "carrot#0": 0.4}),
+             (0.1, {"lamp#0": 1.0})]
+    for sentence in ("Give me that.", "Give me the book.", "Give me the food."):
+        said = parse_sentence(sentence, W).to_dict()
+        joint, evidence = {}, []
+        for w, r in goals:
+            part = _reference_listen(W, r, said, joint=True)
+            evidence.append(w * sum(part.values()))
+            for m, v in part.items():
+                joint[m] = joint.get(m, 0.0) + w * v
+        total = sum(joint.values())
+        objs = {o.name: o for o in W}
+        expect = {n: sum(v for m, v in joint.items() if _A(Utterance.from_dict(dict(m))).count(n)) / total
+                  for n in objs if not objs[n].is_location}
+        res = listen(sentence, W, goals, speakers="per-goal")
+        for n, p in zip(res.names, res.pragmatic):
+            assert np.isclose(p, expect[n], atol=1e-9), (sentence, n, p, expect[n])
+        assert np.allclose(res.goal_posterior, np.array(evidence) / sum(evidence))
+
+
+def test_speak_end_to_end():
+    from symbolic_fiser.language import speak
+    rewards = {"book#0": 1.0, "book#1": 0.6, "box#0": 0.2}
+    a = speak(W, rewards, np.random.default_rng(3))
+    b = speak(W, rewards, np.random.default_rng(3))
+    assert a == b  # reproducible from the seed
+    seen = set()
+    for seed in range(40):
+        sp = speak(W, rewards, np.random.default_rng(seed))
+        assert set(sp.meant) <= set(rewards) and set(sp.meant) <= set(sp.in_utterance)
+        assert parse_sentence(sp.text, W).to_dict() == sp.utterance.to_dict() or \
+            sp.utterance.to_dict() in [r.to_dict() for r in parse_sentence(sp.text, W).readings()]
+        assert 1 <= sp.level <= 4
+        seen.add(sp.level)
+    assert len(seen) >= 2
+    assert speak(W, {"lamp#0": 1.0, "knife#0": 1.0}, np.random.default_rng(0)) is not None
+    assert speak(W, {}, np.random.default_rng(0)) is None

@@ -138,3 +138,11 @@ def test_listener_with_true_useful_objects_solves_levels_1_and_2(dev_episodes):
             continue
         res = listen(ep.observation.sentence, ep.observation.world, [(1.0, {n: 1.0 for n in t.useful})])
         assert res.best() in t.meant, ep.id
+
+
+@needs_dev
+def test_hardness_level_matches_dev(dev_episodes):
+    from symbolic_fiser.language import hardness_level
+    for ep in dev_episodes:
+        t = ep.truth
+        assert hardness_level(t.useful, t.meant, t.in_utterance, t.in_rsa_meaning) == t.level, ep.id

@@ -9,6 +9,7 @@ from .parser import SentenceError, parse_sentence, resolve
 from .rsa import (Pragmatics, RSATables, UtteranceSet, rsa_listener, rsa_speaker, rsa_tables, sample_meaning,
                   speaker)
 from .semantics import literal_objects, satisfies
+from .speaking import Spoken, hardness_level, speak
 from .surface import surface_text
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
@@ -16,5 +17,5 @@ __all__ = [
     "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Taxonomy",
     "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "listen", "listen_observation", "literal_objects", "meaning_prior",
     "meaning_priors", "mixture_from_posterior", "mixture_prior", "parse_sentence", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
-    "sample_meaning", "satisfies", "speaker", "surface_text",
+    "Spoken", "hardness_level", "sample_meaning", "satisfies", "speak", "speaker", "surface_text",
 ]

@@ -24,7 +24,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..world import World
-from .meanings import MeaningSpace, WorldFeatures, mixture_prior
+from .meanings import MeaningSpace, WorldFeatures, meaning_priors, mixture_prior
 from .parser import SentenceError, parse_sentence
 from .rsa import ALPHA, DEPTH, Pragmatics
 from .semantics import literal_objects
@@ -52,6 +52,7 @@ class ListenerResult:
     n_utterances: int = 0
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
     sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
+    goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
 
     def top(self, which: str = "pragmatic", rel_tol: float = TIE_TOL) -> list[str]:
         """The objects tied for the highest score (within `rel_tol`, so rounding does not break a tie), in
@@ -90,14 +91,36 @@ class ListenerResult:
                 "mode": self.mode, "utterance_index": self.utterance_index,
                 "n_meanings": self.n_meanings, "n_utterances": self.n_utterances,
                 "sentence_error": self.sentence_error,
+                "goal_posterior": None if self.goal_posterior is None else [float(x) for x in self.goal_posterior],
                 "table": self.table(k), "meanings": self.meaning_posterior[:k]}
+
+
+def _readings_found(utterance: Utterance, us) -> list[int]:
+    found: list[int] = []
+    if utterance.category is not None and utterance.level is None:
+        return found
+    for reading in utterance.readings():
+        i = us.index(reading)
+        if i is not None and i not in found:
+            found.append(i)
+    return found
 
 
 def listen(utterance: Utterance | str, world: World,
            mixture: Sequence[tuple[float, Mapping[str, float]]], alpha: float = ALPHA, depth: int = DEPTH,
-           features: WorldFeatures | None = None) -> ListenerResult:
+           features: WorldFeatures | None = None, speakers: str = "mixture",
+           max_goals: int = 32) -> ListenerResult:
     """The pragmatic listener's reading of `utterance` (or a sentence, parsed against `world`) in `world`, with
-    the context prior Σ_g w_g · P(m | g) given as ``[(w_g, rewards_g), ...]``."""
+    the context prior Σ_g w_g · P(m | g) given as ``[(w_g, rewards_g), ...]``.
+
+    ``speakers="mixture"`` (default, the issue's model): one RSA recursion whose prior is the mixture.
+    ``speakers="per-goal"``: the speaker of each goal reasons with that goal's own P(m | g), as in the
+    benchmark's generator, and the listener inverts the whole model:
+    L(m | u) ∝ Σ_g w_g · P(m | g) · S_depth^g(u | m) (the `max_goals` heaviest goals; exact for one goal).
+    Then ``goal_posterior`` is P(g | obs, u) ∝ w_g · Σ_m P(m | g) S^g(u | m), the goal posterior updated by
+    the sentence (in the order of `mixture`)."""
+    if speakers not in ("mixture", "per-goal"):
+        raise ValueError(f"speakers must be 'mixture' or 'per-goal', got {speakers!r}")
     if isinstance(utterance, str):
         utterance = parse_sentence(utterance, world)
     fx = features if features is not None else WorldFeatures(world)
@@ -106,21 +129,18 @@ def listen(utterance: Utterance | str, world: World,
     in_u = np.zeros(n, dtype=bool)
     in_u[[fx.index[o] for o in literal_objects(utterance, world)]] = True
 
-    weights = [float(w) for w, _ in mixture]
-    wmax = max(weights, default=0.0)
-    mixture = [(w, r) for w, r in mixture if wmax > 0 and float(w) > MIN_WEIGHT * wmax]
-    generators = set().union(*(r.keys() for _, r in mixture)) if mixture else set()
+    weights = np.array([float(w) for w, _ in mixture])
+    wmax = weights.max(initial=0.0)
+    live = [i for i, w in enumerate(weights) if wmax > 0 and w > MIN_WEIGHT * wmax]
+    used = [mixture[i] for i in live]
+    generators = set().union(*(r.keys() for _, r in used)) if used else set()
     space = MeaningSpace(world, generators=generators, features=fx)
-    prior_m = mixture_prior(space, mixture) if len(space) else np.zeros(0)
+    prior_m = mixture_prior(space, used) if len(space) else np.zeros(0)
     prior_o = space.extension.T.astype(np.float64) @ prior_m if len(space) else np.zeros(n)
 
     prag = Pragmatics(space, prior_m, alpha, depth)
     us = prag.utterances
-    found = []
-    for reading in utterance.readings() if (utterance.category is None or utterance.level is not None) else []:
-        i = us.index(reading)
-        if i is not None and i not in found:
-            found.append(i)
+    found = _readings_found(utterance, us)
     if not found:
         if in_u.any():
             mass = np.where(in_u, prior_o, 0.0)
@@ -133,16 +153,44 @@ def listen(utterance: Utterance | str, world: World,
                               n_meanings=len(prag.kept), n_utterances=len(us))
 
     cols = np.array(found)
-    lit = prag.tables.listener_at(cols, pragmatic=False)  # L_0(m | readings)
-    pr = prag.tables.listener_at(cols, pragmatic=True)  # L_depth(m | readings)
+    lit = np.zeros(len(space))
+    lit[prag.kept] = prag.tables.listener_at(cols, pragmatic=False)  # L_0(m | readings), mixture prior
+    goal_posterior = None
+    if speakers == "mixture":
+        pr = np.zeros(len(space))
+        pr[prag.kept] = prag.tables.listener_at(cols, pragmatic=True)  # L_depth(m | readings)
+    else:
+        pr, goal_posterior = _per_goal(space, used, live, len(mixture), utterance, alpha, depth, max_goals)
     if pr.sum() <= 0:
         pr = lit
-    ext = space.extension[prag.kept].T.astype(np.float64)  # N × Mk
+    ext = space.extension.T.astype(np.float64)  # N × M
     top = np.argsort(-pr)[:10]
-    meanings = [(str(space.description(int(prag.kept[j]))), float(pr[j])) for j in top if pr[j] > 0]
+    meanings = [(str(space.description(int(j))), float(pr[j])) for j in top if pr[j] > 0]
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
-                          n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings)
+                          n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings,
+                          goal_posterior=goal_posterior)
+
+
+def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,
+              max_goals: int):
+    """Σ_g w_g P(m | g) S^g(u | m) over the heaviest goals, normalised; and P(g | obs, u)."""
+    w = np.array([float(wt) for wt, _ in used])
+    P = meaning_priors(space, [r for _, r in used])
+    order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
+    joint = np.zeros(len(space))
+    evidence = np.zeros(n_goals)
+    for g in order:
+        prag = Pragmatics(space, P[g], alpha, depth)
+        cols = _readings_found(utterance, prag.utterances)
+        if not cols:
+            continue  # this goal's speaker never says it
+        v = prag.prior * prag.tables.speaker[:, cols].sum(axis=1)  # P(m | g) S^g(u | m)
+        joint[prag.kept] += w[g] * v
+        evidence[live[g]] = w[g] * v.sum()
+    total = joint.sum()
+    goal_posterior = evidence / evidence.sum() if evidence.sum() > 0 else None
+    return (joint / total if total > 0 else joint), goal_posterior
 
 
 def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float, Mapping[str, float]]]:
@@ -155,7 +203,8 @@ def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float
     return out
 
 
-def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH) -> ListenerResult:
+def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH,
+                       **kw) -> ListenerResult:
     """`listen` on an `Observation`'s sentence and current world. `context` is a mixture
     ``[(weight, rewards), ...]`` or a plan-recognition posterior (see `mixture_from_posterior`).
 
@@ -167,6 +216,6 @@ def listen_observation(observation, context, alpha: float = ALPHA, depth: int = 
         utterance = parse_sentence(observation.sentence, observation.world)
     except SentenceError as e:
         utterance, error = Utterance(), str(e)
-    result = listen(utterance, observation.world, mixture, alpha, depth)
+    result = listen(utterance, observation.world, mixture, alpha, depth, **kw)
     result.sentence_error = error
     return result
