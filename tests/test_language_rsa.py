@@ -307,3 +307,23 @@ def test_speak_end_to_end():
     assert len(seen) >= 2
     assert speak(W, {"lamp#0": 1.0, "knife#0": 1.0}, np.random.default_rng(0)) is not None
     assert speak(W, {}, np.random.default_rng(0)) is None
+
+
+def test_more_states_than_the_benchmark_has():
+    from symbolic_fiser.world import world_from_dict
+    w = world_from_dict({
+        "floor": {"class": "LOCATION", "subclass": "ontop", "type": "floor", "ability": [], "states": {}},
+        "box#0": {"class": "RECEPTACLE", "subclass": "box", "type": "box", "ability": ["has-inside"],
+                  "ontop": "floor", "states": {"open": True, "dusty": False, "color": "red", "size": "large",
+                                               "soaked": True}},
+        "box#1": {"class": "RECEPTACLE", "subclass": "box", "type": "box", "ability": ["has-inside"],
+                  "ontop": "floor", "states": {"open": True, "dusty": True, "color": "red", "size": "large",
+                                               "soaked": False}},
+    })
+    space = MeaningSpace(w)
+    assert space.index({"open": True, "dusty": False, "color": "red", "size": "large", "soaked": True,
+                        "type": "box", "ontop": "floor"}) is not None
+    res = listen("Give me the clean, not soaked box.", w, [(1.0, {"box#0": 1.0, "box#1": 1.0})])
+    assert res.mode == "no-referent"  # no object is clean and not soaked
+    res = listen("Give me the soaked one.", w, [(1.0, {"box#0": 1.0, "box#1": 1.0})])
+    assert res.mode == "pragmatic" and res.best() == "box#0"

@@ -16,7 +16,7 @@ enumerates only those, which is exact for the prior and much smaller than the fu
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -32,7 +32,7 @@ THRESHOLD = 1e-3  # meanings under this after normalising are dropped
 CLASS, SUBCLASS, TYPE, POSITION, STATE = 1, 2, 3, 4, 5
 _KIND = {"class": CLASS, "subclass": SUBCLASS, "type": TYPE, "inside": POSITION, "ontop": POSITION}
 LEVEL_NAMES = (None, "class", "subclass", "type")
-MAX_STATES = 4  # a receptacle has at most open, dusty, colour, size
+MAX_STATES = 4  # a benchmark receptacle has at most open, dusty, colour, size (more are allowed, just slower)
 
 
 class WorldFeatures:
@@ -48,7 +48,9 @@ class WorldFeatures:
         self.n_objects = len(movables) + len(locations)
         ids: dict[tuple[str, object], int] = {}
         # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
-        attrs = np.full((self.n_movable, 4 + MAX_STATES), -1, dtype=np.int64)
+        n_states = max((len(o.states) for o in movables), default=0)
+        self.max_states = max(n_states, MAX_STATES)
+        attrs = np.full((self.n_movable, 4 + self.max_states), -1, dtype=np.int64)
         self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
         feat_of: list[int] = []  # (feature, object) pairs of the membership matrix
         obj_of: list[int] = []
@@ -70,8 +72,6 @@ class WorldFeatures:
             self.parent[row[1]] = row[0]
             if j < self.n_movable:
                 st = row[4:] if o.relation is not None else row[3:]
-                if len(st) > MAX_STATES:
-                    raise ValueError(f"{o.name}: more than {MAX_STATES} states")
                 attrs[j, :3] = row[:3]
                 if o.relation is not None:
                     attrs[j, 3] = row[3]
@@ -119,6 +119,7 @@ class WorldFeatures:
         return Utterance.from_dict({self.keys[i][0]: self.keys[i][1] for i in row if i != self.pad})
 
 
+@lru_cache(maxsize=8)
 def _template(n_cat: int, n_rest: int) -> np.ndarray:
     """Index rows into [PAD, cat1..cat_n_cat, rest1..rest_n_rest]: one category option (or none) and any
     subset of the rest."""
@@ -128,10 +129,11 @@ def _template(n_cat: int, n_rest: int) -> np.ndarray:
             r = [c]
             r += [1 + n_cat + j if mask >> j & 1 else 0 for j in range(n_rest)]
             rows.append(r)
-    return np.array(rows, dtype=np.int64)
+    out = np.array(rows, dtype=np.int64)
+    out.setflags(write=False)
+    return out
 
 
-_MEANING_TEMPLATE = _template(3, 1 + MAX_STATES)  # category ∈ {none, class, subclass, type}; position; states
 
 
 def _unique_rows(rows: np.ndarray) -> np.ndarray:
@@ -167,7 +169,8 @@ class MeaningSpace:
             gen = np.array(sorted({fx.index[n] for n in generators if n in fx.index}), dtype=np.int64)
         pad = np.full((len(gen), 1), fx.pad, dtype=np.int64)
         values = np.concatenate([pad, fx.attrs[gen]], axis=1)  # [PAD, class, subclass, type, pos, states...]
-        rows = values[:, _MEANING_TEMPLATE].reshape(-1, _MEANING_TEMPLATE.shape[1])
+        template = _template(3, 1 + fx.max_states)  # category ∈ {none, class, subclass, type}; position; states
+        rows = values[:, template].reshape(-1, template.shape[1])
         self.rows = _unique_rows(rows)
         kind = fx.kind[self.rows]
         self.n_keys = (self.rows != fx.pad).sum(axis=1)

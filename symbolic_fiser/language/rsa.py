@@ -16,7 +16,7 @@ S ∝ L^α · e^{−α·Cost}, which needs no logarithm: each step renormalises,
 """
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -27,7 +27,14 @@ ALPHA = 2.0  # speaker rationality (benchmark: BETA_query2)
 DEPTH = 10
 LEVEL_COSTS = np.array([0.0, 0.0, 1.0, 2.0])  # none, class, subclass, type
 
-_SUBSETS = np.array([[mask >> j & 1 for j in range(5)] for mask in range(32)], dtype=bool)  # of ≤ 5 other keys
+
+
+@lru_cache(maxsize=8)
+def _subsets(n: int) -> np.ndarray:
+    """Every subset of n items, as a (2^n × n) boolean matrix."""
+    out = np.array([[mask >> j & 1 for j in range(n)] for mask in range(1 << n)], dtype=bool).reshape(-1, n)
+    out.setflags(write=False)
+    return out
 
 
 class RSATables:
@@ -126,7 +133,7 @@ class UtteranceSet:
         is_cat = (kind >= CLASS) & (kind <= TYPE)
         cat = np.where(is_cat, mrows, pad).min(axis=1)  # the category feature (at most one), else PAD
         rest = np.where(is_cat, pad, mrows)
-        rest = np.sort(rest, axis=1)[:, :5]
+        rest = np.sort(rest, axis=1)[:, :max(mrows.shape[1] - 1, 0)]  # the non-category keys (≤ one per row)
         anc = fx.ancestors[cat]  # (subclass, class) above the category
         cat_kind = fx.kind[cat]
         cls = np.where(cat_kind == CLASS, cat, anc[:, 1])
@@ -151,8 +158,9 @@ class UtteranceSet:
 
         cat_codes = code(np.stack([np.full(len(mrows), pad), cls, sub, typ], axis=1)[:, :, None])  # Mk × 4 × W
         rest_bits = code(rest[:, :, None])  # Mk × 5 × W
-        rest_codes = np.bitwise_or.reduce(np.where(_SUBSETS[None, :, :, None], rest_bits[:, None, :, :],
-                                                   np.uint64(0)), axis=2)  # Mk × 32 × W
+        subsets = _subsets(rest.shape[1])[None, :, :, None]
+        rest_codes = np.bitwise_or.reduce(np.where(subsets, rest_bits[:, None, :, :], np.uint64(0)),
+                                          axis=2)  # Mk × 2^keys × W
         all_codes = (cat_codes[:, :, None, :] | rest_codes[:, None, :, :]).reshape(-1, n_words)
         codes = _unique_codes(all_codes)
         bits = np.unpackbits(np.ascontiguousarray(codes.astype("<u8")).view(np.uint8), axis=1, bitorder="little")
