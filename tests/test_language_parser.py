@@ -117,10 +117,23 @@ def test_syntax_errors_name_column_and_expected(text, column, words):
     ("Give me the one in the small red box (box 0).", "box#0 is not small"),
     ("Give me the one in the large box (tray 0).", "does not name a box"),
     ("Give me the one in the book (book 1).", "not a container"),
+    ("Give me the the.", "'the' cannot be a category word"),
+    ("Give me the one in the one.", "'one' cannot be a container"),
 ])
 def test_semantic_errors(text, fragment):
     with pytest.raises(SentenceError) as e:
         p(text)
+    assert fragment in str(e.value)
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("Give me the the.", "'the' cannot be a category word"),
+    ("Give me the that.", "'that' cannot be a category word"),
+    ("Give me the one on the tray (the 0).", "'the' cannot be a container"),
+])
+def test_keywords_are_not_words_without_a_world(text, fragment):
+    with pytest.raises(SentenceError) as e:
+        parse_sentence(text)
     assert fragment in str(e.value)
 
 
@@ -200,3 +213,26 @@ def test_surface_text_is_the_benchmarks_on_dev(dev_episodes):
         text = surface_text(u, w, rng)
         assert body.sub("", text.lower()) == body.sub("", ep.observation.sentence.lower()), ep.id
         assert parse_sentence(text, w).to_dict() == u.to_dict()
+
+
+def test_cli_parse(capsys):
+    import json
+
+    from symbolic_fiser.cli import main
+    assert main(["parse", "Can you give me the clean, small receptacle in the cabinet."]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["readings"][0] == {"class": "RECEPTACLE", "inside": "cabinet", "dusty": False, "size": "small"}
+    assert main(["parse", "Give me the the."]) == 2
+    assert "cannot be a category word" in capsys.readouterr().err
+
+
+@needs_dev
+def test_cli_parse_episode(capsys):
+    import json
+
+    from conftest import dev_files
+    from symbolic_fiser.cli import main
+    f = dev_files()[0]
+    assert main(["parse", "--episode", str(f)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert isinstance(out["objects"], list)

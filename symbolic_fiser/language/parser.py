@@ -120,6 +120,18 @@ def _start(tok: Token) -> int | None:
     return tok.start_pos
 
 
+@lru_cache(maxsize=1)
+def _reserved() -> frozenset[str]:
+    """The grammar's keywords: never a category or container word (the contextual lexer would let "the the"
+    through as a category word "the")."""
+    return frozenset(t.pattern.value for t in _lark().terminals if t.pattern.type == "str")
+
+
+def _check_word(word: str, text: str, tok: Token, what: str) -> None:
+    if word in _reserved():
+        raise SentenceError(text, _start(tok), f"{word!r} cannot be {what}")
+
+
 def _build(tree: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Utterance:
     description = next(c for c in tree.children if isinstance(c, Tree) and c.data in ("that", "the"))
     if description.data == "that":
@@ -150,6 +162,7 @@ def _build(tree: Tree, text: str, world: World | None, taxonomy: Taxonomy | None
             pass
         elif part.data == "category":
             tok = part.children[0]
+            _check_word(str(tok), text, tok, "a category word")
             category, level, other_levels = _category(str(tok), text, _start(tok), taxonomy)
         elif part.data == "position":
             relation, container = _position(part, text, world)
@@ -192,10 +205,12 @@ def _position(part: Tree, text: str, world: World | None) -> tuple[str, str]:
         elif isinstance(c, Token) and c.type == "WORD":
             word_tok = c
     ctype = str(word_tok)
+    _check_word(ctype, text, word_tok, "a container")
     name = ctype
     if label is not None:
         ltype = next(t for t in label.children if isinstance(t, Token) and t.type == "WORD")
         lnum = next(t for t in label.children if isinstance(t, Token) and t.type == "INT")
+        _check_word(str(ltype), text, ltype, "a container")
         if str(ltype) != ctype:
             raise SentenceError(text, _start(ltype), f"the id ({ltype} {lnum}) does not name a {ctype}")
         name = f"{ctype}#{int(str(lnum))}"
