@@ -38,7 +38,7 @@ def main(argv=None) -> int:
     hits = collections.defaultdict(lambda: collections.defaultdict(list))
     modes = collections.Counter()
     parse_ok = au_ok = 0
-    times, parse_times, sizes = [], [], []
+    times, cpu_times, parse_times, sizes = [], [], [], []
     for f in files:
         ep = load_episode(f)
         obs, truth = ep.observation, ep.truth
@@ -48,12 +48,14 @@ def main(argv=None) -> int:
         parse_ok += u.to_dict() == truth.utterance[1]
         au_ok += sorted(literal_objects(u, obs.world)) == sorted(truth.in_utterance)
         mixture = [(1.0, {n: 1.0 for n in truth.useful})]
-        best = float("inf")
+        best = cpu_best = float("inf")
         for _ in range(max(args.repeat, 1)):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             res = listen(u, obs.world, mixture, features=WorldFeatures(obs.world))
             best = min(best, time.perf_counter() - t0)
+            cpu_best = min(cpu_best, time.process_time() - c0)
         times.append(best)
+        cpu_times.append(cpu_best)
         modes[res.mode] += 1
         sizes.append((res.n_meanings, res.n_utterances))
         meant = set(truth.meant)
@@ -75,6 +77,9 @@ def main(argv=None) -> int:
     ms = sorted(t * 1e3 for t in times)
     print(f"listen() incl. world features, best of {args.repeat}: median {statistics.median(ms):.2f} ms, "
           f"p90 {ms[int(0.9 * (n - 1))]:.2f} ms, max {ms[-1]:.2f} ms")
+    cpu = sorted(t * 1e3 for t in cpu_times)
+    print(f"  the same in CPU time (less sensitive to a busy machine): median {statistics.median(cpu):.2f} ms, "
+          f"p90 {cpu[int(0.9 * (n - 1))]:.2f} ms, max {cpu[-1]:.2f} ms")
     print(f"parse_sentence: median {statistics.median(parse_times) * 1e3:.3f} ms")
     kept = sorted(s[0] for s in sizes)
     utts = sorted(s[1] for s in sizes)
