@@ -327,3 +327,21 @@ def test_more_states_than_the_benchmark_has():
     assert res.mode == "no-referent"  # no object is clean and not soaked
     res = listen("Give me the soaked one.", w, [(1.0, {"box#0": 1.0, "box#1": 1.0})])
     assert res.mode == "pragmatic" and res.best() == "box#0"
+
+
+@pytest.mark.parametrize("depth", [0, 1, 2, 10])
+def test_sparse_and_dense_recursions_agree(depth):
+    rng = np.random.default_rng(depth)
+    M, U = 60, 90
+    truth = rng.random((M, U)) < 0.08
+    truth[:, 0] = True  # "that"
+    prior = rng.random(M) * (rng.random(M) < 0.8)
+    prior /= prior.sum()
+    costs = rng.integers(-1, 5, U).astype(float)
+    d = rsa_tables(prior, truth, costs, depth=depth, method="dense")
+    s = rsa_tables(prior, truth, costs, depth=depth, method="sparse")
+    assert np.allclose(d.speaker, s.speaker, atol=1e-12)
+    assert np.allclose(d.pragmatic, s.pragmatic, atol=1e-12)
+    cols = [0, 5]
+    assert np.allclose(d.listener_at(cols), s.listener_at(cols), atol=1e-12)
+    assert np.allclose(s.speaker_columns(cols), d.speaker[:, cols].sum(axis=1))

@@ -32,6 +32,7 @@ from .utterance import Utterance
 
 TIE_TOL = 1e-9  # scores this close (relatively) are a tie
 MIN_WEIGHT = 1e-9  # goals lighter than this (relative to the heaviest) are left out of the mixture
+MIN_PRIOR = 1e-6  # meanings under this mixed prior are left out of the RSA recursion
 
 
 @dataclass
@@ -109,7 +110,7 @@ def _readings_found(utterance: Utterance, us) -> list[int]:
 def listen(utterance: Utterance | str, world: World,
            mixture: Sequence[tuple[float, Mapping[str, float]]], alpha: float = ALPHA, depth: int = DEPTH,
            features: WorldFeatures | None = None, speakers: str = "mixture",
-           max_goals: int = 32) -> ListenerResult:
+           max_goals: int = 32, min_prior: float = MIN_PRIOR) -> ListenerResult:
     """The pragmatic listener's reading of `utterance` (or a sentence, parsed against `world`) in `world`, with
     the context prior Σ_g w_g · P(m | g) given as ``[(w_g, rewards_g), ...]``.
 
@@ -118,7 +119,11 @@ def listen(utterance: Utterance | str, world: World,
     benchmark's generator, and the listener inverts the whole model:
     L(m | u) ∝ Σ_g w_g · P(m | g) · S_depth^g(u | m) (the `max_goals` heaviest goals; exact for one goal).
     Then ``goal_posterior`` is P(g | obs, u) ∝ w_g · Σ_m P(m | g) S^g(u | m), the goal posterior updated by
-    the sentence (in the order of `mixture`)."""
+    the sentence (in the order of `mixture`).
+
+    Meanings whose mixed prior is under `min_prior` (1e-6: a thousand times below the benchmark's own cut of
+    0.001 per goal) are dropped before the recursion: a posterior spread over hundreds of goals would otherwise
+    bring thousands of nearly impossible meanings and utterances into it."""
     if speakers not in ("mixture", "per-goal"):
         raise ValueError(f"speakers must be 'mixture' or 'per-goal', got {speakers!r}")
     if isinstance(utterance, str):
@@ -136,6 +141,9 @@ def listen(utterance: Utterance | str, world: World,
     generators = set().union(*(r.keys() for _, r in used)) if used else set()
     space = MeaningSpace(world, generators=generators, features=fx)
     prior_m = mixture_prior(space, used) if len(space) else np.zeros(0)
+    if min_prior > 0 and prior_m.sum() > 0:
+        prior_m = np.where(prior_m >= min_prior, prior_m, 0.0)
+        prior_m /= prior_m.sum()
     prior_o = space.extension.T.astype(np.float64) @ prior_m if len(space) else np.zeros(n)
 
     prag = Pragmatics(space, prior_m, alpha, depth)
@@ -185,7 +193,7 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
         cols = _readings_found(utterance, prag.utterances)
         if not cols:
             continue  # this goal's speaker never says it
-        v = prag.prior * prag.tables.speaker[:, cols].sum(axis=1)  # P(m | g) S^g(u | m)
+        v = prag.prior * prag.tables.speaker_columns(cols)  # P(m | g) S^g(u | m)
         joint[prag.kept] += w[g] * v
         evidence[live[g]] = w[g] * v.sum()
     total = joint.sum()

@@ -218,10 +218,23 @@ def meaning_priors(space: MeaningSpace, rewards_list: Sequence[Mapping[str, floa
         return np.zeros((0, M))
     R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
     useful = ~np.isnan(R)
-    ext = space.extension.astype(np.float64)
-    count = ext.sum(axis=1)  # ≥ 1: a meaning matches the object it was made from
-    useless_hits = ext @ (~useful).T.astype(np.float64)  # M × G
-    mean = (ext @ np.where(useful, R, 0.0).T) / count[:, None]
+    ext = space.extension
+    count = ext.sum(axis=1).astype(np.float64)  # ≥ 1: a meaning matches the object it was made from
+    # Only the objects useful for some goal can make a meaning possible: work on those columns, one
+    # matrix-vector product per goal (a matrix product would be multi-threaded by BLAS, which on a busy
+    # machine costs far more than it saves at these sizes).
+    cols = np.flatnonzero(useful.any(axis=0))
+    outside = ext[:, np.setdiff1d(np.arange(ext.shape[1]), cols)].any(axis=1)  # matches a never-useful object
+    E = ext[:, cols].astype(np.float64)
+    G = len(rewards_list)
+    useless_hits = np.empty((M, G))
+    total_reward = np.empty((M, G))
+    for g in range(G):
+        u = useful[g, cols]
+        useless_hits[:, g] = E @ (~u).astype(np.float64)
+        total_reward[:, g] = E @ np.where(u, R[g, cols], 0.0)
+    useless_hits += outside[:, None]
+    mean = total_reward / count[:, None]
     possible = (useless_hits == 0) & ~space.touches_location[:, None]
     logit = beta * (mean - key_cost * (space.n_keys[:, None] - 1))
     logit = np.where(possible, logit, -np.inf)

@@ -26,6 +26,7 @@ from .utterance import Utterance
 ALPHA = 2.0  # speaker rationality (benchmark: BETA_query2)
 DEPTH = 10
 LEVEL_COSTS = np.array([0.0, 0.0, 1.0, 2.0])  # none, class, subclass, type
+FLOOR = 1e-100  # speaker probabilities below FLOOR × the row's best are set to 0
 
 
 
@@ -39,13 +40,25 @@ def _subsets(n: int) -> np.ndarray:
 
 class RSATables:
     """The recursion's results, all (meanings × utterances): ``speaker`` = S_depth; ``literal`` = L_0 and
-    ``pragmatic`` = L_depth are formed on first use (`listener_at` gives a few columns only)."""
+    ``pragmatic`` = L_depth are formed on first use (`listener_at` gives a few columns only). The sparse
+    recursion keeps S_depth as (meaning, utterance, value) triples and forms the dense table only if asked."""
 
-    def __init__(self, prior: np.ndarray, truth: np.ndarray, speaker: np.ndarray, depth: int):
+    def __init__(self, prior: np.ndarray, truth: np.ndarray, depth: int, speaker: np.ndarray | None = None,
+                 triples: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None):
         self.prior = prior
         self.truth = truth
-        self.speaker = speaker
         self.depth = depth
+        self._speaker = speaker
+        self.triples = triples
+
+    @property
+    def speaker(self) -> np.ndarray:
+        if self._speaker is None:
+            m, u, v = self.triples
+            S = np.zeros(self.truth.shape)
+            S[m, u] = v
+            self._speaker = S
+        return self._speaker
 
     def _listener(self, S: np.ndarray) -> np.ndarray:
         L = self.prior[:, None] * S
@@ -60,38 +73,85 @@ class RSATables:
     def pragmatic(self) -> np.ndarray:
         return self._listener(self.speaker) if self.depth else self.literal
 
+    def speaker_columns(self, columns) -> np.ndarray:
+        """Σ over `columns` of S_depth(u | m), per meaning (M,)."""
+        columns = np.asarray(list(columns), dtype=np.int64)
+        if self._speaker is None and self.triples is not None:
+            m, u, v = self.triples
+            keep = np.isin(u, columns)
+            return np.bincount(m[keep], weights=v[keep], minlength=len(self.prior))
+        return self.speaker[:, columns].sum(axis=1)
+
     def listener_at(self, columns, pragmatic: bool = True) -> np.ndarray:
         """L(m | said) for a said text whose readings are `columns`: ∝ P(m) · Σ_readings S(u | m)."""
-        S = self.speaker if pragmatic and self.depth else self.truth
-        v = self.prior * S[:, list(columns)].sum(axis=1)
+        if pragmatic and self.depth:
+            v = self.prior * self.speaker_columns(columns)
+        else:
+            v = self.prior * self.truth[:, list(columns)].sum(axis=1)
         total = v.sum()
         return v / total if total > 0 else v
 
 
 def rsa_tables(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
-               depth: int = DEPTH) -> RSATables:
+               depth: int = DEPTH, method: str = "auto") -> RSATables:
     """The RSA recursion. `prior_m` (M,), `truth` (M × U, truth[m, u] = u ⊨ m), `costs` (U,).
 
     Meanings with prior 0 get zero rows; an utterance true of no meaning with prior gets a zero column.
     Computed without forming every L_k: with c_k(u) = Σ_m P(m) S_k(u | m),
-    S_{k+1}(u | m) ∝ (P(m) S_k(u | m) / c_k(u))^α e^{−α Cost(u)} ∝ S_k(u | m)^α · e^{−α Cost(u)} / c_k(u)^α
-    (P(m)^α is constant along a row and goes with the row normalisation)."""
+    S_{k+1}(u | m) ∝ (P(m) S_k(u | m) / c_k(u))^α e^{−α Cost(u)} ∝ (S_k(u | m) / c_k(u))^α · e^{−α Cost(u)}
+    (P(m)^α is constant along a row and goes with the row normalisation).
+
+    S_k is zero wherever u ⊨ m is false, and the truth table is sparse (about 1 % of the entries on a big
+    scene), so ``method="sparse"`` runs the recursion on the true (m, u) pairs only; ``"dense"`` on the full
+    tables; ``"auto"`` picks sparse when under a quarter of the entries are true and the table is not tiny."""
     P = np.asarray(prior_m, dtype=np.float64)
     live = P > 0
     S0 = np.asarray(truth, dtype=np.float64) * live[:, None]
-    S = S0
     weight = np.exp(-alpha * np.asarray(costs, dtype=np.float64))
+    if method == "auto":
+        method = "sparse" if S0.size > 4096 and np.count_nonzero(S0) < 0.25 * S0.size else "dense"
+    if method == "sparse":
+        return RSATables(P, S0, depth, triples=_sparse_recursion(P, S0, weight, alpha, depth))
+    if method != "dense":
+        raise ValueError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    S = S0
     square = alpha == 2.0
     for k in range(depth):
         c = P @ S
-        scale = np.where(c > 0, weight / np.where(c > 0, c, 1.0) ** alpha, 0.0)
-        S = (S * S if square else S ** alpha) * scale[None, :]
+        R = S / np.where(c > 0, c, 1.0)[None, :]  # L_k(m | u) / P(m): at most 1 / P(m), no overflow
+        S = (R * R if square else R ** alpha) * weight[None, :]
+        # Drop what is 1e-100 times below a row's best utterance: doubly-exponential decay would otherwise
+        # reach subnormal floats, on which arithmetic is ~100 times slower; the dropped part cannot matter.
+        S[S < FLOOR * S.max(axis=1, keepdims=True)] = 0.0
         row = S.sum(axis=1)
         S /= np.where(row > 0, row, 1.0)[:, None]
     if depth == 0:  # the literal speaker, normalised for sampling
         row = S.sum(axis=1)
         S = S / np.where(row > 0, row, 1.0)[:, None]
-    return RSATables(P, S0, S, depth)
+    return RSATables(P, S0, depth, speaker=S)
+
+
+def _sparse_recursion(P: np.ndarray, S0: np.ndarray, weight: np.ndarray, alpha: float, depth: int):
+    """The same recursion on the nonzero (m, u) pairs of S0, in row-major order."""
+    M, U = S0.shape
+    m, u = np.nonzero(S0)
+    v = S0[m, u]
+    if len(m) == 0:
+        return m, u, v
+    _, starts, pos = np.unique(m, return_index=True, return_inverse=True)  # m is sorted: rows are runs
+    Pm, w = P[m], weight[u]
+    square = alpha == 2.0
+    for k in range(depth):
+        c = np.bincount(u, weights=Pm * v, minlength=U)
+        R = v / np.where(c > 0, c, 1.0)[u]
+        v = (R * R if square else R ** alpha) * w
+        v[v < FLOOR * np.maximum.reduceat(v, starts)[pos]] = 0.0
+        row = np.add.reduceat(v, starts)
+        v /= np.where(row > 0, row, 1.0)[pos]
+    if depth == 0:
+        row = np.add.reduceat(v, starts)
+        v = v / np.where(row > 0, row, 1.0)[pos]
+    return m, u, v
 
 
 def rsa_listener(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
