@@ -210,43 +210,53 @@ def _reward_matrix(space: MeaningSpace, rewards_list: Sequence[Mapping[str, floa
     return R
 
 
+def prior_pairs(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]], beta: float = BETA,
+                key_cost: float = KEY_COST, threshold: float = THRESHOLD):
+    """P(m | g) for several goals, sparse: arrays (goal, meaning, p) of the nonzero entries, sorted by goal.
+
+    A meaning is possible for g when every object it matches is useful for g: counting, for each goal, the
+    useful objects inside each meaning (through the meanings that contain each object) and comparing with the
+    meaning's size needs work only in proportion to the useful objects, not goals × meanings × objects."""
+    M, G = len(space), len(rewards_list)
+    empty = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
+    if M == 0 or G == 0:
+        return empty
+    R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
+    g_of, o_of = np.nonzero(~np.isnan(R))
+    if len(g_of) == 0:
+        return empty
+    r_of = R[g_of, o_of]
+    ext = space.extension
+    count = ext.sum(axis=1)  # ≥ 1: a meaning matches the object it was made from
+    obj, mea = np.nonzero(ext.T)  # (object, meaning) pairs, by object
+    start = np.searchsorted(obj, np.arange(ext.shape[1] + 1))
+    lens = start[o_of + 1] - start[o_of]
+    total = int(lens.sum())
+    first = np.repeat(start[o_of] - (np.cumsum(lens) - lens), lens) + np.arange(total)
+    key = np.repeat(g_of, lens) * M + mea[first]  # (goal, meaning) of each useful object in each meaning
+    hits = np.bincount(key, minlength=G * M)
+    reward = np.bincount(key, weights=np.repeat(r_of, lens), minlength=G * M)
+    pair = np.flatnonzero((hits == np.tile(count, G)) & np.tile(~space.touches_location, G))
+    gi, mi = pair // M, pair % M
+    if len(pair) == 0:
+        return empty
+    logit = beta * (reward[pair] / count[mi] - key_cost * (space.n_keys[mi] - 1))
+    _, starts, pos = np.unique(gi, return_index=True, return_inverse=True)
+    p = np.exp(logit - np.maximum.reduceat(logit, starts)[pos])
+    p /= np.add.reduceat(p, starts)[pos]
+    p[p < threshold] = 0.0
+    p /= np.add.reduceat(p, starts)[pos]  # the best meaning of a goal always survives the cut
+    keep = p > 0
+    return gi[keep], mi[keep], p[keep]
+
+
 def meaning_priors(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]],
                    beta: float = BETA, key_cost: float = KEY_COST, threshold: float = THRESHOLD) -> np.ndarray:
     """P(m | g) for several goals at once: (G × M). A goal with no possible meaning gets a row of zeros."""
-    M = len(space)
-    if not rewards_list:
-        return np.zeros((0, M))
-    R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
-    useful = ~np.isnan(R)
-    ext = space.extension
-    count = ext.sum(axis=1).astype(np.float64)  # ≥ 1: a meaning matches the object it was made from
-    # Only the objects useful for some goal can make a meaning possible: work on those columns, one
-    # matrix-vector product per goal (a matrix product would be multi-threaded by BLAS, which on a busy
-    # machine costs far more than it saves at these sizes).
-    cols = np.flatnonzero(useful.any(axis=0))
-    outside = ext[:, np.setdiff1d(np.arange(ext.shape[1]), cols)].any(axis=1)  # matches a never-useful object
-    E = ext[:, cols].astype(np.float64)
-    G = len(rewards_list)
-    useless_hits = np.empty((M, G))
-    total_reward = np.empty((M, G))
-    for g in range(G):
-        u = useful[g, cols]
-        useless_hits[:, g] = E @ (~u).astype(np.float64)
-        total_reward[:, g] = E @ np.where(u, R[g, cols], 0.0)
-    useless_hits += outside[:, None]
-    mean = total_reward / count[:, None]
-    possible = (useless_hits == 0) & ~space.touches_location[:, None]
-    logit = beta * (mean - key_cost * (space.n_keys[:, None] - 1))
-    logit = np.where(possible, logit, -np.inf)
-    top = logit.max(axis=0)
-    top = np.where(np.isfinite(top), top, 0.0)
-    p = np.exp(logit - top)
-    total = p.sum(axis=0)
-    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
-    p[p < threshold] = 0.0
-    total = p.sum(axis=0)
-    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
-    return p.T
+    out = np.zeros((len(rewards_list), len(space)))
+    gi, mi, p = prior_pairs(space, rewards_list, beta, key_cost, threshold)
+    out[gi, mi] = p
+    return out
 
 
 def meaning_prior(space: MeaningSpace, rewards: Mapping[str, float], beta: float = BETA,
@@ -262,8 +272,10 @@ def mixture_prior(space: MeaningSpace, mixture: Sequence[tuple[float, Mapping[st
     if not mixture:
         return np.zeros(len(space))
     w = np.array([float(wt) for wt, _ in mixture])
-    P = meaning_priors(space, [r for _, r in mixture], **kw)
-    w = np.where(P.sum(axis=1) > 0, w, 0.0)
+    gi, mi, p = prior_pairs(space, [r for _, r in mixture], **kw)
+    has = np.zeros(len(w), dtype=bool)
+    has[gi] = True
+    w = np.where(has, w, 0.0)
     if w.sum() <= 0:
         return np.zeros(len(space))
-    return (w / w.sum()) @ P
+    return np.bincount(mi, weights=(w / w.sum())[gi] * p, minlength=len(space))

@@ -166,17 +166,20 @@ def rsa_speaker(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha
     return rsa_tables(prior_m, truth, costs, alpha, depth).speaker
 
 
-def _unique_codes(codes: np.ndarray) -> np.ndarray:
-    """Distinct rows of a (n × words) uint64 array (lexicographic order)."""
+def _unique_codes(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct rows of a (n × words) uint64 array (lexicographic order), and each row's index among them."""
     if codes.shape[1] == 1:
-        return np.unique(codes[:, 0])[:, None]
+        uniq, inverse = np.unique(codes[:, 0], return_inverse=True)
+        return uniq[:, None], inverse.reshape(-1)
     if len(codes) == 0:
-        return codes
+        return codes, np.zeros(0, dtype=np.int64)
     order = np.lexsort(codes.T[::-1])
     ordered = codes[order]
     keep = np.ones(len(ordered), dtype=bool)
     keep[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
-    return ordered[keep]
+    inverse = np.empty(len(codes), dtype=np.int64)
+    inverse[order] = np.cumsum(keep) - 1
+    return ordered[keep], inverse
 
 
 class UtteranceSet:
@@ -222,7 +225,7 @@ class UtteranceSet:
         rest_codes = np.bitwise_or.reduce(np.where(subsets, rest_bits[:, None, :, :], np.uint64(0)),
                                           axis=2)  # Mk × 2^keys × W
         all_codes = (cat_codes[:, :, None, :] | rest_codes[:, None, :, :]).reshape(-1, n_words)
-        codes = _unique_codes(all_codes)
+        codes, inverse = _unique_codes(all_codes)
         bits = np.unpackbits(np.ascontiguousarray(codes.astype("<u8")).view(np.uint8), axis=1, bitorder="little")
         bits = bits[:, :len(used)].astype(bool)  # U × F: the features of each utterance
         r, c = np.nonzero(bits)
@@ -237,9 +240,10 @@ class UtteranceSet:
         self.n_keys = n_keys
         self.level = level
         self.costs = (n_keys - 1) + LEVEL_COSTS[level]
-        # truth: the features of u ⊆ the features implied by m (its own + the ancestors of its category)
-        implied = code(every)  # Mk × W
-        self.truth = ~np.any((~implied)[:, None, :] & codes[None, :, :], axis=2)  # Mk × U
+        # truth: u ⊨ m exactly when u is one of m's relaxations, which are the codes made from m's own row
+        truth = np.zeros((len(mrows), len(codes)), dtype=bool)
+        truth[np.repeat(np.arange(len(mrows)), all_codes.shape[0] // max(len(mrows), 1)), inverse] = True
+        self.truth = truth  # Mk × U
         self._col = col
 
     def __len__(self) -> int:
