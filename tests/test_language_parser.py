@@ -236,3 +236,15 @@ def test_cli_parse_episode(capsys):
     assert main(["parse", "--episode", str(f)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert isinstance(out["objects"], list)
+
+
+@needs_dev
+def test_explain_has_the_listener_section(capsys):
+    import json
+
+    from conftest import dev_files
+    from symbolic_fiser.cli import main
+    assert main(["explain", str(dev_files()[0]), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["listener"]["mode"] in ("pragmatic", "literal-fallback", "no-referent")
+    assert data["listener"]["table"] and {"object", "prior", "literal", "pragmatic"} <= set(data["listener"]["table"][0])
