@@ -345,3 +345,10 @@ def test_sparse_and_dense_recursions_agree(depth):
     cols = [0, 5]
     assert np.allclose(d.listener_at(cols), s.listener_at(cols), atol=1e-12)
     assert np.allclose(s.speaker_columns(cols), d.speaker[:, cols].sum(axis=1))
+
+
+@pytest.mark.parametrize("mixture", [[], [(0.0, {"book#0": 1.0})], [(1.0, {"nonexistent#3": 1.0})], [(1.0, {})]])
+def test_listen_without_usable_context_reads_the_words(mixture):
+    res = listen("Give me the book.", W, mixture)
+    assert res.mode == "literal-fallback" and res.n_meanings == 0
+    assert set(res.top()) == {"book#0", "book#1"}  # uniform over A(u)
