@@ -4,7 +4,7 @@
     world + rewards per goal ──MeaningSpace / meaning_prior──▶ P(m | g) ──rsa──▶ listen() ▶ ListenerResult
 """
 from .listener import ListenerResult, listen, listen_observation, mixture_from_posterior
-from .meanings import MeaningSpace, WorldFeatures, meaning_prior, meaning_priors, mixture_prior
+from .meanings import MeaningSpace, WorldFeatures, meaning_prior, meaning_priors, mixture_prior, prior_pairs
 from .parser import SentenceError, parse_sentence, resolve
 from .rsa import (Pragmatics, RSATables, UtteranceSet, rsa_listener, rsa_speaker, rsa_tables, sample_meaning,
                   speaker)
@@ -14,8 +14,9 @@ from .surface import surface_text
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
 __all__ = [
-    "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Taxonomy",
-    "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "listen", "listen_observation", "literal_objects", "meaning_prior",
-    "meaning_priors", "mixture_from_posterior", "mixture_prior", "parse_sentence", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
-    "Spoken", "hardness_level", "sample_meaning", "satisfies", "speak", "speaker", "surface_text",
+    "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Spoken", "Taxonomy",
+    "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "hardness_level", "listen",
+    "listen_observation", "literal_objects", "meaning_prior", "meaning_priors", "mixture_from_posterior",
+    "mixture_prior", "parse_sentence", "prior_pairs", "resolve", "rsa_listener", "rsa_speaker", "rsa_tables",
+    "sample_meaning", "satisfies", "speak", "speaker", "surface_text",
 ]

@@ -15,7 +15,6 @@ enumerates only those, which is exact for the prior and much smaller than the fu
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property, lru_cache
 from typing import Iterable, Mapping, Sequence
 

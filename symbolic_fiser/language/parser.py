@@ -243,8 +243,8 @@ def _resolve_container(world: World, text: str, tok: Token, ctype: str, name: st
     if holds is None:
         raise SentenceError(text, pos, f"{obj.name} is not a container")
     if holds != relation:
-        prep = "in" if holds == "inside" else "on"
-        raise SentenceError(text, pos, f"things are {prep} the {ctype}, not {'in' if relation == 'inside' else 'on'} it")
+        have, said = ("in" if holds == "inside" else "on"), ("in" if relation == "inside" else "on")
+        raise SentenceError(text, pos, f"things are {have} the {ctype}, not {said} it")
     return obj.name
 
 
