@@ -1,0 +1,262 @@
+"""The human's plan (spec section 5, step 3): the sub-goals in a random order, each planned from the state the
+previous one left by a weighted A* search, f = h + 0.7 g, over the human's pick-and-place actions, with the
+relaxed-plan cost of `relaxed.py` as h. Specialised to pick-and-place: a search state holds only what the
+sub-goal can change (where the human is, what it holds, where the sub-goal's objects are, which containers are
+open), and only actions that can serve the sub-goal are generated (moves to where a subject or a target is,
+opening a needed container, picking a subject, putting it into a target, closing a target that must end closed).
+Ties in f are broken by a random key, so equally good plans are drawn at random, as the benchmark's own search
+does through its queue order.
+"""
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..actions.human import HumanAction
+from ..logic.subgoal import Subgoal
+from ..world import World
+from .relaxed import WorldView, relaxed_cost
+
+G_WEIGHT = 0.7
+MAX_EXPANSIONS = 20000
+
+
+class NoPlan(RuntimeError):
+    """The sub-goal cannot be reached from this world (or the search ran out of expansions)."""
+
+
+@dataclass(frozen=True)
+class HumanPlan:
+    """A plan split by sub-goal, in the order the human works on them."""
+
+    order: tuple[Subgoal, ...]
+    sub_plans: tuple[tuple[HumanAction, ...], ...]
+
+    @property
+    def actions(self) -> list[HumanAction]:
+        return [a for p in self.sub_plans for a in p]
+
+    def __len__(self) -> int:
+        return sum(len(p) for p in self.sub_plans)
+
+
+class _SearchView:
+    """The relaxed-cost view of a search state: subjects' positions and open containers from the state."""
+
+    __slots__ = ("p", "at", "holding", "pos", "opened")
+
+    def __init__(self, problem: "_Problem", state):
+        at, hold, pos, opened = state
+        self.p = problem
+        self.at = at
+        self.holding = problem.subjects[hold] if hold >= 0 else None
+        self.pos = pos
+        self.opened = opened
+
+    def container(self, name: str) -> str | None:
+        i = self.p.index.get(name)
+        if i is not None:
+            return self.pos[i]
+        return self.p.world[name].container
+
+    def is_open(self, name: str) -> bool:
+        if name in self.p.tracked:
+            return name in self.opened
+        return self.p.world[name].is_open
+
+    def subjects(self, type_: str) -> list[str]:
+        return self.p.subjects
+
+    def candidates(self, sg: Subgoal) -> list[str]:
+        return self.p.targets
+
+
+class _Problem:
+    def __init__(self, world: World, sg: Subgoal):
+        self.world = world
+        self.sg = sg
+        self.subjects = world.of_type(sg.subject_type)
+        self.index = {x: i for i, x in enumerate(self.subjects)}
+        self.targets = sg.candidate_targets(world)
+        if not self.subjects or not self.targets:
+            raise NoPlan(f"no {sg.subject_type} or no target for {sg}")
+        tracked = set(self.targets) | {o.name for o in world if o.is_location}
+        for x in self.subjects:
+            c = world[x].container
+            if c is not None:
+                tracked.add(c)
+        for t in list(tracked):
+            c = world[t].container
+            if c is not None:
+                tracked.add(c)
+        self.tracked = frozenset(t for t in tracked if world[t].openable)
+
+    def start(self):
+        w = self.world
+        hold = self.index.get(w.human_holding, -1) if w.human_holding else -1
+        pos = tuple(w[x].container for x in self.subjects)
+        opened = frozenset(t for t in self.tracked if w[t].is_open)
+        return (w.human_at, hold, pos, opened)
+
+    def h(self, state) -> int:
+        return relaxed_cost(_SearchView(self, state), self.world, (self.sg,))
+
+    def satisfied(self, state) -> bool:
+        return self.h(state) == 0
+
+    # -- helpers over a state ---------------------------------------------------------------------------------
+    def _loc(self, view: _SearchView, c: str) -> str | None:
+        return c if self.world[c].is_location else view.container(c)
+
+    def _closed(self, view: _SearchView, c: str) -> bool:
+        o = self.world[c]
+        return o.child_relation == "inside" and "openable" in o.abilities and not view.is_open(c)
+
+    def _reach(self, view: _SearchView, c: str, out: list, moves: set) -> bool:
+        """Is container `c` reachable from where the human stands? If not, add the opening or the move it needs."""
+        loc = self._loc(view, c)
+        if loc is None:
+            return False
+        if view.at != loc:
+            moves.add(loc)
+            return False
+        ok = True
+        if loc != c and self._closed(view, loc):
+            out.append(("open", loc, loc))
+            ok = False
+        elif self._closed(view, c):
+            out.append(("open", c, loc))
+            ok = False
+        return ok
+
+    def successors(self, state):
+        at, hold, pos, opened = state
+        view = _SearchView(self, state)
+        out: list = []
+        moves: set = set()
+        sg = self.sg
+        if hold < 0:
+            for i, x in enumerate(self.subjects):
+                c = pos[i]
+                if c is None:
+                    continue
+                if sg.target is not None and c == sg.target and sg.quantifier == "forall":
+                    continue  # already in place
+                if self._reach(view, c, out, moves):
+                    out.append(("pick", i, c))
+            if sg.target_closed:
+                for t in self.targets:
+                    if view.is_open(t) and all(p == t for p in pos) and self._loc(view, t) == at:
+                        out.append(("close", t, at))
+        else:
+            for t in self.targets:
+                if self._reach(view, t, out, moves):
+                    out.append(("put", hold, t))
+        for loc in sorted(moves):
+            out.append(("move", loc, None))
+        seen = set()
+        for act in out:
+            if act in seen:
+                continue
+            seen.add(act)
+            yield act, self.apply(state, act)
+
+    def apply(self, state, act):
+        at, hold, pos, opened = state
+        kind, a, b = act
+        if kind == "move":
+            return (a, hold, pos, opened)
+        if kind == "open":
+            return (at, hold, pos, opened | {a})
+        if kind == "close":
+            return (at, hold, pos, opened - {a})
+        if kind == "pick":
+            pos = pos[:a] + (None,) + pos[a + 1:]
+            return (at, a, pos, opened)
+        # put
+        pos = pos[:a] + (b,) + pos[a + 1:]
+        return (at, -1, pos, opened)
+
+    def to_action(self, state, act) -> HumanAction:
+        at = state[0]
+        kind, a, b = act
+        w = self.world
+        if kind == "move":
+            return HumanAction("human-move", "move", target=a, location=at)
+        if kind in ("open", "close"):
+            if w[a].is_location:
+                return HumanAction(f"human-{kind}-location", kind, target=a, location=a)
+            return HumanAction(f"human-{kind}-receptacle-at-location", kind, target=a, location=at)
+        if kind == "pick":
+            x, c = self.subjects[a], b
+            if w[c].is_location:
+                return HumanAction("human-pick-up-at-location", "pick", target=x, location=at, container=c)
+            return HumanAction("human-pick-up-from-receptacle-at-location", "pick", target=x, location=at, container=c)
+        x, t = self.subjects[a], b
+        rel = w[t].child_relation
+        where = "location" if w[t].is_location else "receptacle-at-location"
+        return HumanAction(f"human-put-{rel}-{where}", "put", target=x, location=at, container=t, relation=rel)
+
+
+def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
+                 max_expansions: int = MAX_EXPANSIONS) -> tuple[HumanAction, ...]:
+    """A plan for one sub-goal from `world` (empty if it already holds). Raises NoPlan."""
+    problem = _Problem(world, sg)
+    start = problem.start()
+    h0 = problem.h(start)
+    if h0 == 0:
+        return ()
+    ties = rng.random(4096)
+    tick = 0
+    # queue entries: (f, tie, g, state, parent entry id); nodes: id -> (state, parent id, action)
+    nodes: list = [(start, -1, None)]
+    queue = [(float(h0), 0.0, 0, 0)]
+    visited = {start}
+    expansions = 0
+    while queue:
+        f, _, g, nid = heapq.heappop(queue)
+        state = nodes[nid][0]
+        if problem.satisfied(state):
+            acts = []
+            while nodes[nid][1] >= 0:
+                st, parent, act = nodes[nid]
+                acts.append((nodes[parent][0], act))
+                nid = parent
+            return tuple(problem.to_action(s, a) for s, a in reversed(acts))
+        expansions += 1
+        if expansions > max_expansions:
+            break
+        for act, child in problem.successors(state):
+            if child in visited:
+                continue
+            visited.add(child)
+            nodes.append((child, nid, act))
+            h = problem.h(child)
+            tie = ties[tick % 4096]
+            tick += 1
+            heapq.heappush(queue, (h + G_WEIGHT * (g + 1), tie, g + 1, len(nodes) - 1))
+    raise NoPlan(f"no plan for {sg} within {max_expansions} expansions")
+
+
+def apply_plan(world: World, actions) -> World:
+    for a in actions:
+        world = a.apply(world)
+    return world
+
+
+def plan_goal(world: World, subgoals, rng: np.random.Generator) -> tuple[HumanPlan, World]:
+    """Sub-goals in a random order, each planned from the state the previous one left. Raises NoPlan."""
+    order = [subgoals[i] for i in rng.permutation(len(subgoals))]
+    plans = []
+    for sg in order:
+        plan = plan_subgoal(world, sg, rng)
+        world = apply_plan(world, plan)
+        plans.append(plan)
+    return HumanPlan(tuple(order), tuple(plans)), world
+
+
+def goal_cost(world: World, subgoals, at: str | None = None, holding: str | None = ...) -> int:  # type: ignore
+    """The relaxed cost of the whole goal from `world` (optionally with the human elsewhere / holding something)."""
+    return relaxed_cost(WorldView(world, at, holding), world, subgoals)

@@ -1,0 +1,134 @@
+"""An h_FF-like cost of the rest of a pick-and-place goal (the human's relaxed plan length).
+
+In the delete relaxation of the human's domain a fact once true stays true: the human can be at every location it
+has moved to, hold every object it has picked, and a container once opened stays open. A relaxed plan for a set
+of pick-and-place sub-goals therefore needs: one pick per object to move (unless already held), one put per
+(object, target), one move per location that must be visited (other than where the human stands), one open per
+closed container that must be passed, one put-down for a needed receptacle the human holds, and one close for a
+target that must end closed but is open now. Sub-goals share moves, opens and picks. For a target "some y of type
+B" the cheapest y is taken (greedily, given what earlier sub-goals already need); for "exists x" the cheapest x.
+This is what FF's relaxed-plan extraction counts on this domain; the count is an integer like the benchmark's.
+"""
+from __future__ import annotations
+
+from ..logic.subgoal import Subgoal
+from ..world import World
+
+
+class WorldView:
+    """Read access the relaxed cost needs, over a plain World."""
+
+    __slots__ = ("world", "at", "holding")
+
+    def __init__(self, world: World, at: str | None = None, holding: str | None = ...):  # type: ignore[assignment]
+        self.world = world
+        self.at = world.human_at if at is None else at
+        self.holding = world.human_holding if holding is ... else holding
+
+    def container(self, name: str) -> str | None:
+        return self.world[name].container
+
+    def is_open(self, name: str) -> bool:
+        return self.world[name].is_open
+
+    def subjects(self, type_: str) -> list[str]:
+        return self.world.of_type(type_)
+
+    def candidates(self, sg: Subgoal) -> list[str]:
+        return sg.candidate_targets(self.world)
+
+
+def _needs_open(view, world: World, c: str) -> bool:
+    o = world[c]
+    return o.child_relation == "inside" and "openable" in o.abilities and not view.is_open(c)
+
+
+def _access(view, world: World, c: str, locs: set, opens: set, downs: set) -> None:
+    """What reaching into/onto container `c` needs (to pick from it or put into it)."""
+    o = world[c]
+    if _needs_open(view, world, c):
+        opens.add(c)
+    if o.is_location:
+        locs.add(c)
+        return
+    where = view.container(c)
+    if where is None:  # the receptacle is in the human's hand: put it down first (where the human stands)
+        downs.add(c)
+        return
+    locs.add(where)
+    if _needs_open(view, world, where):
+        opens.add(where)
+
+
+def _part(view, world: World, sg: Subgoal, t: str, subjects: list[str]):
+    """(picks, puts, locs, opens, downs, closes) for `sg` with target `t`; None if already satisfied with t."""
+    placed = [view.container(x) == t for x in subjects]
+    closes = 1 if sg.target_closed and view.is_open(t) else 0
+    if sg.quantifier == "exists":
+        if any(placed):
+            return None if not closes else (set(), 0, {_loc(view, world, t)}, set(), set(), closes)
+        options = [_part(view, world, Subgoal("forall", x, sg.relation, t, sg.target_type, sg.target_closed), t, [x])
+                   for x in subjects]
+        options = [o for o in options if o is not None]
+        if not options:
+            return None
+        return min(options, key=_size)
+    pending = [x for x, ok in zip(subjects, placed) if not ok]
+    if not pending and not closes:
+        return None
+    picks: set = set()
+    locs: set = set()
+    opens: set = set()
+    downs: set = set()
+    for x in pending:
+        c = view.container(x)
+        if c is not None:
+            picks.add(x)
+            _access(view, world, c, locs, opens, downs)
+    _access(view, world, t, locs, opens, downs)
+    return picks, len(pending), locs, opens, downs, closes
+
+
+def _loc(view, world: World, c: str) -> str | None:
+    return c if world[c].is_location else view.container(c)
+
+
+def _size(part) -> int:
+    picks, puts, locs, opens, downs, closes = part
+    return len(picks) + puts + len(locs) + len(opens) + len(downs) + closes
+
+
+def relaxed_cost(view, world: World, subgoals) -> int:
+    """The relaxed plan length for all of `subgoals` from the state `view` shows (0 when all are satisfied)."""
+    at = view.at
+    picks: set = set()
+    locs: set = set()
+    opens: set = set()
+    downs: set = set()
+    puts = 0
+    closes = 0
+    for sg in subgoals:
+        subjects = view.subjects(sg.subject_type)
+        best = None
+        best_cost = None
+        for t in view.candidates(sg):
+            part = _part(view, world, sg, t, subjects)
+            if part is None:
+                best = None
+                best_cost = 0
+                break
+            p, n, l, o, d, c = part
+            marginal = (len(p - picks) + n + len((l | locs) - {at}) - len(locs - {at}) + len(o - opens)
+                        + len(d - downs) + c)
+            if best_cost is None or marginal < best_cost:
+                best, best_cost = part, marginal
+        if best is None:
+            continue
+        p, n, l, o, d, c = best
+        picks |= p
+        locs |= l
+        opens |= o
+        downs |= d
+        puts += n
+        closes += c
+    return len(picks) + puts + len(locs - {at}) + len(opens) + len(downs) + closes

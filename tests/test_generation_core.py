@@ -1,0 +1,200 @@
+"""Scene sampler, the human's planner and the cut-off rule of the episode generator."""
+import numpy as np
+import pytest
+
+from symbolic_fiser.actions.human import HumanAction, replay
+from symbolic_fiser.generation.cutoff import cut_off, draw_stop_step
+from symbolic_fiser.generation.goals import GOAL_IDS, GoalNotFillable, fill_goal, goal_pddl
+from symbolic_fiser.generation.human_planner import NoPlan, goal_cost, plan_goal, plan_subgoal
+from symbolic_fiser.generation.placement import load_placement
+from symbolic_fiser.generation.scene import sample_scene
+from symbolic_fiser.logic.subgoal import Subgoal
+
+from gen_worlds import books_world
+
+
+@pytest.fixture(scope="module")
+def placement():
+    return load_placement()
+
+
+# -- scene ---------------------------------------------------------------------------------------------------
+def test_scene_is_deterministic_and_valid(placement):
+    a = sample_scene(placement, np.random.default_rng(5))
+    b = sample_scene(placement, np.random.default_rng(5))
+    assert a == b
+    assert a != sample_scene(placement, np.random.default_rng(6))
+    for seed in range(20):
+        w = sample_scene(placement, np.random.default_rng(seed))
+        assert 150 <= len(w) <= 320
+        assert len(w.locations) == 16 and w.human_at == "floor"
+        for o in w:
+            info = placement.types[o.type]
+            assert (o.cls, o.subclass, o.abilities) == (info.cls, info.subclass, info.abilities)
+            if o.is_location:
+                continue
+            assert o.name.split("#")[0] == o.type and 0 <= o.index <= 2
+            c = w[o.container]
+            assert (o.relation, c.type) in info.positions
+            assert o.relation == c.child_relation
+            assert len(w.chain(o.name)) <= 2 and w[w.chain(o.name)[-1]].is_location
+            # the states an object has follow its abilities
+            assert ("open" in o.states) == ("openable" in o.abilities)
+            assert ("dusty" in o.states) == ("dustyable" in o.abilities)
+            assert ("color" in o.states) == ("has-color" in o.abilities)
+            if "frozen" in o.states:
+                assert o.states["frozen"] == (o.relation == "inside" and o.container == "refrigerator")
+            if "open" in o.states:
+                assert o.states["open"] is False
+
+
+def test_scene_counts_follow_the_rules(placement):
+    w = sample_scene(placement, np.random.default_rng(11))
+    per_type = {}
+    for o in w:
+        if not o.is_location:
+            per_type.setdefault((o.subclass, o.type), []).append(o.name)
+    subclasses = {}
+    for (sub, t), names in per_type.items():
+        subclasses.setdefault(sub, []).append(len(names))
+    assert len(subclasses["cutlery"]) == 3 and len(subclasses["tableware"]) >= 3
+    assert subclasses["box"] == [3] and subclasses["ashcan"] == [3]
+    for sub, counts in subclasses.items():
+        assert all(1 <= n <= 3 for n in counts)
+
+
+# -- goals ---------------------------------------------------------------------------------------------------
+def test_goal_filling_respects_slot_rules(placement):
+    rng = np.random.default_rng(0)
+    filled = 0
+    for i in range(60):
+        w = sample_scene(placement, rng)
+        g = GOAL_IDS[i % len(GOAL_IDS)]
+        try:
+            goal = fill_goal(g, w, rng)
+        except GoalNotFillable:
+            continue
+        filled += 1
+        for s in goal.subgoals:
+            assert w.of_type(s.subject_type)
+            assert s.target is None or s.target in w
+        if g in (52, 62, 63, 64, 24, 32):
+            types = [s.subject_type for s in goal.subgoals]
+            assert len(set(types)) == len(types)
+        if g == 30:
+            assert len({s.subject_type for s in goal.subgoals}) == 1
+        if g == 35:
+            assert len({s.target for s in goal.subgoals[:3]}) == 3
+    assert filled >= 50
+
+
+def test_goal_text_is_the_benchmarks():
+    s = Subgoal("forall", "cube", "inside", None, "box", True)
+    assert goal_pddl([s]) == ("(and (exists (?y - phyobj) (and (type-box ?y) (forall (?x - phyobj) (or (not "
+                              "(type-cube ?x)) (and (inside ?x ?y)(not (open ?y)) ))))))")
+    e = Subgoal("exists", "calculator", "ontop", "table", "table")
+    assert goal_pddl([e]) == "(and (exists (?x - phyobj) (and (type-calculator ?x) (ontop ?x table))))"
+
+
+# -- the human's planner ---------------------------------------------------------------------------------------
+def test_plan_into_closed_box_is_optimal_and_valid():
+    w = books_world()
+    sg = Subgoal("forall", "book", "inside", "box#0", "box")
+    for seed in range(5):
+        plan = plan_subgoal(w, sg, np.random.default_rng(seed))
+        end = replay(w, plan)[-1]  # HumanAction.apply checks every step
+        assert sg.satisfied(end)
+        # 3 books x (pick + put), open box, open cabinet, moves: bed, table, bed, table, cabinet, table = 14
+        assert len(plan) <= 15
+        names = [a.name for a in plan]
+        assert names.count("human-open-receptacle-at-location") == 1
+        assert names.count("human-open-location") == 1
+
+
+def test_plan_with_existential_target_and_closed_requirement():
+    w = books_world()
+    sg = Subgoal("forall", "book", "inside", None, "box", target_closed=True)
+    plan = plan_subgoal(w, sg, np.random.default_rng(1))
+    end = replay(w, plan)[-1]
+    assert sg.satisfied(end)
+    assert plan[-1].verb == "close"
+    boxes = {a.container for a in plan if a.verb == "put"}
+    assert len(boxes) == 1
+
+
+def test_satisfied_subgoal_gives_empty_plan_and_goal_cost_zero():
+    w = books_world()
+    sg = Subgoal("forall", "notebook", "ontop", "table", "table")
+    assert plan_subgoal(w, sg, np.random.default_rng(0)) == ()
+    assert goal_cost(w, [sg]) == 0
+
+
+def test_goal_cost_counts_the_relaxed_plan():
+    w = books_world()
+    sg = Subgoal("forall", "book", "inside", "box#0", "box")
+    # picks 3 + puts 3 + locations {bed, cabinet, table} 3 + opens {cabinet, box#0} 2
+    assert goal_cost(w, [sg]) == 11
+    # holding book#0 at the floor: no pick for it
+    held = w.with_object(w["book#0"].placed(None, None)).with_human(holding="book#0")
+    assert goal_cost(held, [sg]) == 10
+
+
+def test_unreachable_subgoal_raises():
+    w = books_world()
+    with pytest.raises(NoPlan):
+        plan_subgoal(w, Subgoal("forall", "book", "inside", None, "ashcan"), np.random.default_rng(0))
+
+
+def test_plans_on_sampled_scenes_reach_each_subgoal(placement):
+    rng = np.random.default_rng(3)
+    for i in range(25):
+        w = sample_scene(placement, rng)
+        try:
+            goal = fill_goal(GOAL_IDS[i], w, rng)
+        except GoalNotFillable:
+            continue
+        plan, end = plan_goal(w, goal.subgoals, rng)
+        states = replay(w, plan.actions)
+        assert states[-1] == end
+        k = 0
+        for sg, sub in zip(plan.order, plan.sub_plans):  # each sub-goal holds right after its own sub-plan
+            k += len(sub)
+            assert sg.satisfied(states[k])
+
+
+# -- the cut-off rule ------------------------------------------------------------------------------------------
+def _act(verb):
+    names = {"move": "human-move", "pick": "human-pick-up-at-location", "put": "human-put-ontop-location",
+             "open": "human-open-location"}
+    return HumanAction(names[verb], verb, target="x", location="floor", container="floor")
+
+
+def _plan(s):
+    return tuple(_act({"m": "move", "k": "pick", "p": "put", "o": "open"}[c]) for c in s)
+
+
+def test_cutoff_stops_only_with_empty_hand():
+    plans = [_plan("mkmpmkmp")]
+    c = cut_off(plans, [True], stop_step=2)  # after 'm k' the hand is full: carry on to after the put
+    assert c.done == 4 and c.left == 4 and c.keep
+
+
+def test_cutoff_never_stops_before_a_new_forall_subgoal():
+    plans = [_plan("mkmp"), _plan("mkmp")]
+    c = cut_off(plans, [True, True], stop_step=4)
+    assert c.done == 5 and c.subgoal_done == (4, 1)
+    c = cut_off(plans, [True, False], stop_step=4)  # an ∃ sub-goal may be left untouched
+    assert c.done == 4 and c.subgoal_done == (4, 0)
+
+
+def test_cutoff_drops_short_trajectories():
+    assert not cut_off([_plan("mkp")], [True], stop_step=0).keep  # stops after the move: 1 action
+    assert not cut_off([_plan("mkpmkp")], [True], stop_step=6).keep  # runs to the end: nothing left
+
+
+def test_stop_step_range():
+    rng = np.random.default_rng(0)
+    for total in (5, 6, 9, 20, 33):
+        draws = {draw_stop_step(total, rng) for _ in range(300)}
+        assert min(draws) == (total - 4) // 2 and max(draws) == total - 5
+    assert draw_stop_step(4, rng) == 0
