@@ -134,9 +134,13 @@ def test_goal_cost_counts_the_relaxed_plan():
     sg = Subgoal("forall", "book", "inside", "box#0", "box")
     # picks 3 + puts 3 + locations {bed, cabinet, table} 3 + opens {cabinet, box#0} 2
     assert goal_cost(w, [sg]) == 11
-    # holding book#0 at the floor: no pick for it
+    # holding book#0 at the floor: no pick for it, but a put to free the hand before the next pick
     held = w.with_object(w["book#0"].placed(None, None)).with_human(holding="book#0")
-    assert goal_cost(held, [sg]) == 10
+    assert goal_cost(held, [sg]) == 11
+    # ... unless it can go straight into the (open) box where the human stands: picks 2 + puts 3 +
+    # locations {bed, cabinet} 2 + open cabinet 1
+    opened = held.with_object(held["box#0"].with_state("open", True)).with_human(at="table")
+    assert goal_cost(opened, [sg]) == 8
 
 
 def test_unreachable_subgoal_raises():

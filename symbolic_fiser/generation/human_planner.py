@@ -3,7 +3,8 @@ previous one left by a weighted A* search, f = h + 0.7 g, over the human's pick-
 relaxed-plan cost of `relaxed.py` as h. Specialised to pick-and-place: a search state holds only what the
 sub-goal can change (where the human is, what it holds, where the sub-goal's objects are, which containers are
 open), and only actions that can serve the sub-goal are generated (moves to where a subject or a target is,
-opening a needed container, picking a subject, putting it into a target, closing a target that must end closed).
+opening a needed container, picking a subject, putting it into a target, carrying a movable target receptacle to
+where the subjects are, closing a target that must end closed).
 Ties in f are broken by a random key, so equally good plans are drawn at random, as the benchmark's own search
 does through its queue order.
 """
@@ -51,7 +52,7 @@ class _SearchView:
         at, hold, pos, opened = state
         self.p = problem
         self.at = at
-        self.holding = problem.subjects[hold] if hold >= 0 else None
+        self.holding = problem.movers[hold] if hold >= 0 else None
         self.pos = pos
         self.opened = opened
 
@@ -78,10 +79,15 @@ class _Problem:
         self.world = world
         self.sg = sg
         self.subjects = world.of_type(sg.subject_type)
-        self.index = {x: i for i, x in enumerate(self.subjects)}
         self.targets = sg.candidate_targets(world)
         if not self.subjects or not self.targets:
             raise NoPlan(f"no {sg.subject_type} or no target for {sg}")
+        # movable target receptacles resting on a location can be carried to the subjects
+        self.carriable = [t for t in self.targets if not world[t].is_location and t not in self.subjects
+                          and world[t].container is not None and world[world[t].container].is_location]
+        self.movers = self.subjects + self.carriable
+        self.n_subjects = len(self.subjects)
+        self.index = {x: i for i, x in enumerate(self.movers)}
         tracked = set(self.targets) | {o.name for o in world if o.is_location}
         for x in self.subjects:
             c = world[x].container
@@ -96,7 +102,7 @@ class _Problem:
     def start(self):
         w = self.world
         hold = self.index.get(w.human_holding, -1) if w.human_holding else -1
-        pos = tuple(w[x].container for x in self.subjects)
+        pos = tuple(w[x].container for x in self.movers)
         opened = frozenset(t for t in self.tracked if w[t].is_open)
         return (w.human_at, hold, pos, opened)
 
@@ -137,8 +143,17 @@ class _Problem:
         out: list = []
         moves: set = set()
         sg = self.sg
+        ns = self.n_subjects
+        pending_locs = set()
+        for i in range(ns):
+            c = pos[i]
+            if c is None or (sg.target is not None and c == sg.target and sg.quantifier == "forall"):
+                continue
+            loc = self._loc(view, c)
+            if loc is not None:
+                pending_locs.add(loc)
         if hold < 0:
-            for i, x in enumerate(self.subjects):
+            for i in range(ns):
                 c = pos[i]
                 if c is None:
                     continue
@@ -146,14 +161,26 @@ class _Problem:
                     continue  # already in place
                 if self._reach(view, c, out, moves):
                     out.append(("pick", i, c))
+            for j in range(ns, len(self.movers)):  # pick up a target receptacle to carry it
+                c = pos[j]
+                if c is not None and c == at and pending_locs - {at} and self._reach(view, c, out, set()):
+                    out.append(("pick", j, c))
             if sg.target_closed:
                 for t in self.targets:
-                    if view.is_open(t) and all(p == t for p in pos) and self._loc(view, t) == at:
+                    if view.is_open(t) and all(p == t for p in pos[:ns]) and self._loc(view, t) == at:
                         out.append(("close", t, at))
-        else:
+        elif hold < ns:
             for t in self.targets:
                 if self._reach(view, t, out, moves):
                     out.append(("put", hold, t))
+        else:  # carrying a target receptacle: set it down where subjects wait (or here)
+            for loc in pending_locs:
+                if loc != at:
+                    moves.add(loc)
+            if not self._closed(view, at):
+                out.append(("put", hold, at))
+            elif self.world[at].openable:
+                out.append(("open", at, at))
         for loc in sorted(moves):
             out.append(("move", loc, None))
         seen = set()
@@ -190,11 +217,11 @@ class _Problem:
                 return HumanAction(f"human-{kind}-location", kind, target=a, location=a)
             return HumanAction(f"human-{kind}-receptacle-at-location", kind, target=a, location=at)
         if kind == "pick":
-            x, c = self.subjects[a], b
+            x, c = self.movers[a], b
             if w[c].is_location:
                 return HumanAction("human-pick-up-at-location", "pick", target=x, location=at, container=c)
             return HumanAction("human-pick-up-from-receptacle-at-location", "pick", target=x, location=at, container=c)
-        x, t = self.subjects[a], b
+        x, t = self.movers[a], b
         rel = w[t].child_relation
         where = "location" if w[t].is_location else "receptacle-at-location"
         return HumanAction(f"human-put-{rel}-{where}", "put", target=x, location=at, container=t, relation=rel)

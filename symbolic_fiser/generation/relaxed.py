@@ -131,4 +131,23 @@ def relaxed_cost(view, world: World, subgoals) -> int:
         downs |= d
         puts += n
         closes += c
+    # The human holds something and must pick something else: a put frees the hand first. That put is already
+    # counted when the held object goes into a target the human can reach right now; otherwise it is one more.
+    held = view.holding
+    if held is not None and picks and held not in picks and not _puts_in_place(view, world, subgoals, held):
+        puts += 1
     return len(picks) + puts + len(locs - {at}) + len(opens) + len(downs) + closes
+
+
+def _puts_in_place(view, world: World, subgoals, held: str) -> bool:
+    """Can the held object be put into one of its targets without moving or opening anything?"""
+    htype = world[held].type
+    for sg in subgoals:
+        if sg.subject_type != htype:
+            continue
+        for t in view.candidates(sg):
+            if _loc(view, world, t) == view.at and not _needs_open(view, world, t):
+                where = view.container(t) if not world[t].is_location else None
+                if where is None or not _needs_open(view, world, where):
+                    return True
+    return False
