@@ -4,7 +4,7 @@ import pytest
 
 from symbolic_fiser.actions.human import HumanAction, replay
 from symbolic_fiser.generation.cutoff import cut_off, draw_stop_step
-from symbolic_fiser.generation.goals import GOAL_IDS, GoalNotFillable, fill_goal, goal_pddl
+from symbolic_fiser.generation.goals import GoalNotFillable, fill_goal, goal_ids, goal_pddl
 from symbolic_fiser.generation.human_planner import NoPlan, goal_cost, plan_goal, plan_subgoal
 from symbolic_fiser.generation.placement import load_placement
 from symbolic_fiser.generation.scene import sample_scene
@@ -69,7 +69,7 @@ def test_goal_filling_respects_slot_rules(placement):
     filled = 0
     for i in range(60):
         w = sample_scene(placement, rng)
-        g = GOAL_IDS[i % len(GOAL_IDS)]
+        g = goal_ids()[i % len(goal_ids())]
         try:
             goal = fill_goal(g, w, rng)
         except GoalNotFillable:
@@ -154,7 +154,7 @@ def test_plans_on_sampled_scenes_reach_each_subgoal(placement):
     for i in range(25):
         w = sample_scene(placement, rng)
         try:
-            goal = fill_goal(GOAL_IDS[i], w, rng)
+            goal = fill_goal(goal_ids()[i], w, rng)
         except GoalNotFillable:
             continue
         plan, end = plan_goal(w, goal.subgoals, rng)

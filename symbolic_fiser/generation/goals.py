@@ -1,18 +1,18 @@
 """Goal filling (spec section 5, step 2): a goal template's slots filled on a scene, and the benchmark's
 PDDL-style text of a filled goal (`_goal`, `_subgoal`).
 
-The goal language and its templates belong to `symbolic_fiser.logic` (``load_domain``, ``ground``): when that
-package provides them, `fill_goal` samples uniformly among the template's groundings on the scene, which is the
-benchmark's slot-by-slot sampling (each slot uniform over the present types, indexed slots distinct). Until then
-(or for a domain without a goal file) the small table `FALLBACK_TEMPLATES` below (the 25 v2 templates of spec
-section 4, as slot tuples) is used with the same sampling rule.
+The goal language and its templates belong to `symbolic_fiser.logic` (``load_domain``, ``ground``): `fill_goal`
+samples uniformly among a template's groundings on the scene, which is the benchmark's slot-by-slot sampling (each
+slot uniform over the present types, indexed slots distinct).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
+from ..logic import Domain, ground, load_domain
 from ..logic.subgoal import Subgoal
 from ..world import World
 
@@ -46,126 +46,30 @@ def goal_pddl(subgoals) -> str:
     return "(and " + "".join(subgoal_pddl(s) for s in subgoals) + ")"
 
 
-# -- the fallback template table -------------------------------------------------------------------------------
-# A slot: ("sub", subclass, key) -> a type of that subclass present in the scene; same key = same type, and an
-# indexed key ("0", "1", ...) differs from every other filled slot. ("loc", name) a location. ("obj", type, key)
-# one concrete object of that type (distinct keys = distinct objects). ("some", type) an existential target.
-# A sub-goal: (quantifier, subject slot, relation, target slot, target must be closed).
-def _s(sub, key="*"):
-    return ("sub", sub, key)
-
-
-FALLBACK_TEMPLATES: dict[int, tuple[str, tuple]] = {
-    2: ("boxing books up for storage", (("forall", _s("paper_product"), "inside", ("some", "box"), False),)),
-    3: ("bringing in wood", (("forall", _s("building_materials"), "ontop", ("loc", "floor"), False),)),
-    24: ("clearing the table after dinner", (
-        ("forall", _s("cutlery", "0"), "inside", ("obj", "bucket", "0"), False),
-        ("forall", _s("cutlery", "1"), "inside", ("obj", "bucket", "1"), False),
-        ("forall", _s("flavorer"), "inside", ("some", "bucket"), False))),
-    25: ("collect misplaced items", tuple(("forall", _s(c), "ontop", ("loc", "table"), False)
-                                          for c in ("footwear", "decoration", "paper_product"))),
-    26: ("collecting aluminum cans", (("forall", _s("drink"), "inside", ("obj", "ashcan", "0"), False),)),
-    30: ("installing alarms", tuple(("exists", _s("electrical_device", "0"), "ontop", ("loc", l), False)
-                                    for l in ("table", "countertop", "sofa"))),
-    31: ("laying tile floors", (("forall", _s("building_materials"), "ontop", ("loc", "floor"), False),)),
-    32: ("loading the dishwasher", (
-        ("forall", _s("tableware", "0"), "inside", ("loc", "sink"), False),
-        ("forall", _s("tableware", "1"), "inside", ("loc", "sink"), False),
-        ("forall", _s("vessel"), "inside", ("loc", "sink"), False))),
-    33: ("moving boxes to storage", (("forall", _s("box"), "ontop", ("loc", "floor"), False),)),
-    35: ("organizing boxes in garage", (
-        ("forall", _s("plaything"), "inside", ("obj", "box", "0"), False),
-        ("forall", _s("cutlery"), "inside", ("obj", "box", "1"), False),
-        ("forall", _s("cleansing"), "inside", ("obj", "box", "2"), False),
-        ("forall", _s("box"), "ontop", ("loc", "floor"), False))),
-    36: ("organizing file cabinet", (
-        ("forall", _s("writing_tool"), "ontop", ("loc", "table"), False),
-        ("forall", _s("paper_product"), "inside", ("loc", "cabinet"), False))),
-    46: ("picking up trash", (
-        ("forall", _s("paper_product"), "inside", ("some", "ashcan"), False),
-        ("forall", _s("drink"), "inside", ("some", "ashcan"), False))),
-    52: ("putting away Christmas decorations", tuple(
-        ("forall", _s("decoration", k), "inside", ("loc", "cabinet"), False) for k in "012")),
-    53: ("putting away Halloween decorations", (
-        ("forall", _s("vegetable"), "inside", ("loc", "cabinet"), False),
-        ("forall", _s("illumination_tool"), "inside", ("loc", "cabinet"), False),
-        ("forall", _s("vessel"), "ontop", ("loc", "table"), False))),
-    54: ("putting away toys", (("forall", _s("plaything"), "inside", ("some", "box"), True),)),
-    55: ("putting dishes away after cleaning", (("forall", _s("tableware"), "inside", ("loc", "cabinet"), False),)),
-    56: ("putting leftovers away", tuple(("forall", _s(c), "inside", ("loc", "refrigerator"), False)
-                                        for c in ("prepared_food", "flavorer"))),
-    57: ("putting up Christmas decorations inside", (
-        ("forall", _s("illumination_tool"), "ontop", ("loc", "table"), False),
-        ("forall", _s("decoration", "0"), "ontop", ("loc", "table"), False),
-        ("forall", _s("decoration", "1"), "ontop", ("loc", "table"), False),
-        ("forall", _s("decoration", "2"), "ontop", ("loc", "sofa"), False))),
-    58: ("re-shelving library books", (("forall", _s("paper_product"), "ontop", ("loc", "shelf"), False),)),
-    60: ("serving hors d'oeuvres", tuple(("forall", _s(c), "ontop", ("loc", "table"), False)
-                                         for c in ("tray", "baked_food", "vegetable", "prepared_food"))),
-    62: ("sorting books", tuple(("forall", _s("paper_product", k), "ontop", ("loc", "shelf"), False) for k in "01")),
-    63: ("storing food", (
-        ("forall", _s("prepared_food"), "inside", ("loc", "cabinet"), False),
-        ("forall", _s("snack"), "inside", ("loc", "cabinet"), False),
-        ("forall", _s("flavorer", "0"), "inside", ("loc", "cabinet"), False),
-        ("forall", _s("flavorer", "1"), "inside", ("loc", "cabinet"), False))),
-    64: ("storing the groceries", (
-        ("forall", _s("vegetable", "0"), "inside", ("loc", "refrigerator"), False),
-        ("forall", _s("vegetable", "1"), "inside", ("loc", "refrigerator"), False),
-        ("forall", _s("fruit"), "inside", ("loc", "refrigerator"), False),
-        ("forall", _s("protein"), "inside", ("loc", "refrigerator"), False))),
-    65: ("thawing frozen food", tuple(("forall", _s(c), "inside", ("loc", "sink"), False)
-                                      for c in ("vegetable", "fruit", "protein"))),
-    66: ("throwing away leftovers", (("forall", _s("snack"), "inside", ("some", "ashcan"), False),)),
-}
-GOAL_IDS: tuple[int, ...] = tuple(sorted(FALLBACK_TEMPLATES))
-
-
 class GoalNotFillable(ValueError):
     """The scene lacks what the template needs (e.g. three decoration types); resample the scene."""
 
 
-def _fill_fallback(template_id: int, world: World, rng: np.random.Generator) -> FilledGoal:
-    name, subgoals = FALLBACK_TEMPLATES[template_id]
-    chosen: dict[tuple, str] = {}
-    used: set[str] = set()
-
-    def fill(slot) -> str:
-        kind = slot[0]
-        if kind == "loc":
-            return slot[1]
-        if slot in chosen:
-            return chosen[slot]
-        if kind == "sub":
-            _, sub, key = slot
-            options = sorted({world[n].type for n in world.of_subclass(sub)})
-            if key != "*":
-                options = [t for t in options if t not in used]
-        elif kind == "obj":
-            options = [n for n in world.of_type(slot[1]) if n not in used]
-        else:
-            raise ValueError(slot)
-        if not options:
-            raise GoalNotFillable(f"goal {template_id}: nothing left to fill slot {slot}")
-        value = options[int(rng.integers(len(options)))]
-        chosen[slot] = value
-        used.add(value)
-        return value
-
-    out = []
-    for quant, subj, rel, target, closed in subgoals:
-        t = fill(subj)
-        if target[0] == "some":
-            if not world.of_type(target[1]):
-                raise GoalNotFillable(f"goal {template_id}: no {target[1]} in the scene")
-            out.append(Subgoal("forall", t, rel, None, target[1], closed))
-        else:
-            y = fill(target)
-            out.append(Subgoal(quant, t, rel, y, world[y].type, closed))
-    return FilledGoal(template_id, name, tuple(out))
+@lru_cache(maxsize=1)
+def _default_domain() -> Domain:
+    return load_domain()
 
 
-def fill_goal(template_id: int, world: World, rng: np.random.Generator) -> FilledGoal:
-    """A random filling of goal `template_id` on `world` (GoalNotFillable if the scene cannot host it)."""
-    if template_id not in FALLBACK_TEMPLATES:
-        raise KeyError(f"unknown goal template {template_id}; known: {', '.join(map(str, GOAL_IDS))}")
-    return _fill_fallback(template_id, world, rng)
+def goal_ids(domain: Domain | None = None) -> tuple[int, ...]:
+    domain = domain or _default_domain()
+    return tuple(t.id for t in domain.templates)
+
+
+def fill_goal(template_id: int, world: World, rng: np.random.Generator, domain: Domain | None = None) -> FilledGoal:
+    """A random filling of goal `template_id` on `world`: uniform over the template's groundings, which is the
+    benchmark's slot-by-slot sampling. GoalNotFillable if the scene cannot host the template."""
+    domain = domain or _default_domain()
+    try:
+        template = domain.template(template_id)
+    except (KeyError, ValueError, LookupError):
+        raise KeyError(f"unknown goal template {template_id}; known: {', '.join(map(str, goal_ids(domain)))}") from None
+    groundings = ground(template, world)
+    if not groundings:
+        raise GoalNotFillable(f"goal {template_id}: the scene cannot fill its slots")
+    g = groundings[int(rng.integers(len(groundings)))]
+    return FilledGoal(template_id, template.name, tuple(g.subgoals))

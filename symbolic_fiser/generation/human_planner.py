@@ -230,11 +230,16 @@ class _Problem:
 def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
                  max_expansions: int = MAX_EXPANSIONS) -> tuple[HumanAction, ...]:
     """A plan for one sub-goal from `world` (empty if it already holds). Raises NoPlan."""
+    prefix: tuple[HumanAction, ...] = ()
+    held = world.human_holding
+    if held is not None and held not in world.of_type(sg.subject_type) and held not in sg.candidate_targets(world):
+        prefix = put_down(world)  # hands full of something this sub-goal does not need: set it down here first
+        world = apply_plan(world, prefix)
     problem = _Problem(world, sg)
     start = problem.start()
     h0 = problem.h(start)
     if h0 == 0:
-        return ()
+        return prefix
     ties = rng.random(4096)
     tick = 0
     # queue entries: (f, tie, g, state, parent entry id); nodes: id -> (state, parent id, action)
@@ -251,7 +256,7 @@ def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
                 st, parent, act = nodes[nid]
                 acts.append((nodes[parent][0], act))
                 nid = parent
-            return tuple(problem.to_action(s, a) for s, a in reversed(acts))
+            return prefix + tuple(problem.to_action(s, a) for s, a in reversed(acts))
         expansions += 1
         if expansions > max_expansions:
             break
@@ -265,6 +270,18 @@ def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
             tick += 1
             heapq.heappush(queue, (h + G_WEIGHT * (g + 1), tie, g + 1, len(nodes) - 1))
     raise NoPlan(f"no plan for {sg} within {max_expansions} expansions")
+
+
+def put_down(world: World) -> tuple[HumanAction, ...]:
+    """Actions that set the held object down where the human stands (opening the location if need be)."""
+    at, held = world.human_at, world.human_holding
+    loc = world[at]
+    out = []
+    if loc.child_relation == "inside" and loc.openable and not loc.is_open:
+        out.append(HumanAction("human-open-location", "open", target=at, location=at))
+    rel = loc.child_relation
+    out.append(HumanAction(f"human-put-{rel}-location", "put", target=held, location=at, container=at, relation=rel))
+    return tuple(out)
 
 
 def apply_plan(world: World, actions) -> World:

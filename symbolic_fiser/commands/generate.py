@@ -1,0 +1,68 @@
+"""`symbolic-fiser generate DOMAIN --n N --seed S --out DIR [--goals IDS] [--levels 1,2,3,4] [--jobs J]
+[--compare DEV]`: the project's own HandMeThat v2 episodes (spec section 5)."""
+from __future__ import annotations
+
+import sys
+import time
+
+
+def _ints(text: str) -> list[int]:
+    try:
+        return [int(x) for x in text.replace(" ", "").split(",") if x]
+    except ValueError:
+        raise SystemExit(f"expected comma-separated integers, got {text!r}") from None
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("generate", help="generate HandMeThat v2 episodes (the project's own generator)",
+                              description=__doc__)
+    p.add_argument("domain", help="domain folder (e.g. domains/handmethat)")
+    p.add_argument("--n", type=int, required=True, help="number of episodes")
+    p.add_argument("--seed", type=int, default=0, help="base seed (episode i uses (seed, i))")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--goals", type=_ints, default=None, help="goal template ids to cycle through (default: all)")
+    p.add_argument("--levels", type=_ints, default=None, help="keep sampling until N episodes of these levels")
+    p.add_argument("--jobs", type=int, default=1, help="worker processes (output does not depend on it)")
+    p.add_argument("--compare", metavar="DEV", default=None,
+                   help="afterwards print the fidelity table against this folder of episodes")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    from pathlib import Path
+
+    from ..generation.run import generate, write
+
+    if args.n < 0:
+        print("--n must be >= 0", file=sys.stderr)
+        return 2
+    if not Path(args.domain).is_dir() or not (Path(args.domain) / "placement.json").is_file():
+        print(f"{args.domain}: not a domain folder with placement.json (see scripts/convert_placement.py)",
+              file=sys.stderr)
+        return 2
+    if args.levels and not set(args.levels) <= {1, 2, 3, 4}:
+        print(f"--levels: levels are 1..4, got {args.levels}", file=sys.stderr)
+        return 2
+
+    def progress(k, n):
+        if not args.quiet and sys.stderr.isatty():
+            print(f"\rgenerated {k}/{n}", end="", file=sys.stderr, flush=True)
+
+    t0 = time.perf_counter()
+    try:
+        episodes = generate(args.domain, args.n, args.seed, args.goals, args.levels, args.jobs, progress)
+    except (ValueError, RuntimeError) as e:
+        print(f"\ngenerate: {e}", file=sys.stderr)
+        return 1
+    paths = write(episodes, args.out)
+    dt = time.perf_counter() - t0
+    if not args.quiet:
+        if sys.stderr.isatty():
+            print(file=sys.stderr)
+        print(f"wrote {len(paths)} episodes to {args.out} in {dt:.1f} s "
+              f"({dt / max(len(paths), 1):.3f} s per episode, {args.jobs} job(s))")
+    if args.compare:
+        from ..generation.fidelity import compare_folders
+        print(compare_folders(args.out, args.compare))
+    return 0
