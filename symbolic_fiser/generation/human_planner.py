@@ -75,9 +75,10 @@ class _SearchView:
 
 
 class _Problem:
-    def __init__(self, world: World, sg: Subgoal):
+    def __init__(self, world: World, sg: Subgoal, order=None):
         self.world = world
         self.sg = sg
+        self.order = order
         self.subjects = world.of_type(sg.subject_type)
         self.targets = sg.candidate_targets(world)
         if not self.subjects or not self.targets:
@@ -107,7 +108,7 @@ class _Problem:
         return (w.human_at, hold, pos, opened)
 
     def h(self, state) -> int:
-        return relaxed_cost(_SearchView(self, state), self.world, (self.sg,))
+        return relaxed_cost(_SearchView(self, state), self.world, (self.sg,), self.order)
 
     def satisfied(self, state) -> bool:
         return self.h(state) == 0
@@ -228,14 +229,14 @@ class _Problem:
 
 
 def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
-                 max_expansions: int = MAX_EXPANSIONS) -> tuple[HumanAction, ...]:
+                 max_expansions: int = MAX_EXPANSIONS, order=None) -> tuple[HumanAction, ...]:
     """A plan for one sub-goal from `world` (empty if it already holds). Raises NoPlan."""
     prefix: tuple[HumanAction, ...] = ()
     held = world.human_holding
     if held is not None and held not in world.of_type(sg.subject_type) and held not in sg.candidate_targets(world):
         prefix = put_down(world)  # hands full of something this sub-goal does not need: set it down here first
         world = apply_plan(world, prefix)
-    problem = _Problem(world, sg)
+    problem = _Problem(world, sg, order)
     start = problem.start()
     h0 = problem.h(start)
     if h0 == 0:
@@ -290,17 +291,19 @@ def apply_plan(world: World, actions) -> World:
     return world
 
 
-def plan_goal(world: World, subgoals, rng: np.random.Generator) -> tuple[HumanPlan, World]:
-    """Sub-goals in a random order, each planned from the state the previous one left. Raises NoPlan."""
+def plan_goal(world: World, subgoals, rng: np.random.Generator, loc_order=None) -> tuple[HumanPlan, World]:
+    """Sub-goals in a random order, each planned from the state the previous one left. Raises NoPlan.
+    `loc_order`: the episode's location order for the benchmark's heuristic quirks (None: plain relaxed cost)."""
     order = [subgoals[i] for i in rng.permutation(len(subgoals))]
     plans = []
     for sg in order:
-        plan = plan_subgoal(world, sg, rng)
+        plan = plan_subgoal(world, sg, rng, order=loc_order)
         world = apply_plan(world, plan)
         plans.append(plan)
     return HumanPlan(tuple(order), tuple(plans)), world
 
 
-def goal_cost(world: World, subgoals, at: str | None = None, holding: str | None = ...) -> int:  # type: ignore
+def goal_cost(world: World, subgoals, at: str | None = None, holding: str | None = ...,  # type: ignore
+              order=None) -> int:
     """The relaxed cost of the whole goal from `world` (optionally with the human elsewhere / holding something)."""
-    return relaxed_cost(WorldView(world, at, holding), world, subgoals)
+    return relaxed_cost(WorldView(world, at, holding), world, subgoals, order)

@@ -20,6 +20,7 @@ from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
+from .relaxed import location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
 from .text import expert_demo, task_description
@@ -36,6 +37,7 @@ class Generator:
     placement: Placement
     domain: Domain
     goals: tuple[int, ...]
+    quirks: bool = True  # model the benchmark's heuristic quirks (relaxed.py); False: plain relaxed cost
 
     @staticmethod
     def load(domain_dir: str | Path | None = None, goals=None) -> "Generator":
@@ -81,14 +83,14 @@ def _level(am, au, ag, ar) -> int:
     return 4
 
 
-def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng) -> int:
+def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng, loc_order=None) -> int:
     """The sub-goal the meant object serves: the one whose remaining plan it shortens most (-1 if none)."""
     after = handed_over(world, obj)
     best, best_gain = -1, 0
     for k, sg in enumerate(order):
         left = len(sub_plans[k]) - done_per_sub[k]
         try:
-            new = len(plan_subgoal(after, sg, rng))
+            new = len(plan_subgoal(after, sg, rng, order=loc_order))
         except NoPlan:
             continue
         if left - new > best_gain:
@@ -103,8 +105,9 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
         goal = fill_goal(goal_id, w0, rng, gen.domain)
     except GoalNotFillable:
         return None
+    order = location_order(w0, goal.subgoals, rng) if gen.quirks else None
     try:
-        plan, _ = plan_goal(w0, goal.subgoals, rng)
+        plan, _ = plan_goal(w0, goal.subgoals, rng, order)
     except NoPlan:
         return None
     if len(plan) == 0:
@@ -117,7 +120,7 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
     cur = apply_plan(w0, done)
     if cur.human_holding is not None:
         return None
-    use = usefulness(cur, goal.subgoals, cut.left)
+    use = usefulness(cur, goal.subgoals, cut.left, order)
     if not use.useful:
         return None
     space = MeaningSpace(cur, generators=use.useful)
@@ -130,7 +133,7 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
     scored, _ = relevant_objects(cur, goal.subgoals)
     if am[0] not in scored:
         return None  # the benchmark has no hand-over operator for it: "object in meaning not correct"
-    k = _choose_subgoal(cur, am[0], plan.order, plan.sub_plans, cut.subgoal_done, rng)
+    k = _choose_subgoal(cur, am[0], plan.order, plan.sub_plans, cut.subgoal_done, rng, order)
     if k < 0:
         return None
     utt = speaker(prag, m, rng)

@@ -60,15 +60,15 @@ def _access(view, world: World, c: str, locs: set, opens: set, downs: set) -> No
         opens.add(where)
 
 
-def _part(view, world: World, sg: Subgoal, t: str, subjects: list[str]):
+def _part(view, world: World, sg: Subgoal, t: str, subjects: list[str], order=None):
     """(picks, puts, locs, opens, downs, closes) for `sg` with target `t`; None if already satisfied with t."""
     placed = [view.container(x) == t for x in subjects]
     closes = 1 if sg.target_closed and view.is_open(t) else 0
     if sg.quantifier == "exists":
         if any(placed):
             return None if not closes else (set(), 0, {_loc(view, world, t)}, set(), set(), closes)
-        options = [_part(view, world, Subgoal("forall", x, sg.relation, t, sg.target_type, sg.target_closed), t, [x])
-                   for x in subjects]
+        options = [_part(view, world, Subgoal("forall", x, sg.relation, t, sg.target_type, sg.target_closed), t, [x],
+                         order) for x in subjects]
         options = [o for o in options if o is not None]
         if not options:
             return None
@@ -80,13 +80,45 @@ def _part(view, world: World, sg: Subgoal, t: str, subjects: list[str]):
     locs: set = set()
     opens: set = set()
     downs: set = set()
+    far = False
     for x in pending:
         c = view.container(x)
         if c is not None:
             picks.add(x)
             _access(view, world, c, locs, opens, downs)
+            far = far or _loc(view, world, c) != view.at
     _access(view, world, t, locs, opens, downs)
-    return picks, len(pending), locs, opens, downs, closes
+    puts = len(pending)
+    if order is not None and far:
+        carry = _carry_tie(view, world, t, order)
+        if carry is not None:  # the benchmark's relaxed plan carries the target to `carry` first
+            picks.add(t)
+            puts += 1
+            locs.add(carry)
+    return picks, puts, locs, opens, downs, closes
+
+
+def _carry_tie(view, world: World, t: str, order) -> str | None:
+    """The benchmark's FF quirk. With the hand empty and standing where a movable target receptacle rests, "put
+    x into t" is reachable at the same planning-graph level directly and after carrying t to any location; the
+    relaxed plan takes the achiever that comes first in the operator order, i.e. the location first in the
+    episode's (arbitrary) location order. Returns that location when it is not where t is, else None."""
+    o = world[t]
+    if o.is_location or view.holding is not None:
+        return None
+    lt = view.container(t)
+    if lt is None or lt != view.at or not world[lt].is_location:
+        return None
+    if _needs_open(view, world, lt):
+        return None
+    best = None
+    for loc, rank in order.items():
+        lo = world[loc]
+        if lo.child_relation == "inside" and _needs_open(view, world, loc):
+            continue
+        if best is None or rank < order[best]:
+            best = loc
+    return None if best is None or best == lt else best
 
 
 def _loc(view, world: World, c: str) -> str | None:
@@ -98,8 +130,9 @@ def _size(part) -> int:
     return len(picks) + puts + len(locs) + len(opens) + len(downs) + closes
 
 
-def relaxed_cost(view, world: World, subgoals) -> int:
-    """The relaxed plan length for all of `subgoals` from the state `view` shows (0 when all are satisfied)."""
+def relaxed_cost(view, world: World, subgoals, order=None) -> int:
+    """The relaxed plan length for all of `subgoals` from the state `view` shows (0 when all are satisfied).
+    `order` (location -> rank), if given, turns on the benchmark's operator-order quirks (see `_carry_tie`)."""
     at = view.at
     picks: set = set()
     locs: set = set()
@@ -112,7 +145,7 @@ def relaxed_cost(view, world: World, subgoals) -> int:
         best = None
         best_cost = None
         for t in view.candidates(sg):
-            part = _part(view, world, sg, t, subjects)
+            part = _part(view, world, sg, t, subjects, order)
             if part is None:
                 best = None
                 best_cost = 0
@@ -134,20 +167,45 @@ def relaxed_cost(view, world: World, subgoals) -> int:
     # The human holds something and must pick something else: a put frees the hand first. That put is already
     # counted when the held object goes into a target the human can reach right now; otherwise it is one more.
     held = view.holding
-    if held is not None and picks and held not in picks and not _puts_in_place(view, world, subgoals, held):
+    if held is not None and picks and held not in picks and not _puts_in_place(view, world, subgoals, held, order):
         puts += 1
     return len(picks) + puts + len(locs - {at}) + len(opens) + len(downs) + closes
 
 
-def _puts_in_place(view, world: World, subgoals, held: str) -> bool:
-    """Can the held object be put into one of its targets without moving or opening anything?"""
+def _puts_in_place(view, world: World, subgoals, held: str, order=None) -> bool:
+    """Can the held object be put into one of its targets without moving or opening anything? (With the
+    benchmark's quirks: only a location target counts; for a receptacle target, "put it on the location here"
+    comes first in the operator order and is the relaxed plan's way to free the hand.)"""
     htype = world[held].type
     for sg in subgoals:
         if sg.subject_type != htype:
             continue
         for t in view.candidates(sg):
+            if order is not None and not world[t].is_location:
+                continue
             if _loc(view, world, t) == view.at and not _needs_open(view, world, t):
                 where = view.container(t) if not world[t].is_location else None
                 if where is None or not _needs_open(view, world, where):
                     return True
     return False
+
+
+def relevant_locations(world: World, subgoals) -> list[str]:
+    """The locations the benchmark's relevance analysis keeps for a goal: where objects of the subjects'
+    subclasses and the targets rest, the location targets, and the floor."""
+    out = {"floor"}
+    for sg in subgoals:
+        subj = world.of_type(sg.subject_type)
+        names = list(world.of_subclass(world[subj[0]].subclass)) if subj else []
+        names += [t for t in sg.candidate_targets(world)]
+        for n in names:
+            loc = world.location_of(n)
+            if loc is not None:
+                out.add(loc)
+    return sorted(out)
+
+
+def location_order(world: World, subgoals, rng) -> dict[str, int]:
+    """A random order of the goal's relevant locations (the benchmark's operator order is a set's order)."""
+    locs = relevant_locations(world, subgoals)
+    return {locs[i]: r for r, i in enumerate(rng.permutation(len(locs)))}

@@ -53,8 +53,8 @@ def relevant_objects(world: World, subgoals) -> tuple[set[str], set[str]]:
     return targets, holders
 
 
-def usefulness(world: World, subgoals, remaining_steps: int) -> Usefulness:
-    h_now = goal_cost(world, subgoals)
+def usefulness(world: World, subgoals, remaining_steps: int, order=None) -> Usefulness:
+    h_now = goal_cost(world, subgoals, order=order)
     targets, holders = relevant_objects(world, subgoals)
     rewards: dict = {}
     for o in world:
@@ -64,7 +64,7 @@ def usefulness(world: World, subgoals, remaining_steps: int) -> Usefulness:
             rewards[o.name] = -remaining_steps
         elif o.name in targets:
             after = handed_over(world, o.name)
-            h = goal_cost(after, subgoals)
+            h = goal_cost(after, subgoals, order=order)
             if h:
                 rewards[o.name] = 1 - h
             else:  # as the benchmark: a zero cost earns 0 if the goal really holds, else -INF
