@@ -202,3 +202,29 @@ def test_stop_step_range():
         draws = {draw_stop_step(total, rng) for _ in range(300)}
         assert min(draws) == (total - 4) // 2 and max(draws) == total - 5
     assert draw_stop_step(4, rng) == 0
+
+
+def test_benchmark_quirk_carry_tie_and_location_order():
+    w = books_world().with_human(at="table")
+    sg = Subgoal("forall", "book", "inside", "box#0", "box")
+    plain = goal_cost(w, [sg])
+    # the location first in the order is where the box rests: the relaxed plan puts directly, no inflation
+    assert goal_cost(w, [sg], order={"table": 0, "bed": 1, "cabinet": 2, "floor": 3}) == plain
+    # another location first: the relaxed plan carries the box there first (pick it, put it down) = +2
+    assert goal_cost(w, [sg], order={"bed": 0, "table": 1, "cabinet": 2, "floor": 3}) == plain + 2
+    # ... and to a location not otherwise needed, one move more
+    assert goal_cost(w, [sg], order={"floor": 0, "table": 1, "bed": 2, "cabinet": 3}) == plain + 3
+    # away from the box there is no tie
+    away = w.with_human(at="floor")
+    assert goal_cost(away, [sg], order={"floor": 0, "table": 1}) == goal_cost(away, [sg])
+
+
+def test_location_order_covers_the_relevant_locations(placement):
+    from symbolic_fiser.generation.relaxed import location_order, relevant_locations
+    rng = np.random.default_rng(4)
+    w = sample_scene(placement, rng)
+    goal = fill_goal(26, w, rng)
+    locs = relevant_locations(w, goal.subgoals)
+    assert "floor" in locs and all(w[l].is_location for l in locs)
+    order = location_order(w, goal.subgoals, rng)
+    assert sorted(order) == locs and sorted(order.values()) == list(range(len(locs)))

@@ -159,3 +159,19 @@ def test_goals_option_cycles_the_given_goals():
     assert [e["task_idx"] for e in eps] == [0, 0, 1, 1]
     with pytest.raises(ValueError):
         generate(None, 1, 3, goals=[999])
+
+
+def test_shipped_demo_set_is_rebuilt_identically_and_solvable(tmp_path):
+    from symbolic_fiser.generation.demo_set import DEMO_DIR, build
+    shipped = sorted(DEMO_DIR.glob("task-*.json"))
+    assert len(shipped) == 12
+    levels = sorted(load_episode(p).truth.level for p in shipped)
+    assert levels == [1, 1, 1, 2, 2, 2, 3, 3, 3, 4, 4, 4]
+    rebuilt = build(tmp_path)
+    assert [p.name for p in rebuilt] == [p.name for p in shipped]
+    assert all(a.read_bytes() == b.read_bytes() for a, b in zip(rebuilt, shipped))
+    sim = Simulator()
+    for p in shipped:
+        ep = load_episode(p)
+        run = sim.run(sim.start(ep.observation.world), ep.truth.demo_actions, targets=ep.truth.meant)
+        assert run.succeeded_within(len(ep.truth.demo_actions))
