@@ -228,3 +228,29 @@ def test_location_order_covers_the_relevant_locations(placement):
     assert "floor" in locs and all(w[l].is_location for l in locs)
     order = location_order(w, goal.subgoals, rng)
     assert sorted(order) == locs and sorted(order.values()) == list(range(len(locs)))
+
+
+def test_placement_file_is_what_the_conversion_script_derives():
+    import importlib.util
+    import json
+    from pathlib import Path
+    from conftest import ROOT, SHARED
+    ref = SHARED / "reference" / "handmethat"
+    if not (ref / "nodes.json").is_file():
+        pytest.skip("../shared/reference/handmethat not present")
+    spec = importlib.util.spec_from_file_location("convert_placement", ROOT / "scripts" / "convert_placement.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    derived = mod.convert(ref)
+    shipped = json.loads((ROOT / "domains" / "handmethat" / "placement.json").read_text())
+    assert derived == shipped
+    # the derived facts: receptacles start on locations; food may start on a tray, things in a package
+    assert all(placement_type_ok(t) for t in derived["types"].values())
+    assert ["ontop", "tray"] in derived["types"]["cookie"]["positions"]
+    assert ["inside", "package"] in derived["types"]["notebook"]["positions"]
+
+
+def placement_type_ok(t):
+    if t["class"] == "LOCATION":
+        return "positions" not in t
+    return all(rel in ("inside", "ontop") for rel, _ in t["positions"])

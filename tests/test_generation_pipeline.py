@@ -175,3 +175,32 @@ def test_shipped_demo_set_is_rebuilt_identically_and_solvable(tmp_path):
         ep = load_episode(p)
         run = sim.run(sim.start(ep.observation.world), ep.truth.demo_actions, targets=ep.truth.meant)
         assert run.succeeded_within(len(ep.truth.demo_actions))
+
+
+def test_generate_command(tmp_path, capsys):
+    from symbolic_fiser.cli import main
+    from symbolic_fiser.generation.placement import DEFAULT_DOMAIN
+    out = tmp_path / "gen"
+    assert main(["generate", str(DEFAULT_DOMAIN), "--n", "2", "--seed", "4", "--out", str(out), "--quiet"]) == 0
+    files = sorted(out.glob("task-bring_me-*.json"))
+    assert len(files) == 2
+    assert main(["generate", str(tmp_path / "nowhere"), "--n", "1", "--out", str(out)]) == 2
+    assert "placement.json" in capsys.readouterr().err
+    assert main(["generate", str(DEFAULT_DOMAIN), "--n", "1", "--out", str(out), "--levels", "5"]) == 2
+    assert main(["generate", str(DEFAULT_DOMAIN), "--n", "1", "--out", str(out), "--goals", "999"]) == 1
+    assert "unknown goal ids" in capsys.readouterr().err
+    assert main(["generate", str(DEFAULT_DOMAIN), "--n", "2", "--seed", "4", "--out", str(tmp_path / "c"),
+                 "--quiet", "--compare", str(out)]) == 0
+    table = capsys.readouterr().out
+    assert "level 1 %" in table and "|A(g)| mean" in table
+
+
+def test_placement_errors_name_the_file_and_field(tmp_path):
+    from symbolic_fiser.generation.placement import PlacementError, load_placement
+    bad = tmp_path / "placement.json"
+    bad.write_text('{"classes": [], "hierarchy": {}, "types": {"x": {"class": "THING"}}, "scene": {}, "states": {}}')
+    with pytest.raises(PlacementError, match=r"placement.json: field 'types.x.subclass'"):
+        load_placement(tmp_path)
+    bad.write_text("{not json")
+    with pytest.raises(PlacementError, match="not valid JSON"):
+        load_placement(bad)
