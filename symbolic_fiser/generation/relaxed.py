@@ -114,6 +114,8 @@ def _carry_tie(view, world: World, t: str, order) -> str | None:
     best = None
     for loc, rank in order.items():
         lo = world[loc]
+        if not lo.is_location:
+            continue
         if lo.child_relation == "inside" and _needs_open(view, world, loc):
             continue
         if best is None or rank < order[best]:
@@ -144,7 +146,10 @@ def relaxed_cost(view, world: World, subgoals, order=None) -> int:
         subjects = view.subjects(sg.subject_type)
         best = None
         best_cost = None
-        for t in view.candidates(sg):
+        cands = view.candidates(sg)
+        if order is not None and sg.target is None and len(cands) > 1:
+            cands = [_first_branch(view, world, sg, cands, subjects, order)]
+        for t in cands:
             part = _part(view, world, sg, t, subjects, order)
             if part is None:
                 best = None
@@ -190,6 +195,54 @@ def _puts_in_place(view, world: World, subgoals, held: str, order=None) -> bool:
     return False
 
 
+def _first_branch(view, world: World, sg: Subgoal, cands, subjects, order) -> str:
+    """The benchmark's FF reads "some y of type B" as a disjunction over the y's and extracts the relaxed plan of
+    one branch that holds at the earliest planning-graph level: the first such y in (arbitrary) object order,
+    not the cheapest one."""
+    levels = {t: _branch_level(view, world, sg, t, subjects) for t in cands}
+    low = min(levels.values())
+    return min((t for t in cands if levels[t] == low), key=lambda t: order.get(t, len(order)))
+
+
+def _branch_level(view, world: World, sg: Subgoal, t: str, subjects) -> int:
+    at = view.at
+    he = 0 if view.holding is None else 1
+
+    def at_lvl(loc):
+        return 0 if loc == at else 1
+
+    def open_lvl(c, loc):  # level at which container c (resting at loc) is open
+        if not _needs_open(view, world, c):
+            return 0
+        base = at_lvl(loc)
+        if loc != c and _needs_open(view, world, loc):
+            base = max(base, at_lvl(loc) + 1)
+        return base + 1
+
+    def access_lvl(c):  # level at which things in/on c can be reached
+        loc = _loc(view, world, c)
+        if loc is None:
+            return 2  # in the hand: put it down first
+        lv = max(at_lvl(loc), open_lvl(c, loc))
+        if loc != c:
+            lv = max(lv, open_lvl(loc, loc))
+        return lv
+
+    target_lvl = access_lvl(t)
+    worst = 0
+    for x in subjects:
+        c = view.container(x)
+        if c == t:
+            continue
+        hold = 0 if c is None else max(access_lvl(c), he) + 1
+        worst = max(worst, max(hold, target_lvl) + 1)
+        if sg.quantifier == "exists":
+            break
+    if sg.target_closed and view.is_open(t):
+        worst = max(worst, target_lvl + 1)
+    return worst
+
+
 def relevant_locations(world: World, subgoals) -> list[str]:
     """The locations the benchmark's relevance analysis keeps for a goal: where objects of the subjects'
     subclasses and the targets rest, the location targets, and the floor."""
@@ -206,6 +259,11 @@ def relevant_locations(world: World, subgoals) -> list[str]:
 
 
 def location_order(world: World, subgoals, rng) -> dict[str, int]:
-    """A random order of the goal's relevant locations (the benchmark's operator order is a set's order)."""
+    """A random order of the goal's relevant locations and of its existential target candidates (the
+    benchmark's operator and grounding orders are a set's order): name -> rank."""
     locs = relevant_locations(world, subgoals)
-    return {locs[i]: r for r, i in enumerate(rng.permutation(len(locs)))}
+    out = {locs[i]: r for r, i in enumerate(rng.permutation(len(locs)))}
+    cands = sorted({t for sg in subgoals if sg.target is None for t in sg.candidate_targets(world)})
+    for r, i in enumerate(rng.permutation(len(cands))):
+        out[cands[i]] = r
+    return out
