@@ -204,3 +204,18 @@ def test_placement_errors_name_the_file_and_field(tmp_path):
     bad.write_text("{not json")
     with pytest.raises(PlacementError, match="not valid JSON"):
         load_placement(bad)
+
+
+def test_output_does_not_depend_on_the_hash_seed(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    outs = []
+    for hs, jobs in (("1", "1"), ("4242", "2")):
+        out = tmp_path / f"h{hs}"
+        env = dict(os.environ, PYTHONHASHSEED=hs)
+        subprocess.run([sys.executable, "-m", "symbolic_fiser", "generate", "domains/handmethat", "--n", "3",
+                        "--seed", "8", "--out", str(out), "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
+        outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
+    assert outs[0] == outs[1] and len(outs[0]) == 3
