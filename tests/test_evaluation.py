@@ -27,8 +27,11 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     assert set(s) == {"agent", "n", "levels", "ms_per_episode", "failures"}
     assert s["agent"] == "oracle" and s["n"] == 3
     assert set(s["levels"]) == {"1", "2", "3", "4", "all"}
-    assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0}
-    assert s["levels"]["4"] == {"n": 0, "success_at_demo": None, "success_at_40": None}
+    assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0, "object_accuracy": 1.0,
+                                  "fail_sentence": 0.0, "fail_goal": 0.0, "fail_object": 0.0, "fail_plan": 0.0}
+    empty = {"n": 0, "success_at_demo": None, "success_at_40": None, "object_accuracy": None,
+             "fail_sentence": None, "fail_goal": None, "fail_object": None, "fail_plan": None}
+    assert s["levels"]["4"] == empty
     assert set(s["ms_per_episode"]) == {"median", "p95"}
     assert len(s["failures"]) == 1 and s["failures"][0]["episode"] == "zz-broken.json"
     assert "<json>" in s["failures"][0]["error"]

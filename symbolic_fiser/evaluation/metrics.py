@@ -39,3 +39,4 @@ def success(episode, decision, outcome) -> dict[str, float | None]:
 
 
 from . import plan_metrics  # noqa: E402,F401  (registers the plan-recognition metrics)
+from . import task_metrics  # noqa: E402,F401  (registers object accuracy and the failure breakdown)

@@ -1,0 +1,145 @@
+"""The full agent and its ablations: plan recognition → pragmatic listener → decision → breadth-first plan.
+
+* `fiser`: P(goal | actions) from plan recognition; the meaning prior Σ_g P(g | obs) · P(m | g); the depth-10
+  RSA listener over the sentence; hand over the object most likely in A(m) (nearest among near-ties).
+* `fiser-literal`: the same goal prior, literal listener (L_0) instead of the pragmatic one.
+* `fiser-nogoal`: RSA with an uninformative context (every object possible, equal reward): no plan recognition.
+* `goal-oracle` (privileged): the same listener given the true goal instead of the posterior: how far the
+  listener alone can go once the goal is known.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..evaluation.plan_metrics import plan_digest
+from ..inference import infer_goals
+from ..language import listen_observation
+from ..planning.bfs import plan_lengths, plan_handover
+from ..planning.cost import CostModel
+from .registry import Decision, register
+
+#: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
+CONTEXT_MASS = 0.999
+MAX_GOALS = 64
+#: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
+NEAR_TIE = 0.05
+
+
+@dataclass(frozen=True)
+class GoalHypothesis:
+    """A goal given from outside plan recognition (the goal-oracle's true goal)."""
+
+    subgoals: tuple
+    key: str = "given"
+
+
+def choose(names: Sequence[str], scores: np.ndarray, world, near_tie: float = NEAR_TIE) -> tuple[str | None, dict]:
+    """The object to hand over: the highest score; among objects within `near_tie` of it, the shortest
+    hand-over plan (then the higher score, then world order)."""
+    scores = np.asarray(scores, dtype=np.float64)
+    if scores.size == 0 or scores.max() <= 0:
+        return None, {"near_ties": []}
+    best = scores.max()
+    near = [i for i in np.flatnonzero(scores >= best * (1 - near_tie))]
+    lengths = plan_lengths(world, [names[i] for i in near])
+    ranked = sorted(near, key=lambda i: (lengths.get(names[i], 10**6), -scores[i], i))
+    pick = names[ranked[0]]
+    return pick, {"near_ties": [{"object": names[i], "score": float(scores[i]),
+                                 "plan_length": lengths.get(names[i])} for i in ranked[:8]]}
+
+
+def context_mixture(posterior, mass: float = CONTEXT_MASS, max_goals: int = MAX_GOALS) -> list:
+    """[(P(g | obs), rewards_g)] for the most probable goals holding `mass` of the posterior (renormalised)."""
+    probs = np.asarray(posterior.probs, dtype=np.float64)
+    if probs.size == 0:
+        return []
+    order = np.argsort(-probs, kind="stable")
+    k = min(int(np.searchsorted(np.cumsum(probs[order]), mass)) + 1, max_goals, probs.size)
+    keep = order[:k]
+    total = probs[keep].sum()
+    return [(float(probs[i] / total), posterior.rewards(posterior.goals[i])) for i in keep]
+
+
+def _finish(world, target: str | None, info: dict, t0: float) -> Decision:
+    info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+    if target is None:
+        return Decision([], None, dict(info, reason="no candidate object"))
+    plan = plan_handover(world, [target])
+    if plan is None:
+        return Decision([], target, dict(info, reason="no plan"))
+    return Decision(plan.actions, target, info)
+
+
+class ListenerAgent:
+    """Shared body of the listener agents: a context mixture, the listener, the decision."""
+
+    name = "fiser"
+    privileged = False
+    which = "pragmatic"  # which listener's scores decide
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        self.near_tie = near_tie
+        self.plan_config = plan_config
+        self._domain = domain
+
+    @property
+    def domain(self):
+        if self._domain is None:  # parsed once per agent, not once per episode
+            from ..logic import load_domain
+            self._domain = load_domain()
+        return self._domain
+
+    def context(self, observation, truth) -> tuple[list, dict]:
+        post = infer_goals(observation, self.domain, **self.plan_config)
+        return context_mixture(post), {"plan": plan_digest(post)}
+
+    def act(self, observation, truth=None) -> Decision:
+        t0 = time.perf_counter()
+        mixture, info = self.context(observation, truth)
+        result = listen_observation(observation, mixture)
+        info["listener"] = result.to_info()
+        info["listener"]["decided_by"] = self.which
+        if result.sentence_error:
+            info["sentence_error"] = result.sentence_error
+        target, why = choose(result.names, getattr(result, self.which), observation.world, self.near_tie)
+        info["decision"] = why
+        return _finish(observation.world, target, info, t0)
+
+
+@register("fiser", description="plan recognition + pragmatic (RSA) listener + nearest of the near-ties")
+class FiserAgent(ListenerAgent):
+    name = "fiser"
+
+
+@register("fiser-literal", description="ablation: goal prior + literal listener (no RSA)")
+class FiserLiteralAgent(ListenerAgent):
+    name = "fiser-literal"
+    which = "literal"
+
+
+@register("fiser-nogoal", description="ablation: RSA listener with a uniform context (no plan recognition)")
+class FiserNoGoalAgent(ListenerAgent):
+    name = "fiser-nogoal"
+
+    def context(self, observation, truth):
+        world = observation.world
+        return [(1.0, {n: 0.0 for n in world.movables})], {}
+
+
+@register("goal-oracle", privileged=True,
+          description="the fiser listener given the TRUE goal instead of the posterior (measures the listener)")
+class GoalOracleAgent(ListenerAgent):
+    name = "goal-oracle"
+    privileged = True
+
+    def context(self, observation, truth):
+        if truth is None or truth.goal is None:
+            raise ValueError("the goal-oracle agent needs the episode's true goal")
+        from ..logic import read_benchmark_goal
+        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
+        rewards = CostModel(observation.world).handover(goal)
+        return [(1.0, {k: float(v) for k, v in rewards.items()})], {}
