@@ -200,3 +200,32 @@ def test_cli_goals(tmp_path, dev_episodes):
     assert r.returncode == 0
     rows = [json.loads(line) for line in r.stdout.splitlines()]
     assert rows and all(row["template"] == 2 for row in rows)
+
+
+def test_default_domain_is_found_in_a_checkout_and_ships_in_the_package():
+    from symbolic_fiser.logic.domain import PACKAGE_DIR, default_domain_path
+    assert default_domain_path() == ROOT / "domains" / "handmethat"
+    # the package carries the domain as symbolic_fiser/_domains -> ../domains (a symlink that setuptools'
+    # package discovery follows), so an installed package finds it without the checkout
+    shipped = PACKAGE_DIR / "_domains" / "handmethat" / "templates.goals"
+    assert shipped.is_file() and shipped.resolve() == (ROOT / "domains" / "handmethat" / "templates.goals").resolve()
+    assert load_domain(PACKAGE_DIR / "_domains" / "handmethat").templates == load_domain().templates
+
+
+def test_bad_domain_folder_errors(tmp_path):
+    from symbolic_fiser.logic import DomainError
+    with pytest.raises(DomainError, match="missing domain file"):
+        load_domain(tmp_path)
+    src = ROOT / "domains" / "handmethat"
+    for name in ("taxonomy.txt", "locations.txt", "states.txt", "templates.goals"):
+        (tmp_path / name).write_text((src / name).read_text())
+    (tmp_path / "locations.txt").write_text("floor ontop\nmoon ontop\n")
+    with pytest.raises(DomainError) as ei:
+        load_domain(tmp_path)
+    assert ei.value.line == 2 and "moon" in str(ei.value)
+    (tmp_path / "locations.txt").write_text((src / "locations.txt").read_text())
+    (tmp_path / "templates.goals").write_text('template 1 "x":\n    forall x: [fruits]. inside(x, sink)\n')
+    with pytest.raises(GoalSyntaxError) as ei:
+        load_domain(tmp_path)
+    assert ei.value.source.endswith("templates.goals") and (ei.value.line, ei.value.column) == (2, 16)
+    assert "fruit" in str(ei.value)

@@ -37,7 +37,7 @@ def goal_key(template_id: int | None, subgoals: Iterable[Subgoal]) -> str:
     return body if template_id is None else f"{template_id}: {body}"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class GroundedGoal:
     template_id: int
     name: str
@@ -106,7 +106,17 @@ def _plan(template: Template) -> _Plan:
         else:
             subj_var.append(None)
         tgt_var.append(var(("O", p.target.type, p.target.letter)) if isinstance(p.target, ObjSlot) else None)
+    # order the variables group by group (a group: the slots that must all differ), so that a filling is the
+    # concatenation of one choice per group
     groups: dict[tuple, list[int]] = {}
+    for i, v in enumerate(variables):
+        groups.setdefault(v[:2], []).append(i)
+    order = [i for g in groups.values() for i in g]
+    remap = {old: new for new, old in enumerate(order)}
+    variables = [variables[i] for i in order]
+    subj_var = [remap[v] if v is not None else None for v in subj_var]
+    tgt_var = [remap[v] if v is not None else None for v in tgt_var]
+    groups = {}
     for i, v in enumerate(variables):
         groups.setdefault(v[:2], []).append(i)
 
@@ -131,23 +141,18 @@ def _plan(template: Template) -> _Plan:
 
 def _assignments(plan: _Plan, candidates: list[list[str]]):
     """Every filling of the variables that respects the all-different groups (interchangeable variables are
-    filled with combinations, not permutations: the goals would be the same)."""
+    filled with combinations, not permutations: the goals would be the same). Variables are ordered group by
+    group, so a filling is the concatenation of one choice per group."""
     per_group = []
     for g, sym in zip(plan.groups, plan.symmetric):
         pick = itertools.combinations if sym else itertools.permutations
-        per_group.append((g, list(pick(candidates[g[0]], len(g)))))
-    n = len(plan.variables)
+        per_group.append(list(pick(candidates[g[0]], len(g))))
+    if not per_group:
+        return [()]
     if len(per_group) == 1:
-        g, choices = per_group[0]
-        if g == tuple(range(n)):
-            yield from choices
-            return
-    for combo in itertools.product(*(choices for _, choices in per_group)):
-        values = [None] * n
-        for (g, _), chosen in zip(per_group, combo):
-            for i, val in zip(g, chosen):
-                values[i] = val
-        yield values
+        return per_group[0]
+    chain = itertools.chain.from_iterable
+    return (tuple(chain(combo)) for combo in itertools.product(*per_group))
 
 
 def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
@@ -177,29 +182,40 @@ def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
             candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
         else:
             candidates.append(sorted(world.of_type(v[1]), key=_name_order))
-    steps = [(k, p, plan.subj_var[k], plan.tgt_var[k], p.subject, *_const_target(p))
-             for k, p in enumerate(plan.patterns)]
+    # each pattern reads its subject and target from `values + consts` (slot values first, then constants) and
+    # looks its (Subgoal, key text) up in a table filled beforehand for every subject/target it can take
+    n = len(plan.variables)
+    consts: list = []
+    steps = []
+    for k, p in enumerate(plan.patterns):
+        ctarget, ttype = _const_target(p)
+        si, ti = plan.subj_var[k], plan.tgt_var[k]
+        subjects = candidates[si] if si is not None else [p.subject]
+        targets = candidates[ti] if ti is not None else [ctarget]
+        if si is None:
+            si = n + len(consts)
+            consts.append(p.subject)
+        if ti is None:
+            ti = n + len(consts)
+            consts.append(ctarget)
+        table = {}
+        for subj in subjects:
+            for tgt in targets:
+                sg = Subgoal(p.quantifier, subj, p.relation, tgt, ttype, p.target_closed)
+                table[subj, tgt] = (sg, subgoal_key(sg))
+        steps.append((si, ti, table))
+    consts_t = tuple(consts)
     prefix = f"{template.id}: "
-    cache: dict[tuple, tuple[Subgoal, str]] = {}
     out: dict[str, GroundedGoal] = {}
     tid, tname, labels = template.id, template.name, plan.labels
     for values in _assignments(plan, candidates):
-        subgoals = []
-        keys = []
-        for k, p, sv, tv, csubj, ctarget, ttype in steps:
-            subject = values[sv] if sv is not None else csubj
-            target = values[tv] if tv is not None else ctarget
-            ck = (k, subject, target)
-            entry = cache.get(ck)
-            if entry is None:
-                sg = Subgoal(p.quantifier, subject, p.relation, target, ttype, p.target_closed)
-                entry = cache[ck] = (sg, subgoal_key(sg))
-            subgoals.append(entry[0])
-            keys.append(entry[1])
+        ext = values + consts_t
+        entries = [table[ext[si], ext[ti]] for si, ti, table in steps]
+        keys = [e[1] for e in entries]
         keys.sort()
         key = prefix + " & ".join(keys)
         if key not in out:
-            out[key] = GroundedGoal(tid, tname, tuple(subgoals), key, tuple(zip(labels, values)))
+            out[key] = GroundedGoal(tid, tname, tuple([e[0] for e in entries]), key, tuple(zip(labels, values)))
     return list(out.values())
 
 

@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Grounding speed: the whole 25-template grounding of one scene (`ground_all`), per dev episode.
+
+    python3 benchmarks/bench_grounding.py [PATH ...] [--repeat 5] [--limit N]
+
+Prints the median / p95 / max milliseconds per scene (best of --repeat runs per scene, so that a scheduler
+hiccup on a shared machine does not count as grounding time), the number of groundings per scene, and the time
+of the first (cold) call, which also compiles the templates. Target: 20 ms per scene.
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from symbolic_fiser.episode import load_episode  # noqa: E402
+from symbolic_fiser.logic import ground_all, load_domain  # noqa: E402
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("paths", nargs="*", default=[str(ROOT.parent / "shared" / "data" / "hmt-v2-dev")])
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--limit", type=int, default=None)
+    args = p.parse_args(argv)
+    files = []
+    for path in map(Path, args.paths):
+        files.extend(sorted(path.glob("*.json")) if path.is_dir() else [path])
+    files = files[: args.limit] if args.limit else files
+    if not files:
+        print("no episode files", file=sys.stderr)
+        return 1
+    t0 = time.perf_counter()
+    domain = load_domain()
+    t_domain = time.perf_counter() - t0
+    worlds = [load_episode(f).observation.world for f in files]
+    t0 = time.perf_counter()
+    ground_all(domain, worlds[0])
+    t_cold = time.perf_counter() - t0
+    times, sizes = [], []
+    gc.collect()
+    for w in worlds:
+        best = float("inf")
+        for _ in range(args.repeat):
+            t0 = time.perf_counter()
+            goals = ground_all(domain, w)
+            best = min(best, time.perf_counter() - t0)
+        times.append(best * 1e3)
+        sizes.append(len(goals))
+    times.sort()
+    p95 = times[min(len(times) - 1, int(0.95 * len(times)))]
+    print(f"scenes: {len(worlds)}  (load_domain {t_domain * 1e3:.1f} ms, first ground_all {t_cold * 1e3:.1f} ms)")
+    print(f"ground_all, 25 templates, ms per scene: median {statistics.median(times):.2f}  p95 {p95:.2f}  "
+          f"max {times[-1]:.2f}  (target 20)")
+    print(f"groundings per scene: median {statistics.median(sizes):.0f}  max {max(sizes)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
