@@ -162,19 +162,24 @@ def test_dev_subgoal_is_a_conjunct_of_goal_and_qsvo(dev_episodes):
 
 @needs_dev
 def test_dev_true_goal_is_among_the_groundings(domain, dev_episodes):
+    # membership needs only the true template's groundings (ground_all = the concatenation, tested below and by
+    # `goals check`); this keeps the test fast
     missed = []
-    sizes = []
     for ep in dev_episodes:
         truth = frozenset(read_benchmark_goal(ep.truth.goal))
-        goals = ground_all(domain, ep.observation.world)
-        sizes.append(len(goals))
-        if not any(g.template_id == ep.truth.goal_idx and g.subgoal_set == truth for g in goals):
+        goals = ground(domain.template(ep.truth.goal_idx), ep.observation.world, domain)
+        if not any(g.subgoal_set == truth for g in goals):
             missed.append(ep.id)
-        # the initial world rebuilt from the actions gives the same groundings (same objects)
     assert missed == []
-    ep = dev_episodes[0]
-    assert [g.key for g in ground_all(domain, ep.observation.initial_world)] == \
-        [g.key for g in ground_all(domain, ep.observation.world)]
+    for ep in dev_episodes[::50]:
+        all_goals = ground_all(domain, ep.observation.world)
+        assert [g.key for g in all_goals] == [g.key for t in domain.templates
+                                              for g in ground(t, ep.observation.world, domain)]
+        # the initial world rebuilt from the actions gives the same groundings (same objects)
+        assert [g.key for g in ground_all(domain, ep.observation.initial_world)] == [g.key for g in all_goals]
+        # without the domain's taxonomy the scene's own objects give the same slot candidates
+        assert {g.key for t in domain.templates for g in ground(t, ep.observation.world)} == \
+            {g.key for g in all_goals}
 
 
 @needs_dev
@@ -229,3 +234,31 @@ def test_bad_domain_folder_errors(tmp_path):
         load_domain(tmp_path)
     assert ei.value.source.endswith("templates.goals") and (ei.value.line, ei.value.column) == (2, 16)
     assert "fruit" in str(ei.value)
+
+
+def test_reference_semantics_agrees_with_subgoal_check(domain, world):
+    from symbolic_fiser.logic import evaluate
+    closed = world.with_object(world["box#0"].with_state("open", False))
+    moved = closed.with_object(closed["knife#0"].placed("inside", "bucket#0"))
+    for w in (world, closed, moved):
+        for g in ground_all(domain, w):
+            assert evaluate(parse_formula(g.text(), domain), w) == g.satisfied(w), g.key
+    f = parse_formula("forall x: object. (class(x, TOOL) implies not inside(x, sink)) and "
+                      "(exists x: fruit. dusty(x) or not color(box#0, red))", domain)
+    assert evaluate(f, world) is True  # no tool in the sink, and the box is not red (it has no colour)
+    g = parse_formula("open(box#0) and exists x: fruit. dusty(x) or color(box#0, red)", domain)
+    assert evaluate(g, world) is False  # (open and no dusty fruit) or red: and binds tighter than or
+    with pytest.raises(ValueError):
+        evaluate(domain.template(24).formula, world)  # slots must be filled first
+
+
+@needs_dev
+def test_dev_benchmark_formula_semantics_agrees_with_subgoals(dev_episodes):
+    from symbolic_fiser.logic import evaluate, read_benchmark_formula
+    for ep in dev_episodes[::7]:
+        f = read_benchmark_formula(ep.truth.goal)
+        subgoals = read_benchmark_goal(ep.truth.goal)
+        for w in (ep.observation.world, ep.observation.initial_world):
+            assert evaluate(f, w) == all(s.satisfied(w) for s in subgoals), ep.id
+        for part, sg in zip(f.parts, subgoals):
+            assert evaluate(part, ep.observation.world) == sg.satisfied(ep.observation.world), ep.id

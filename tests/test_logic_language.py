@@ -123,7 +123,7 @@ def test_round_trip_tricky_precedence(domain):
     ('template 3 "x":\n    forall x: [box]. ontop(x, buckt#a)\n', 2, 31, "bucket"),
     ('template 3 "x":\n    forall x: [box]. ontop(x floor)\n', 2, 30, "','"),
     ('template 3 "x":\n    forall x: [box] ontop(x, floor)\n', 2, 21, "'.'"),
-    ('template 3 "x":\n    forall x: [box]. ontop(x, floor) and\n', 3, 1, "'not'"),
+    ('template 3 "x":\n    forall x: [box]. ontop(x, floor) and\n', 2, 41, "'not'"),
     ('template 3 "x":\n    forall x: [box]. color(x, purple)\n', 2, 31, "red"),
     ('template 3 "x":\n    forall x: [box]. open(x, floor)\n', 2, 22, "open(_)"),
     ('template 3 "x":\n    forall x: [box]. ontop(x, floor)\ntemplate 3 "y":\n    open(sink)\n', 3, 10, "used twice"),

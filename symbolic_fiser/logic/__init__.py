@@ -11,10 +11,11 @@ from .errors import GoalSyntaxError
 from .formula import Template
 from .grounding import GroundedGoal, goal_key, ground, ground_all, subgoal_key
 from .parser import parse_formula, parse_templates
+from .semantics import evaluate
 from .printer import format_formula, format_subgoal, format_template, format_templates
 from .subgoal import Subgoal
 
 __all__ = ["load_domain", "Domain", "DomainError", "default_domain_path", "GoalSyntaxError", "Template",
            "ground", "ground_all", "GroundedGoal", "goal_key", "subgoal_key", "read_benchmark_goal",
            "read_benchmark_subgoal", "read_benchmark_formula", "parse_templates", "parse_formula",
-           "format_formula", "format_subgoal", "format_template", "format_templates", "Subgoal"]
+           "format_formula", "format_subgoal", "format_template", "format_templates", "Subgoal", "evaluate"]

@@ -290,7 +290,9 @@ def _describe_terminals(names) -> list[str]:
 
 
 def _end_pos(text: str) -> tuple[int, int]:
-    lines = text.split("\n")
+    """Just after the last non-blank character (where the missing text would go)."""
+    body = text.rstrip()
+    lines = body.split("\n")
     return len(lines), len(lines[-1]) + 1
 
 
@@ -303,7 +305,7 @@ def _lark_error(e: UnexpectedInput, source: str, text: str) -> GoalSyntaxError:
         tok = e.token
         if tok.type == "$END":
             line, col = _end_pos(text)
-            what = "the end of the text"
+            what = "end of text"
         else:
             line, col = tok.line, tok.column
             what = repr(str(tok))
@@ -311,7 +313,7 @@ def _lark_error(e: UnexpectedInput, source: str, text: str) -> GoalSyntaxError:
                                expected=_describe_terminals(e.expected or ()))
     if isinstance(e, UnexpectedEOF):
         line, col = _end_pos(text)
-        return GoalSyntaxError("unexpected end of the text", source=source, text=text, line=line, column=col,
+        return GoalSyntaxError("unexpected end of text", source=source, text=text, line=line, column=col,
                                expected=_describe_terminals(e.expected or ()))
     line, col = getattr(e, "line", None), getattr(e, "column", None)  # pragma: no cover
     return GoalSyntaxError(str(e), source=source, text=text, line=line, column=col)  # pragma: no cover
