@@ -45,6 +45,9 @@ def main(argv=None) -> int:
     t_cold = time.perf_counter() - t0
     times, sizes = [], []
     gc.collect()
+    # the 668 loaded worlds (~170k objects) would make every full garbage collection triggered by grounding's
+    # allocations walk them all; an agent holds one episode at a time, so freeze them out of the collector
+    gc.freeze()
     for w in worlds:
         best = float("inf")
         for _ in range(args.repeat):
@@ -53,6 +56,8 @@ def main(argv=None) -> int:
             best = min(best, time.perf_counter() - t0)
         times.append(best * 1e3)
         sizes.append(len(goals))
+    slowest = max(range(len(times)), key=times.__getitem__)
+    print(f"slowest scene: {files[slowest].name} ({sizes[slowest]} groundings)")
     times.sort()
     p95 = times[min(len(times) - 1, int(0.95 * len(times)))]
     print(f"scenes: {len(worlds)}  (load_domain {t_domain * 1e3:.1f} ms, first ground_all {t_cold * 1e3:.1f} ms)")

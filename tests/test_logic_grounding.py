@@ -262,3 +262,22 @@ def test_dev_benchmark_formula_semantics_agrees_with_subgoals(dev_episodes):
             assert evaluate(f, w) == all(s.satisfied(w) for s in subgoals), ep.id
         for part, sg in zip(f.parts, subgoals):
             assert evaluate(part, ep.observation.world) == sg.satisfied(ep.observation.world), ep.id
+
+
+def test_templates_without_slots_and_mixed(domain, world):
+    d = domain.with_templates(
+        'template 1 "fixed":\n    forall x: box. ontop(x, floor) and exists x: alarm. ontop(x, table)\n'
+        'template 2 "mixed":\n    forall x: knife. inside(x, bucket#0) and forall x: [cutlery]. inside(x, box#a)\n'
+        '    and forall x: object. (type(x, [flavorer]) implies inside(x, sink))\n', source="t.goals")
+    (g1,) = ground(d.template(1), world, d)
+    assert g1.subgoals == (Subgoal("forall", "box", "ontop", "floor", "floor"),
+                           Subgoal("exists", "alarm", "ontop", "table", "table"))
+    assert g1.satisfied(world) and g1.bindings == ()
+    g2 = ground(d.template(2), world, d)
+    assert [(g.subgoals[1].subject_type, g.subgoals[2].subject_type) for g in g2] == [("fork", "sugar"),
+                                                                                     ("knife", "sugar")]
+    assert all(g.subgoals[0] == Subgoal("forall", "knife", "inside", "bucket#0", "bucket") for g in g2)
+    assert dict(g2[0].bindings) == {"[cutlery]": "fork", "box#a": "box#0", "[flavorer]": "sugar"}
+    # an exists over an absent literal type: no goal
+    d3 = domain.with_templates('template 3 "none":\n    exists x: pumpkin. ontop(x, table)\n')
+    assert ground(d3.template(3), world, d3) == []

@@ -43,7 +43,13 @@ class GroundedGoal:
     name: str
     subgoals: tuple[Subgoal, ...]
     key: str
-    bindings: tuple[tuple[str, str], ...] = field(default=(), compare=False)  # slot text -> what filled it
+    slot_labels: tuple[str, ...] = field(default=(), compare=False, repr=False)  # the template's slots, as written
+    slot_values: tuple[str, ...] = field(default=(), compare=False, repr=False)  # what filled each
+
+    @property
+    def bindings(self) -> tuple[tuple[str, str], ...]:
+        """(slot as written, what filled it): ``(("[cutlery]0", "fork"), ("bucket#a", "bucket#0"), ...)``."""
+        return tuple(zip(self.slot_labels, self.slot_values))
 
     def satisfied(self, world: World) -> bool:
         return all(s.satisfied(world) for s in self.subgoals)
@@ -66,12 +72,30 @@ class GroundedGoal:
 
 
 # -- per-template plan (cached: templates are immutable) -----------------------------------------------------
+#
+# A template's slots are its variables: ("S", subclass, k) for a subclass slot, ("O", type, letter) for an object
+# slot. Variables that must all differ form a group (one per subclass / per type). Groups that share a sub-goal
+# (24: a cutlery slot and a bucket slot) form a component; components are independent, so a grounding is one
+# choice per component, and each choice's sub-goals are built once, not once per grounding.
+@dataclass(frozen=True)
+class _Group:
+    variables: tuple[int, ...]
+    symmetric: bool  # its variables are interchangeable: fill with combinations, not permutations
+
+
+@dataclass(frozen=True)
+class _Component:
+    groups: tuple[_Group, ...]
+    patterns: tuple[int, ...]  # the sub-goals whose slots are in this component
+
+
 @dataclass(frozen=True)
 class _Plan:
     patterns: tuple[Pattern, ...]
-    variables: tuple[tuple, ...]  # ("S", subclass, k) | ("O", type, letter), in first-use order
-    groups: tuple[tuple[int, ...], ...]  # indexes into variables that must all differ (one group per S / per T)
-    symmetric: tuple[bool, ...]  # per group: its variables are interchangeable (fill with combinations)
+    variables: tuple[tuple, ...]  # ordered component by component, group by group
+    components: tuple[_Component, ...]
+    fixed: tuple[int, ...]  # sub-goals without slots
+    order: tuple[int, ...] | None  # template position of each built sub-goal (None: already in template order)
     labels: tuple[str, ...]
     subj_var: tuple[int | None, ...]  # per pattern: the variable filling its subject (None: a literal type)
     tgt_var: tuple[int | None, ...]  # per pattern: the variable filling its target (None: not an object slot)
@@ -106,22 +130,33 @@ def _plan(template: Template) -> _Plan:
         else:
             subj_var.append(None)
         tgt_var.append(var(("O", p.target.type, p.target.letter)) if isinstance(p.target, ObjSlot) else None)
-    # order the variables group by group (a group: the slots that must all differ), so that a filling is the
-    # concatenation of one choice per group
-    groups: dict[tuple, list[int]] = {}
-    for i, v in enumerate(variables):
-        groups.setdefault(v[:2], []).append(i)
-    order = [i for g in groups.values() for i in g]
-    remap = {old: new for new, old in enumerate(order)}
-    variables = [variables[i] for i in order]
+
+    # groups (must differ), then components (groups linked by a sub-goal), in first-use order
+    group_key = [v[:2] for v in variables]
+    group_names = list(dict.fromkeys(group_key))
+    parent = list(range(len(group_names)))
+
+    def find(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for k in range(len(patterns)):
+        gs = [group_names.index(group_key[v]) for v in (subj_var[k], tgt_var[k]) if v is not None]
+        for g in gs[1:]:
+            parent[find(g)] = find(gs[0])
+    comp_of_group = [find(g) for g in range(len(group_names))]
+    comp_ids = list(dict.fromkeys(comp_of_group))
+    # new variable order: component by component, group by group, first use within a group
+    order_vars = [i for c in comp_ids for g, gname in enumerate(group_names) if comp_of_group[g] == c
+                  for i, v in enumerate(variables) if group_key[i] == gname]
+    remap = {old: new for new, old in enumerate(order_vars)}
+    variables = [variables[i] for i in order_vars]
     subj_var = [remap[v] if v is not None else None for v in subj_var]
     tgt_var = [remap[v] if v is not None else None for v in tgt_var]
-    groups = {}
-    for i, v in enumerate(variables):
-        groups.setdefault(v[:2], []).append(i)
 
     def shape(swap: dict[int, int]):
-        """The multiset of patterns with variables renamed by `swap` (to test interchangeability)."""
+        """The multiset of sub-goals with variables renamed by `swap` (to test interchangeability)."""
         out = []
         for k, p in enumerate(patterns):
             sv = swap.get(subj_var[k], subj_var[k])
@@ -131,28 +166,41 @@ def _plan(template: Template) -> _Plan:
         return sorted(out)
 
     base = shape({})
-    symmetric = tuple(all(shape({i: j, j: i}) == base for i, j in itertools.combinations(g, 2))
-                      for g in groups.values())
+    components = []
+    for c in comp_ids:
+        groups = []
+        for g, gname in enumerate(group_names):
+            if comp_of_group[g] != c:
+                continue
+            vs = tuple(i for i, v in enumerate(variables) if v[:2] == gname)
+            sym = all(shape({i: j, j: i}) == base for i, j in itertools.combinations(vs, 2))
+            groups.append(_Group(vs, sym))
+        cvars = {i for gr in groups for i in gr.variables}
+        pats = tuple(k for k in range(len(patterns)) if subj_var[k] in cvars or tgt_var[k] in cvars)
+        components.append(_Component(tuple(groups), pats))
+    fixed = tuple(k for k in range(len(patterns)) if subj_var[k] is None and tgt_var[k] is None)
+    built = [k for c in components for k in c.patterns] + list(fixed)
+    order = None if built == list(range(len(patterns))) else tuple(built.index(k) for k in range(len(patterns)))
     labels = tuple(f"[{v[1]}]{'' if isinstance(v[2], tuple) else v[2]}" if v[0] == "S" else f"{v[1]}#{v[2]}"
                    for v in variables)
-    return _Plan(patterns, tuple(variables), tuple(tuple(g) for g in groups.values()), symmetric, labels,
-                 tuple(subj_var), tuple(tgt_var))
+    return _Plan(patterns, tuple(variables), tuple(components), fixed, order, labels, tuple(subj_var),
+                 tuple(tgt_var))
 
 
-def _assignments(plan: _Plan, candidates: list[list[str]]):
-    """Every filling of the variables that respects the all-different groups (interchangeable variables are
-    filled with combinations, not permutations: the goals would be the same). Variables are ordered group by
-    group, so a filling is the concatenation of one choice per group."""
+def _fillings(component: _Component, candidates: list[list[str]]):
+    """Every filling of a component's variables that respects its all-different groups."""
     per_group = []
-    for g, sym in zip(plan.groups, plan.symmetric):
-        pick = itertools.combinations if sym else itertools.permutations
-        per_group.append(list(pick(candidates[g[0]], len(g))))
-    if not per_group:
-        return [()]
+    for g in component.groups:
+        pick = itertools.combinations if g.symmetric else itertools.permutations
+        per_group.append(list(pick(candidates[g.variables[0]], len(g.variables))))
     if len(per_group) == 1:
         return per_group[0]
-    chain = itertools.chain.from_iterable
-    return (tuple(chain(combo)) for combo in itertools.product(*per_group))
+    return [tuple(itertools.chain.from_iterable(c)) for c in itertools.product(*per_group)]
+
+
+def _make_subgoal(p: Pattern, subject: str, target: str | None, ttype: str | None) -> tuple[Subgoal, str]:
+    sg = Subgoal(p.quantifier, subject, p.relation, target, ttype, p.target_closed)
+    return sg, subgoal_key(sg)
 
 
 def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
@@ -182,40 +230,62 @@ def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
             candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
         else:
             candidates.append(sorted(world.of_type(v[1]), key=_name_order))
-    # each pattern reads its subject and target from `values + consts` (slot values first, then constants) and
-    # looks its (Subgoal, key text) up in a table filled beforehand for every subject/target it can take
-    n = len(plan.variables)
-    consts: list = []
-    steps = []
-    for k, p in enumerate(plan.patterns):
+
+    # per component: every filling with the sub-goals it makes (built once per filling)
+    parts = []
+    offset = 0
+    for comp in plan.components:
+        nvars = sum(len(g.variables) for g in comp.groups)
+        choices = []
+        for values in _fillings(comp, candidates):
+            sgs, keys = [], []
+            for k in comp.patterns:
+                p = plan.patterns[k]
+                sv, tv = plan.subj_var[k], plan.tgt_var[k]
+                ctarget, ttype = _const_target(p)
+                subject = values[sv - offset] if sv is not None else p.subject
+                target = values[tv - offset] if tv is not None else ctarget
+                sg, key = _make_subgoal(p, subject, target, ttype)
+                sgs.append(sg)
+                keys.append(key)
+            choices.append((tuple(sgs), keys, values))
+        if not choices:
+            return []
+        parts.append(choices)
+        offset += nvars
+    fixed_sgs, fixed_keys = [], []
+    for k in plan.fixed:
+        p = plan.patterns[k]
         ctarget, ttype = _const_target(p)
-        si, ti = plan.subj_var[k], plan.tgt_var[k]
-        subjects = candidates[si] if si is not None else [p.subject]
-        targets = candidates[ti] if ti is not None else [ctarget]
-        if si is None:
-            si = n + len(consts)
-            consts.append(p.subject)
-        if ti is None:
-            ti = n + len(consts)
-            consts.append(ctarget)
-        table = {}
-        for subj in subjects:
-            for tgt in targets:
-                sg = Subgoal(p.quantifier, subj, p.relation, tgt, ttype, p.target_closed)
-                table[subj, tgt] = (sg, subgoal_key(sg))
-        steps.append((si, ti, table))
-    consts_t = tuple(consts)
+        sg, key = _make_subgoal(p, p.subject, ctarget, ttype)
+        fixed_sgs.append(sg)
+        fixed_keys.append(key)
+    fixed = (tuple(fixed_sgs), fixed_keys, ())
     prefix = f"{template.id}: "
     out: dict[str, GroundedGoal] = {}
-    tid, tname, labels = template.id, template.name, plan.labels
-    for values in _assignments(plan, candidates):
-        ext = values + consts_t
-        entries = [table[ext[si], ext[ti]] for si, ti, table in steps]
-        keys = [e[1] for e in entries]
+    tid, tname, labels, order = template.id, template.name, plan.labels, plan.order
+    if not parts:
+        combos = [(fixed,)]
+    elif len(parts) == 1:
+        combos = ((c, fixed) for c in parts[0])
+    else:
+        combos = (c + (fixed,) for c in itertools.product(*parts))
+    for combo in combos:
+        if len(combo) == 2:
+            (s1, k1, v1), (s2, k2, v2) = combo
+            sgs, keys, values = s1 + s2, k1 + k2, v1 + v2
+        else:
+            sgs, keys, values = (), [], ()
+            for s_, k_, v_ in combo:
+                sgs += s_
+                keys += k_
+                values += v_
         keys.sort()
         key = prefix + " & ".join(keys)
         if key not in out:
-            out[key] = GroundedGoal(tid, tname, tuple([e[0] for e in entries]), key, tuple(zip(labels, values)))
+            if order is not None:
+                sgs = tuple(sgs[i] for i in order)
+            out[key] = GroundedGoal(tid, tname, sgs, key, labels, values)
     return list(out.values())
 
 
