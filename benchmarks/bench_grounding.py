@@ -4,7 +4,7 @@
     python3 benchmarks/bench_grounding.py [PATH ...] [--repeat 5] [--limit N]
 
 Prints the median / p95 / max milliseconds per scene (best of --repeat runs per scene, so that a scheduler
-hiccup on a shared machine does not count as grounding time), the number of groundings per scene, and the time
+hiccup on a shared machine does not count as grounding time; wall clock and this process's CPU time), the number of groundings per scene, and the time
 of the first (cold) call, which also compiles the templates. Target: 20 ms per scene.
 """
 from __future__ import annotations
@@ -48,13 +48,16 @@ def main(argv=None) -> int:
     # the 668 loaded worlds (~170k objects) would make every full garbage collection triggered by grounding's
     # allocations walk them all; an agent holds one episode at a time, so freeze them out of the collector
     gc.freeze()
+    cpu = []
     for w in worlds:
-        best = float("inf")
+        best = best_cpu = float("inf")
         for _ in range(args.repeat):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             goals = ground_all(domain, w)
             best = min(best, time.perf_counter() - t0)
+            best_cpu = min(best_cpu, time.process_time() - c0)
         times.append(best * 1e3)
+        cpu.append(best_cpu * 1e3)
         sizes.append(len(goals))
     slowest = max(range(len(times)), key=times.__getitem__)
     print(f"slowest scene: {files[slowest].name} ({sizes[slowest]} groundings)")
@@ -63,6 +66,9 @@ def main(argv=None) -> int:
     print(f"scenes: {len(worlds)}  (load_domain {t_domain * 1e3:.1f} ms, first ground_all {t_cold * 1e3:.1f} ms)")
     print(f"ground_all, 25 templates, ms per scene: median {statistics.median(times):.2f}  p95 {p95:.2f}  "
           f"max {times[-1]:.2f}  (target 20)")
+    cpu.sort()
+    print(f"  CPU time of this process (less sensitive to other jobs on the machine): median "
+          f"{statistics.median(cpu):.2f}  p95 {cpu[min(len(cpu) - 1, int(0.95 * len(cpu)))]:.2f}  max {cpu[-1]:.2f}")
     print(f"groundings per scene: median {statistics.median(sizes):.0f}  max {max(sizes)}")
     return 0
 

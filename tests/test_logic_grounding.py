@@ -281,3 +281,30 @@ def test_templates_without_slots_and_mixed(domain, world):
     # an exists over an absent literal type: no goal
     d3 = domain.with_templates('template 3 "none":\n    exists x: pumpkin. ontop(x, table)\n')
     assert ground(d3.template(3), world, d3) == []
+
+
+def test_benchmark_reader_fuzz_gives_goal_syntax_error_or_subgoals():
+    import random
+    rng = random.Random(7)
+    base = ("(and (forall (?x - phyobj) (or (not (type-knife ?x)) (and (inside ?x bucket#2))))"
+            "(exists (?x - phyobj) (and (type-alarm ?x) (ontop ?x sofa)))"
+            "(exists (?y - phyobj) (and (type-box ?y) (forall (?x - phyobj) (or (not (type-cube ?x))"
+            " (and (inside ?x ?y)(not (open ?y)) ))))))")
+    alphabet = list("()?-# xyz") + ["and", "or", "not", "forall", "exists", "type-", "inside", "phyobj"]
+    outcomes = {"ok": 0, "error": 0}
+    for _ in range(800):
+        text = base
+        for _ in range(rng.randint(1, 3)):
+            i = rng.randrange(len(text) + 1)
+            if rng.random() < 0.5:
+                text = text[:i] + text[i + rng.randint(1, 5):]
+            else:
+                text = text[:i] + rng.choice(alphabet) + text[i:]
+        try:
+            subgoals = read_benchmark_goal(text, source="fuzz")
+            assert all(isinstance(s, Subgoal) for s in subgoals)
+            outcomes["ok"] += 1
+        except GoalSyntaxError as e:
+            assert e.source == "fuzz" and e.line is not None
+            outcomes["error"] += 1
+    assert outcomes["ok"] > 10 and outcomes["error"] > 300, outcomes

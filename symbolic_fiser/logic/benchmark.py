@@ -116,7 +116,12 @@ def _to_subgoals(formula, source, text) -> tuple[Subgoal, ...]:
 
 
 def read_benchmark_goal(text: str, source: str = "<_goal>") -> tuple[Subgoal, ...]:
-    """`_goal` → its sub-goals, in the order written."""
+    """`_goal` → its sub-goals, in the order written. (Results are cached: the same string, the same tuple.)"""
+    return _read_goal_cached(text, source)
+
+
+@lru_cache(maxsize=4096)
+def _read_goal_cached(text: str, source: str) -> tuple[Subgoal, ...]:
     return _to_subgoals(read_benchmark_formula(text, source), source, text)
 
 

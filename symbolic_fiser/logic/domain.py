@@ -42,7 +42,7 @@ def default_domain_path() -> Path:
                       source=str(candidates[0]))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # compared and hashed by identity (usable as a cache key)
 class Domain:
     name: str
     path: str | None

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from .errors import GoalSyntaxError
 from .formula import (AnyObject, And, Cat, Implies, Loc, Member, Not, ObjConst, ObjSlot, Or, Place, Quant, Slot,
-                      State, Var)
+                      State, Var, walk)
 
 SubjectRef = Slot | str  # a slot or a concrete type
 TargetRef = Loc | ObjSlot | ObjConst | None
@@ -148,7 +148,7 @@ def subgoal_patterns(formula, *, source: str | None = None, text: str | None = N
     for c in conjuncts(formula):
         p = pattern_of(c)
         if p is None:
-            pos = getattr(c, "pos", None) or (None, None)
+            pos = next((n.pos for n in walk(c) if getattr(n, "pos", None)), None) or (None, None)
             raise GoalSyntaxError("this conjunct is not a pick-and-place sub-goal", source=source, text=text,
                                   line=pos[0], column=pos[1], expected=EXPECTED)
         out.append(p)
