@@ -308,3 +308,44 @@ def test_benchmark_reader_fuzz_gives_goal_syntax_error_or_subgoals():
             assert e.source == "fuzz" and e.line is not None
             outcomes["error"] += 1
     assert outcomes["ok"] > 10 and outcomes["error"] > 300, outcomes
+
+
+def test_cli_check_records_bad_files_and_other_domain(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    out = tmp_path / "g.json"
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "check", str(bad), "--json", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    summary = json.loads(out.read_text())
+    assert summary["n"] == 0 and summary["failures"][0]["episode"] == "bad.json"
+    # --domain: a folder with one template of its own
+    src = ROOT / "domains" / "handmethat"
+    dom = tmp_path / "dom"
+    dom.mkdir()
+    for name in ("taxonomy.txt", "locations.txt", "states.txt"):
+        (dom / name).write_text((src / name).read_text())
+    (dom / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. inside(x, sink)\n')
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "--domain", str(dom), "list"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and "tidy fruit" in r.stdout and "1 templates" in r.stdout
+    (dom / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. insde(x, sink)\n')
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "--domain", str(dom), "list"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and "templates.goals:2:24: unknown predicate 'insde'" in r.stderr
+
+
+REFERENCE = ROOT.parent / "shared" / "reference" / "handmethat"
+
+
+@pytest.mark.skipif(not (REFERENCE / "hierarchy.json").is_file(), reason="reference data not present")
+def test_domain_files_are_what_the_conversion_script_derives(tmp_path):
+    r = subprocess.run([sys.executable, "scripts/convert_reference.py", "--reference", str(REFERENCE),
+                        "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    for name in ("taxonomy.txt", "locations.txt", "states.txt"):
+        assert (tmp_path / name).read_text() == (ROOT / "domains" / "handmethat" / name).read_text(), name
+    # and the taxonomy agrees with the reference's own
+    ref = json.loads((REFERENCE / "hierarchy.json").read_text())
+    d = load_domain()
+    assert {s: list(t) for s, t in d.subclass_types.items()} == {s: t for subs in ref.values() for s, t in subs.items()}
