@@ -349,3 +349,18 @@ def test_domain_files_are_what_the_conversion_script_derives(tmp_path):
     ref = json.loads((REFERENCE / "hierarchy.json").read_text())
     d = load_domain()
     assert {s: list(t) for s, t in d.subclass_types.items()} == {s: t for subs in ref.values() for s, t in subs.items()}
+
+
+def test_load_domain_is_cached_until_a_file_changes(tmp_path):
+    import os
+    src = ROOT / "domains" / "handmethat"
+    for name in ("taxonomy.txt", "locations.txt", "states.txt", "templates.goals"):
+        (tmp_path / name).write_text((src / name).read_text())
+    a = load_domain(tmp_path)
+    assert load_domain(tmp_path) is a
+    assert load_domain() is load_domain()
+    (tmp_path / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. inside(x, sink)\n')
+    st = (tmp_path / "templates.goals").stat()
+    os.utime(tmp_path / "templates.goals", ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))
+    b = load_domain(tmp_path)
+    assert b is not a and [t.id for t in b.templates] == [7]

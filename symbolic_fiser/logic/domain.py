@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Mapping
 
@@ -147,13 +147,23 @@ def _read_states(path: Path):
 
 def load_domain(path: str | os.PathLike | None = None) -> Domain:
     """Load a domain folder (default: the packaged HandMeThat domain). Raises DomainError / GoalSyntaxError
-    naming the file, line and column of anything it cannot read, including unknown names in the templates."""
+    naming the file, line and column of anything it cannot read, including unknown names in the templates.
+
+    A domain is immutable, so loading the same unchanged folder again returns the same `Domain` (cached on the
+    folder and its files' sizes and modification times): calling ``load_domain()`` per episode costs nothing."""
     folder = Path(path) if path is not None else default_domain_path()
     if not folder.is_dir():
         raise DomainError("not a domain folder", source=str(folder))
     missing = [f for f in DOMAIN_FILES if not (folder / f).is_file()]
     if missing:
         raise DomainError("missing domain file(s): " + ", ".join(missing), source=str(folder))
+    stamp = tuple((st.st_size, st.st_mtime_ns) for st in ((folder / f).stat() for f in DOMAIN_FILES))
+    return _load_cached(str(folder), stamp)
+
+
+@lru_cache(maxsize=16)
+def _load_cached(folder_name: str, stamp: tuple) -> Domain:
+    folder = Path(folder_name)
     classes, subclass_class, subclass_types = _read_taxonomy(folder / "taxonomy.txt")
     type_subclass = {t: s for s, ts in subclass_types.items() for t in ts}
     locations, abilities = _read_locations(folder / "locations.txt", type_subclass)
