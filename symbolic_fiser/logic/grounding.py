@@ -19,7 +19,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 from functools import lru_cache
-from typing import Iterable, Mapping
+from typing import Iterable
 
 from ..world import World
 from .formula import Loc, ObjConst, ObjSlot, Slot, Template
