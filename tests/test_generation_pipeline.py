@@ -148,6 +148,13 @@ def test_deterministic_whatever_the_jobs(tmp_path):
         assert p.name.startswith("task-bring_me-") and load_episode(p).truth.level is not None
 
 
+def test_plain_heuristic_option_changes_the_model_not_the_schema():
+    plain = generate(None, 3, 5, quirks=False)
+    quirky = generate(None, 3, 5)
+    assert [list(e) for e in plain] == [list(e) for e in quirky]
+    assert [dumps(e) for e in plain] != [dumps(e) for e in quirky]
+
+
 def test_levels_filter_keeps_only_those_levels():
     eps = generate(None, 2, 3, levels=[1])
     assert [e["level"] for e in eps] == [1, 1]

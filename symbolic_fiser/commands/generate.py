@@ -1,5 +1,5 @@
 """`symbolic-fiser generate DOMAIN --n N --seed S --out DIR [--goals IDS] [--levels 1,2,3,4] [--jobs J]
-[--compare DEV]`: the project's own HandMeThat v2 episodes (spec section 5)."""
+[--compare DEV] [--plain-heuristic]`: the project's own HandMeThat v2 episodes (spec section 5)."""
 from __future__ import annotations
 
 import sys
@@ -25,6 +25,8 @@ def register(subparsers) -> None:
     p.add_argument("--jobs", type=int, default=1, help="worker processes (output does not depend on it)")
     p.add_argument("--compare", metavar="DEV", default=None,
                    help="afterwards print the fidelity table against this folder of episodes")
+    p.add_argument("--plain-heuristic", action="store_true",
+                   help="the human plans with the plain relaxed cost, without the benchmark's heuristic quirks")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -51,7 +53,8 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     try:
-        episodes = generate(args.domain, args.n, args.seed, args.goals, args.levels, args.jobs, progress)
+        episodes = generate(args.domain, args.n, args.seed, args.goals, args.levels, args.jobs, progress,
+                            quirks=not args.plain_heuristic)
     except (ValueError, RuntimeError) as e:
         print(f"\ngenerate: {e}", file=sys.stderr)
         return 1

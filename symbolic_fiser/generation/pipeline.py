@@ -40,8 +40,9 @@ class Generator:
     quirks: bool = True  # model the benchmark's heuristic quirks (relaxed.py); False: plain relaxed cost
 
     @staticmethod
-    def load(domain_dir: str | Path | None = None, goals=None) -> "Generator":
-        return _load(str(domain_dir) if domain_dir is not None else None, tuple(goals) if goals else None)
+    def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True) -> "Generator":
+        gen = _load(str(domain_dir) if domain_dir is not None else None, tuple(goals) if goals else None)
+        return gen if quirks else Generator(gen.placement, gen.domain, gen.goals, quirks=False)
 
     def slot(self, index: int) -> tuple[int, int]:
         """(goal id, task index) of episode `index`: goals cycle, as in the benchmark's own generator."""
