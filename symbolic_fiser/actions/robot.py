@@ -174,7 +174,7 @@ class Simulator:
     """Applies robot actions to a `SimState`. Stateless: every call returns a new state."""
 
     def start(self, world: World, robot_at: str | None = ROBOT_START) -> SimState:
-        return SimState(world.with_human(holding=None) if world.human_holding else world, robot_at, None)
+        return SimState(world, robot_at, None)
 
     def step(self, state: SimState, text: str) -> StepResult:
         try:
