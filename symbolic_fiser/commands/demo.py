@@ -15,6 +15,7 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
+    from ..actions.human import replay
     from ..agents import registry
     from ..demo import embedded_episodes
     from ..episode import EpisodeError, load_episode
@@ -39,13 +40,9 @@ def run(args) -> int:
             print(f"error: {e}", file=sys.stderr)
             return 2
         obs = ep.observation
-        w0 = obs.initial_world
         print(f"== {ep.id}")
         print(f"saw: {len(obs.world)} objects; the human did {len(obs.actions)} actions:")
-        states = [w0]
-        for a in obs.actions:
-            states.append(a.apply(states[-1]))
-        for a, w in zip(obs.actions, states):
+        for a, w in zip(obs.actions, replay(obs.initial_world, obs.actions)):
             print(f"    {a.text(w)}")
         print(f'    and said: "{obs.sentence}"')
         decision = decide(agent, ep)

@@ -17,7 +17,7 @@ from pathlib import Path
 from ..actions.human import HumanAction, replay
 from ..actions.robot import Simulator
 from ..planning.bfs import plan_handover
-from ..world import World, world_from_dict
+from ..world import World, obj_to_dict, world_from_dict
 from . import EPISODES_DIR
 from .scene import all_locations, receptacle, thing
 
@@ -108,7 +108,7 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "goal_idx": goal_idx,
         "task_idx": task_idx,
         "initial_object_dict": objects,
-        "current_object_dict": {n: _obj_dict(world, n) for n in objects},
+        "current_object_dict": {n: obj_to_dict(world[n]) for n in objects},
         "_goal": goal,
         "action_list": actions,
         "_meaning": ["bring_me", meaning, None],
@@ -127,11 +127,6 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "task_description": PREFIX + "".join(narrate(a) + "\n" for a in typed)
                             + f"Human stops and says, '{sentence}'\n",
     }
-
-
-def _obj_dict(world: World, name: str) -> dict:
-    from ..world import obj_to_dict
-    return obj_to_dict(world[name])
 
 
 # -- the episodes ---------------------------------------------------------------------------------------------
