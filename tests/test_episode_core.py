@@ -2,6 +2,7 @@ import json
 
 import pytest
 
+from symbolic_fiser.actions.human import HumanAction
 from symbolic_fiser.episode import EpisodeError, Observation, load_episode
 from conftest import dev_files, needs_dev
 
@@ -21,3 +22,11 @@ def test_bad_json_names_file(tmp_path):
     with pytest.raises(EpisodeError) as e:
         load_episode(p)
     assert "bad.json" in str(e.value) and e.value.field == "<json>"
+
+
+@needs_dev
+def test_human_action_narration_matches_the_benchmark_text():
+    for path in dev_files()[::10]:
+        raw = json.loads(path.read_text())
+        lines = raw["task_description"].strip().split("\n")[1:-1]
+        assert [HumanAction.from_dict(a).narration() for a in raw["action_list"]] == lines, path.name

@@ -129,6 +129,25 @@ class HumanAction:
             if n not in world:
                 raise ActionError(f"{self.name} mentions unknown object {n!r}")
 
+    def narration(self) -> str:
+        """The benchmark's sentence for this action in ``task_description`` ("Human picks up the notebook 1 at
+        the sofa."); objects are always written ``type k``."""
+        def h(n: str) -> str:
+            t, sep, k = n.partition("#")
+            return f"{t} {k}" if sep else n
+
+        if self.verb == "move":
+            return f"Human moves to the {self.target}."
+        if self.verb in ("open", "close"):
+            where = "" if self.target == self.location else f" at the {self.location}"
+            return f"Human {self.verb}s the {h(self.target)}{where}."
+        if self.verb == "pick":
+            if self.container == self.location:
+                return f"Human picks up the {h(self.target)} at the {self.location}."
+            return f"Human picks up the {h(self.target)} from the {h(self.container)} at the {self.location}."
+        prep = "into" if self.relation == "inside" else "on"
+        return f"Human puts the {h(self.target)} {prep} the {h(self.container)}."
+
     def text(self, world: World | None = None) -> str:
         """A short English rendering, for explanations."""
         disp = (lambda n: world.display_name(n)) if world is not None else (lambda n: n)

@@ -56,26 +56,6 @@ def level_of(meant: set, in_utt: set, useful: set, in_rsa: set) -> int:
     return 4
 
 
-def _h(s: str) -> str:
-    """A human-readable object name in the benchmark's narration: ``type k`` or a location's name."""
-    t, sep, k = s.partition("#")
-    return f"{t} {k}" if sep else s
-
-
-def narrate(a: HumanAction) -> str:
-    if a.verb == "move":
-        return f"Human moves to the {a.target}."
-    if a.verb in ("open", "close"):
-        where = "" if a.target == a.location else f" at the {a.location}"
-        return f"Human {a.verb}s the {_h(a.target)}{where}."
-    if a.verb == "pick":
-        if a.container == a.location:
-            return f"Human picks up the {_h(a.target)} at the {a.location}."
-        return f"Human picks up the {_h(a.target)} from the {_h(a.container)} at the {a.location}."
-    prep = "into" if a.relation == "inside" else "on"
-    return f"Human puts the {_h(a.target)} {prep} the {_h(a.container)}."
-
-
 def _act(name: str, *args: str) -> dict:
     return {"name": name, "arguments": ["h", *args]}
 
@@ -124,7 +104,7 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "demo_actions": plan.actions,
         "demo_observations_partially": obs,
         "demo_observations_fully": obs,
-        "task_description": PREFIX + "".join(narrate(a) + "\n" for a in typed)
+        "task_description": PREFIX + "".join(a.narration() + "\n" for a in typed)
                             + f"Human stops and says, '{sentence}'\n",
     }
 
