@@ -1,5 +1,5 @@
 """Foundation figures on the dev set: ms per episode for load_episode, for load + plan(A(m)), and the wall time
-of a whole `eval --agent oracle` run.
+of a whole `eval --agent oracle` run (and plan_lengths over every movable object of a scene).
 
     python3 benchmarks/bench_foundation.py [DEV_DIR] [--jobs 2] [--repeat 3]
 
@@ -19,7 +19,7 @@ sys.path.insert(0, str(ROOT))
 
 from symbolic_fiser.episode import load_episode  # noqa: E402
 from symbolic_fiser.evaluation import run_eval, summarize  # noqa: E402
-from symbolic_fiser.planning.bfs import plan_handover  # noqa: E402
+from symbolic_fiser.planning.bfs import plan_handover, plan_lengths  # noqa: E402
 
 
 def per_episode(files, fn) -> list[float]:
@@ -59,6 +59,11 @@ def main() -> int:
         plan_handover(ep.observation.world, ep.truth.meant)
 
     lp_mean, lp_med = best_pass(files, load_plan, args.repeat)
+    worlds = [load_episode(f).observation.world for f in files]
+    t = time.perf_counter()
+    for w in worlds:
+        plan_lengths(w, w.movables)
+    pl_ms = (time.perf_counter() - t) / len(worlds) * 1000
     t = time.perf_counter()
     summary = summarize(run_eval([args.dev], "oracle", jobs=args.jobs, progress=False), "oracle")
     wall = time.perf_counter() - t
@@ -67,6 +72,7 @@ def main() -> int:
     print(f"json.loads alone        : {json_mean:6.3f} ms/episode mean, {json_med:6.3f} median")
     print(f"load_episode            : {load_mean:6.3f} ms/episode mean, {load_med:6.3f} median  (target 3 ms)")
     print(f"load + plan_handover(A(m)): {lp_mean:6.3f} ms/episode mean, {lp_med:6.3f} median")
+    print(f"plan_lengths(every movable object): {pl_ms:6.3f} ms/episode")
     print(f"eval --agent oracle --jobs {args.jobs}: {wall:6.2f} s wall for {summary['n']} episodes "
           f"(target 60 s); success_at_demo all = {summary['levels']['all']['success_at_demo']}")
     return 0

@@ -101,3 +101,14 @@ def test_dev_plans_never_longer_than_demo_and_match_the_expert(dev_episodes):
         # for the expert's own object our plan is the expert's demo, word for word
         given = parse_robot_action(demo[-1]).obj.resolve(w, demo[-1])
         assert plan_handover(w, [given]).actions == demo, ep.id
+
+
+@needs_dev
+def test_plan_lengths_equal_one_search_per_object(dev_episodes):
+    for ep in dev_episodes[::60]:
+        w = ep.observation.world
+        names = list(w.objects)
+        expected = {n: len(p) for n in names if (p := plan_handover(w, [n])) is not None}
+        assert plan_lengths(w, names) == expected, ep.id
+        assert plan_lengths(w, names, robot_at="floor") == {
+            n: len(p) for n in names if (p := plan_handover(w, [n], robot_at="floor")) is not None}, ep.id

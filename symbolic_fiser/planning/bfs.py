@@ -154,12 +154,34 @@ def plan_handover(world: World, targets: Iterable[str], robot_at: str | None = R
     return best
 
 
+def _situation(world: World, target: str, robot_at: str | None, holding: str | None) -> tuple:
+    """What a hand-over plan's length depends on: two targets with the same situation have grounded tasks that
+    differ only in names, so their shortest plans have the same length."""
+    obj = world[target]
+    if world.human_holding == target or not obj.movable or world.human_holding is not None or holding == target:
+        return (target,)  # rare cases: plan them one by one
+    loc = world.location_of(target)
+    if loc is None:
+        return (target,)
+    lo = world[loc]
+    rec = world[obj.container] if obj.container != loc else None
+    return (loc == robot_at, lo.openable and not lo.is_open, rec is not None,
+            rec is not None and rec.openable and not rec.is_open, holding is not None)
+
+
 def plan_lengths(world: World, candidates: Iterable[str], robot_at: str | None = ROBOT_START,
                  holding: str | None = None) -> dict[str, int]:
-    """Shortest hand-over plan length per candidate; candidates with no plan are left out."""
-    out = {}
+    """Shortest hand-over plan length per candidate; candidates with no plan are left out. One search per
+    distinct situation (see `_situation`), so scoring every object of a scene stays cheap."""
+    out: dict[str, int] = {}
+    known: dict[tuple, int | None] = {}
     for c in dict.fromkeys(candidates):
-        plan = plan_for(world, c, robot_at, holding)
-        if plan is not None:
-            out[c] = len(plan)
+        if c not in world:
+            raise ValueError(f"unknown object {c!r}")
+        key = _situation(world, c, robot_at, holding)
+        if key not in known:
+            plan = plan_for(world, c, robot_at, holding)
+            known[key] = None if plan is None else len(plan)
+        if known[key] is not None:
+            out[c] = known[key]
     return out
