@@ -17,5 +17,14 @@ needs_dev = pytest.mark.skipif(not dev_files(), reason="../shared/data/hmt-v2-de
 
 @pytest.fixture(scope="session")
 def dev_episodes():
+    """All dev episodes, loaded once. The cyclic GC is paused while loading (keeping ~160k live objects would
+    trigger repeated full collections: 2-3x the load time) and the result is frozen out of later collections."""
+    import gc
     from symbolic_fiser.episode import load_episode
-    return [load_episode(f) for f in dev_files()]
+    gc.disable()
+    try:
+        episodes = [load_episode(f) for f in dev_files()]
+    finally:
+        gc.enable()
+    gc.freeze()
+    return episodes
