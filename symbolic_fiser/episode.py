@@ -125,6 +125,8 @@ def _require(raw: Mapping, key: str, typ, path) -> Any:
 
 _CLASS_SET = frozenset(CLASSES)
 _CONTAINER_CLASSES = frozenset(("LOCATION", "RECEPTACLE"))
+_NO_ABILITIES: list = []  # defaults for absent keys; only read, never stored (tuple() / dict() copy them)
+_NO_STATES: dict = {}
 
 
 def parse_objects(objects: Any, path, field_name: str) -> World:
@@ -137,12 +139,12 @@ def parse_objects(objects: Any, path, field_name: str) -> World:
         raise EpisodeError(path, field_name, f"expected an object, got {type(objects).__name__}")
     built = {}
     for name, d in objects.items():
-        if type(d) is not dict:
+        if not isinstance(d, dict):
             raise EpisodeError(path, f"{field_name}.{name}", f"expected an object, got {type(d).__name__}")
         cls, sub, typ = d.get("class"), d.get("subclass"), d.get("type")
-        ability, states = d.get("ability", ()), d.get("states", {})
+        ability, states = d.get("ability", _NO_ABILITIES), d.get("states", _NO_STATES)
         if not (type(cls) is str and type(sub) is str and type(typ) is str and cls in _CLASS_SET
-                and type(ability) is list and type(states) is dict):
+                and isinstance(ability, list) and isinstance(states, dict)):
             _object_error(path, f"{field_name}.{name}", d)
         if "inside" in d:
             relation, container = "inside", d["inside"]

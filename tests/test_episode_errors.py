@@ -192,3 +192,12 @@ def test_fast_objects_equal_dataclass_objects():
         assert fast.states is not d["states"]
     with pytest.raises(AttributeError):
         fast.name = "x"
+
+
+def test_absent_ability_and_states_are_allowed(tmp_path):
+    raw = _raw()
+    del raw["current_object_dict"]["sock#0"]["ability"]
+    del raw["current_object_dict"]["sock#0"]["states"]
+    ep = load_episode(_write(tmp_path, raw))
+    sock = ep.observation.world["sock#0"]
+    assert sock.abilities == () and dict(sock.states) == {}
