@@ -2,7 +2,8 @@ import pytest
 
 from symbolic_fiser.actions.robot import Simulator, parse_robot_action
 from symbolic_fiser.demo.scene import thing
-from symbolic_fiser.planning.bfs import SEARCHES, handover_task, plan_handover, plan_lengths, search
+from symbolic_fiser.planning.bfs import (SEARCHES, expert_actions, handover_task, plan_handover, plan_lengths,
+                                         search)
 from conftest import needs_dev
 from scenes import tiny_world
 
@@ -25,7 +26,7 @@ def test_object_on_a_location_with_index():
 
 
 def test_open_receptacle_and_open_location_need_no_opening():
-    assert plan_handover(tiny_world(), ["pen#0"]).actions == [
+    assert plan_handover(tiny_world(), ["pen#0"], robot_at=None).actions == [
         "move to floor", "pick up pen from box 1", "move to human", "give pen to human"]
     assert plan_handover(tiny_world(), ["milk#0"]).actions == [
         "move to refrigerator", "pick up milk", "move to human", "give milk to human"]
@@ -34,6 +35,15 @@ def test_open_receptacle_and_open_location_need_no_opening():
 def test_receptacle_in_closed_cabinet_is_picked_whole():
     assert plan_handover(tiny_world(), ["box#0"]).actions == [
         "move to cabinet", "open cabinet", "pick up box 0", "move to human", "give box 0 to human"]
+
+
+def test_robot_starts_on_the_floor_but_the_expert_moves_first():
+    w = tiny_world()
+    assert plan_handover(w, ["pen#0"]).actions == ["pick up pen from box 1", "move to human", "give pen to human"]
+    assert expert_actions(w, "pen#0") == ["move to floor", "pick up pen from box 1", "move to human",
+                                          "give pen to human"]
+    assert expert_actions(w, "apple#0") == plan_handover(w, ["apple#0"]).actions
+    assert plan_handover(w, ["pen#0", "notebook#1"]).target == "pen#0"
 
 
 def test_shortest_member_of_the_set_wins_and_ties_keep_order():
@@ -98,9 +108,9 @@ def test_dev_plans_never_longer_than_demo_and_match_the_expert(dev_episodes):
         demo = list(ep.truth.demo_actions)
         p = plan_handover(w, ep.truth.meant)
         assert p is not None and len(p) <= len(demo), ep.id
-        # for the expert's own object our plan is the expert's demo, word for word
+        # for the expert's own object, expert_actions (the shortest plan from no location) is the demo
         given = parse_robot_action(demo[-1]).obj.resolve(w, demo[-1])
-        assert plan_handover(w, [given]).actions == demo, ep.id
+        assert expert_actions(w, given) == demo, ep.id
 
 
 @needs_dev
@@ -110,5 +120,5 @@ def test_plan_lengths_equal_one_search_per_object(dev_episodes):
         names = list(w.objects)
         expected = {n: len(p) for n in names if (p := plan_handover(w, [n])) is not None}
         assert plan_lengths(w, names) == expected, ep.id
-        assert plan_lengths(w, names, robot_at="floor") == {
-            n: len(p) for n in names if (p := plan_handover(w, [n], robot_at="floor")) is not None}, ep.id
+        assert plan_lengths(w, names, robot_at=None) == {
+            n: len(p) for n in names if (p := plan_handover(w, [n], robot_at=None)) is not None}, ep.id

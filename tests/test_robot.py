@@ -67,11 +67,16 @@ def run(actions, targets=("apple#0",), world=None):
     return sim.run(sim.start(world or tiny_world()), actions, targets)
 
 
-def test_robot_starts_nowhere_with_empty_hand():
+def test_robot_starts_on_the_floor_with_empty_hand():
     s = Simulator().start(tiny_world())
-    assert s.robot_at is None and s.holding is None
-    r = run(["pick up notebook 1"])
-    assert not r.steps[0].applied and "not at a location" in r.steps[0].message
+    assert s.robot_at == "floor" and s.holding is None
+    r = run(["pick up notebook 1", "pick up pen from box 1", "move to floor", "move to human",
+             "give pen to human"], targets=["pen#0"])
+    assert [s.applied for s in r.steps] == [False, True, True, True, True]
+    assert "not directly in/on the floor" in r.steps[0].message and r.success_step == 5
+    nowhere = Simulator().start(tiny_world(), robot_at=None)
+    r = Simulator().step(nowhere, "pick up pen from box 1")
+    assert not r.applied and "not at a location" in r.message
 
 
 def test_closed_location_allows_only_opening_it():

@@ -17,7 +17,7 @@ cannot be read, or names no object of the scene, is an `RobotActionError` from t
 counts it as a wasted step, as the benchmark does. A readable action whose preconditions do not hold changes
 nothing and also uses a step.
 
-Semantics (bring-me subset): the robot holds at most one thing; at a closed openable location the only object
+Semantics (bring-me subset): the robot starts on the floor (`ROBOT_START`) and holds at most one thing; at a closed openable location the only object
 action is ``open <location>``; ``pick up X`` takes an object directly in/on the current location; ``pick up X from R``
 needs R at the current location and open if R is openable; ``give X to human`` needs the robot at the human
 (``move to human``), holding X, and the human's hands empty. Success: the human holds an object of the target set.
@@ -29,10 +29,15 @@ from dataclasses import dataclass, field
 
 from ..world import World
 
-#: Where the robot starts. The spec says "no location"; the benchmark's own observation text says "Now you are
-#: standing on the floor", but every expert demo starts with a ``move to`` (even ``move to floor``). Starting nowhere
-#: is the conservative choice: every plan that works from here also works from the floor.
-ROBOT_START: str | None = None
+#: Where the robot starts: on the floor, with an empty hand. The spec says "no location", but the benchmark's
+#: environment puts ``(robot-at r floor)`` in its initial state, every episode's observation text says "Now you
+#: are standing on the floor", and its ``move to floor`` answers "You move from the floor to the floor." So an
+#: object on the floor can be picked up without moving first. The benchmark's expert still always starts with a
+#: ``move to`` (see `EXPERT_START`).
+ROBOT_START: str | None = "floor"
+#: The expert's demonstrations always begin with ``move to <location>``, also ``move to floor``: they are exactly
+#: the shortest plans from *no* location (checked on every dev episode).
+EXPERT_START: str | None = None
 HUMAN = "human"
 
 #: Verbs the benchmark reads that never matter for bring-me tasks: read, then ignored (a wasted step).

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from ..actions.human import HumanAction, replay
 from ..actions.robot import Simulator
-from ..planning.bfs import plan_handover
+from ..planning.bfs import expert_actions, plan_handover
 from ..world import World, obj_to_dict, world_from_dict
 from . import EPISODES_DIR
 from .scene import all_locations, receptacle, thing
@@ -71,11 +71,11 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
     in_utt = described(world, utterance)
     assert meant and set(meant) <= set(useful), "a meaning matches only useful objects (spec section 5)"
     level = level_of(set(meant), set(in_utt), set(useful), set(meant))
-    plan = plan_handover(world, meant)
+    demo = expert_actions(world, plan_handover(world, meant, robot_at=None).target)  # nearest member of A(m)
     sim = Simulator()
     state = sim.start(world)
     feedback = []
-    for text in plan.actions:
+    for text in demo:
         r = sim.step(state, text)
         state = r.state
         feedback.append(f"{text} [SEP] {r.message}")
@@ -101,7 +101,7 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "_rsa_meaning": ["bring_me", meaning, None],
         "_objects_in_rsa_meaning": pairs(meant),
         "_subgoal": subgoal,
-        "demo_actions": plan.actions,
+        "demo_actions": demo,
         "demo_observations_partially": obs,
         "demo_observations_fully": obs,
         "task_description": PREFIX + "".join(a.narration() + "\n" for a in typed)

@@ -20,7 +20,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from ..actions.robot import HUMAN, ROBOT_START
+from ..actions.robot import EXPERT_START, HUMAN, ROBOT_START
 from ..world import World
 from .strips import Operator, State, Task
 
@@ -152,6 +152,14 @@ def plan_handover(world: World, targets: Iterable[str], robot_at: str | None = R
         if plan is not None and (best is None or len(plan) < len(best)):
             best = plan
     return best
+
+
+def expert_actions(world: World, target: str) -> list[str] | None:
+    """The benchmark expert's demonstration for handing over `target`: ``move to L``, ``open L`` if closed,
+    ``open R`` if the target is in a closed receptacle, ``pick up X [from R]``, ``move to human``, ``give X to
+    human``. That is the shortest plan from no location; it equals ``demo_actions`` on every dev episode."""
+    plan = plan_for(world, target, robot_at=EXPERT_START)
+    return None if plan is None else plan.actions
 
 
 def _situation(world: World, target: str, robot_at: str | None, holding: str | None) -> tuple:
