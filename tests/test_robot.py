@@ -112,6 +112,23 @@ def test_give_needs_robot_at_human_and_holding():
     assert r.success_step == 7
 
 
+def test_human_can_be_handed_several_things_and_robot_can_take_back():
+    r = run(["move to bed", "pick up notebook 1", "move to human", "give notebook 1 to human", "move to sofa",
+             "pick up notebook 0", "move to human", "give notebook 0 to human", "take notebook 1 from human",
+             "take notebook 0 from human"], targets=["notebook#0"])
+    assert [s.applied for s in r.steps] == [True] * 9 + [False]
+    assert r.success_step == 8
+    assert r.final.human_holds == ("notebook#0",) and r.final.holding == "notebook#1"
+    assert r.final.world.human_holding == "notebook#0"
+
+
+def test_receptacles_do_not_nest():
+    r = run(["move to cabinet", "open cabinet", "pick up box 0", "move to floor", "put box 0 into box 1",
+             "put box 0 onto floor", "pick up box 0 from floor", "pick up box 0"], targets=[])
+    assert [s.applied for s in r.steps] == [True, True, True, True, False, True, False, True]
+    assert "receptacle cannot go" in r.steps[4].message
+
+
 def test_success_is_any_member_of_the_target_set():
     r = run(["move to bed", "pick up notebook 1", "move to human", "give notebook 1 to human"],
             targets=["notebook#0", "notebook#1"])

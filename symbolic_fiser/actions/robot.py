@@ -20,7 +20,9 @@ nothing and also uses a step.
 Semantics (bring-me subset): the robot starts on the floor (`ROBOT_START`) and holds at most one thing; at a closed openable location the only object
 action is ``open <location>``; ``pick up X`` takes an object directly in/on the current location; ``pick up X from R``
 needs R at the current location and open if R is openable; ``give X to human`` needs the robot at the human
-(``move to human``), holding X, and the human's hands empty. Success: the human holds an object of the target set.
+(``move to human``) and holding X (the human may already hold other things); a receptacle cannot be put into or
+onto another receptacle. Success: the human holds an object of the target set. These are the preconditions of
+the benchmark's robot domain (its ``robot_domain.pddl``), restricted to what bring-me tasks use.
 """
 from __future__ import annotations
 
@@ -145,11 +147,14 @@ def parse_robot_action(text: str) -> RobotAction:
 # -- simulation ------------------------------------------------------------------------------------------------
 @dataclass(frozen=True, slots=True)
 class SimState:
-    """The world plus the robot: where it is (a location name, ``"human"`` or None) and what it holds."""
+    """The world plus the robot: where it is (a location name, ``"human"`` or None) and what it holds, and what
+    the human holds. The benchmark's human can be handed several things (``human-holding`` is a predicate per
+    object); ``world.human_holding`` is the last of them."""
 
     world: World
     robot_at: str | None = ROBOT_START
     holding: str | None = None
+    human_holds: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -179,7 +184,8 @@ class Simulator:
     """Applies robot actions to a `SimState`. Stateless: every call returns a new state."""
 
     def start(self, world: World, robot_at: str | None = ROBOT_START) -> SimState:
-        return SimState(world, robot_at, None)
+        held = (world.human_holding,) if world.human_holding is not None else ()
+        return SimState(world, robot_at, None, held)
 
     def step(self, state: SimState, text: str) -> StepResult:
         try:
@@ -201,7 +207,7 @@ class Simulator:
             r = self.step(state, text)
             out.steps.append(r)
             state = r.state
-            if out.success_step is None and state.world.human_holding in targets:
+            if out.success_step is None and not targets.isdisjoint(state.human_holds):
                 out.success_step = i + 1
         return out
 
@@ -211,11 +217,11 @@ class Simulator:
         if a.verb == "move":
             frm = f"from the {s.robot_at} " if s.robot_at else ""
             if a.obj is None:
-                return SimState(w, HUMAN, s.holding), f"You move {frm}to the human."
+                return SimState(w, HUMAN, s.holding, s.human_holds), f"You move {frm}to the human."
             dest = a.obj.resolve(w, a.text)
             if not w[dest].is_location:
                 raise _NotApplicable(f"{a.obj} is not a location")
-            return SimState(w, dest, s.holding), f"You move {frm}to the {dest}."
+            return SimState(w, dest, s.holding, s.human_holds), f"You move {frm}to the {dest}."
         if a.verb in OTHER_VERBS:
             raise _NotApplicable(f"{a.verb!r} does nothing in a bring-me task")
         if a.verb == "give":
@@ -224,14 +230,15 @@ class Simulator:
                 raise _NotApplicable("you are not at the human (move to human first)")
             if s.holding != x:
                 raise _NotApplicable(f"you are not holding {a.obj}")
-            if w.human_holding is not None:
-                raise _NotApplicable("the human's hands are full")
-            return SimState(w.with_human(holding=x), s.robot_at, None), f"You give the {a.obj} to the human."
+            return (SimState(w.with_human(holding=x), s.robot_at, None, s.human_holds + (x,)),
+                    f"You give the {a.obj} to the human.")
         if a.verb == "take":
             x = a.obj.resolve(w, a.text)
-            if s.robot_at != HUMAN or w.human_holding != x or s.holding is not None:
+            if s.robot_at != HUMAN or x not in s.human_holds or s.holding is not None:
                 raise _NotApplicable(f"you cannot take {a.obj} from the human")
-            return SimState(w.with_human(holding=None), s.robot_at, x), f"You take the {a.obj} from the human."
+            rest = tuple(h for h in s.human_holds if h != x)
+            return (SimState(w.with_human(holding=rest[-1] if rest else None), s.robot_at, x, rest),
+                    f"You take the {a.obj} from the human.")
         # object actions at a location
         here = s.robot_at
         if here is None or here == HUMAN:
@@ -249,7 +256,8 @@ class Simulator:
             want = a.verb == "open"
             if o.is_open == want:
                 raise _NotApplicable(f"{a.obj} is already {'open' if want else 'closed'}")
-            return SimState(w.with_object(o.with_state("open", want)), here, s.holding), f"You {a.verb} the {a.obj}."
+            return (SimState(w.with_object(o.with_state("open", want)), here, s.holding, s.human_holds),
+                    f"You {a.verb} the {a.obj}.")
         if a.verb == "pick":
             if s.holding is not None:
                 raise _NotApplicable("your hand is full")
@@ -261,6 +269,8 @@ class Simulator:
                     raise _NotApplicable(f"{a.obj} is not directly in/on the {here}")
             else:
                 r = a.source.resolve(w, a.text)
+                if o.is_receptacle:
+                    raise _NotApplicable(f"a receptacle is picked up from the location: 'pick up {a.obj}'")
                 if o.container != r:
                     raise _NotApplicable(f"{a.obj} is not in/on {a.source}")
                 ro = w[r]
@@ -268,7 +278,7 @@ class Simulator:
                     raise _NotApplicable(f"{a.source} is not at the {here}")
                 if ro.openable and not ro.is_open:
                     raise _NotApplicable(f"{a.source} is closed")
-            return (SimState(w.with_object(o.placed(None, None)), here, x),
+            return (SimState(w.with_object(o.placed(None, None)), here, x, s.human_holds),
                     f"You pick up the {a.obj} from the {a.source or here}.")
         if a.verb == "put":
             if s.holding != x:
@@ -281,8 +291,10 @@ class Simulator:
                 raise _NotApplicable(f"you cannot put things {'into' if a.relation == 'inside' else 'onto'} {a.dest}")
             if r != here and ro.openable and not ro.is_open:
                 raise _NotApplicable(f"{a.dest} is closed")
+            if r != here and w[x].is_receptacle:
+                raise _NotApplicable("a receptacle cannot go into or onto another receptacle")
             prep = "into" if a.relation == "inside" else "onto"
-            return (SimState(w.with_object(w[x].placed(a.relation, r)), here, None),
+            return (SimState(w.with_object(w[x].placed(a.relation, r)), here, None, s.human_holds),
                     f"You put the {a.obj} {prep} the {a.dest}.")
         raise _NotApplicable(f"unsupported verb {a.verb!r}")  # pragma: no cover (parser only makes known verbs)
 

@@ -60,7 +60,7 @@ def run(args) -> int:
         solved += ok
         limit = outcome.demo_length
         verdict = (f"success in {outcome.success_step} steps (limit {limit})" if ok else
-                   f"FAILED (the human holds {outcome.handed or 'nothing'}; limit {limit} steps)")
+                   f"FAILED (the human holds {', '.join(outcome.handed) or 'nothing'}; limit {limit} steps)")
         print(f"result: {verdict}\n")
     print(f"{solved}/{len(paths)} episodes solved within the expert's demo length")
     return 0

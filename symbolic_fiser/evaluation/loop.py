@@ -36,7 +36,7 @@ class Outcome:
     steps_run: int  # actions executed (at most STEP_LIMIT)
     success_step: int | None  # 1-based step at which the human first held an object of A(m)
     wasted_steps: int  # unreadable or not applicable
-    handed: str | None  # what the human holds at the end
+    handed: list[str]  # what the robot gave the human and the human still holds at the end
     rollout: Rollout = field(repr=False, default_factory=Rollout)
 
     @property
@@ -70,7 +70,7 @@ def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> O
     return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(rollout.steps),
                    success_step=rollout.success_step,
                    wasted_steps=sum(not s.applied for s in rollout.steps),
-                   handed=final.world.human_holding if final else None, rollout=rollout)
+                   handed=list(final.human_holds) if final else [], rollout=rollout)
 
 
 def decide(agent, episode: Episode) -> Decision:

@@ -78,14 +78,14 @@ def _at(place: str) -> tuple:
 def handover_task(world: World, target: str, robot_at: str | None = ROBOT_START,
                   holding: str | None = None) -> Task | None:
     """The STRIPS task "the human holds `target`" from the robot at `robot_at` holding `holding`.
-    None if no plan can exist (the target is a location, or the human holds something else)."""
+    None if no plan can exist (the target is a location)."""
     if target not in world:
         raise ValueError(f"unknown object {target!r}")
     obj = world[target]
     goal = frozenset({("human-holds", target)})
     if world.human_holding == target:
         return Task(f"give {target}", goal, goal, ())
-    if not obj.movable or world.human_holding is not None:
+    if not obj.movable:
         return None
     name = world.display_name
     init: set = {("hand-empty",)} if holding is None else {("holding", holding)}
@@ -166,7 +166,7 @@ def _situation(world: World, target: str, robot_at: str | None, holding: str | N
     """What a hand-over plan's length depends on: two targets with the same situation have grounded tasks that
     differ only in names, so their shortest plans have the same length."""
     obj = world[target]
-    if world.human_holding == target or not obj.movable or world.human_holding is not None or holding == target:
+    if world.human_holding == target or not obj.movable or holding == target:
         return (target,)  # rare cases: plan them one by one
     loc = world.location_of(target)
     if loc is None:
