@@ -129,3 +129,13 @@ def test_oracle_solves_every_dev_episode_in_two_jobs():
     assert s["n"] == 668 and not s["failures"]
     for lv in ("1", "2", "3", "4", "all"):
         assert s["levels"][lv]["success_at_demo"] == 1.0, lv
+
+
+def test_metric_modules_are_discovered():
+    import pkgutil
+    import sys
+    from pathlib import Path
+    import symbolic_fiser.evaluation as ev
+    mods = [m.name for m in pkgutil.iter_modules([str(Path(ev.__file__).parent)]) if m.name.endswith("_metrics")]
+    assert all(f"symbolic_fiser.evaluation.{m}" in sys.modules for m in mods)
+    assert "success" in metrics_mod.METRICS

@@ -1,6 +1,7 @@
 """Per-episode metrics. A metric is a function ``f(episode, decision, outcome) -> dict[str, float | None]``
 registered with ``@metric``; the evaluation loop calls every registered metric on every episode and averages each
-key per level, skipping None (not applicable). Add a metric by adding a function here; the loop stays as it is.
+key per level, skipping None (not applicable). Add a metric by adding a function here, or in a module
+``symbolic_fiser/evaluation/<topic>_metrics.py`` (imported automatically); the loop stays as it is.
 """
 from __future__ import annotations
 
@@ -38,4 +39,16 @@ def success(episode, decision, outcome) -> dict[str, float | None]:
     return {"success_at_demo": float(outcome.success_at_demo), "success_at_40": float(outcome.success_at_40)}
 
 
-from . import plan_metrics  # noqa: E402,F401  (registers the plan-recognition metrics)
+def _import_metric_modules() -> None:
+    """Import every ``*_metrics.py`` module of this package, so a module of metrics only has to exist."""
+    import importlib
+    import pkgutil
+    from pathlib import Path
+
+    package = __name__.rpartition(".")[0]
+    for info in sorted(pkgutil.iter_modules([str(Path(__file__).resolve().parent)]), key=lambda m: m.name):
+        if info.name.endswith("_metrics"):
+            importlib.import_module(f"{package}.{info.name}")
+
+
+_import_metric_modules()
