@@ -19,3 +19,11 @@ def test_ci_installs_dev_extra_and_runs_the_readme_test_command():
     assert ci.startswith("#!/usr/bin/env bash") and "set -euo pipefail" in ci
     assert 'pip install ".[dev]"' in ci
     assert _bash_blocks()[1].strip() in ci
+
+
+def test_domain_ships_inside_the_package():
+    """symbolic_fiser/_domains links to domains/, so a non-editable install carries the HandMeThat domain
+    (package-data patterns **/*.txt, **/*.goals) and logic.default_domain_path finds it there."""
+    link = ROOT / "symbolic_fiser" / "_domains"
+    assert link.is_symlink() and link.resolve() == (ROOT / "domains").resolve()
+    assert (link / "handmethat" / "templates.goals").is_file()
