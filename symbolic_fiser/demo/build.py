@@ -179,38 +179,43 @@ def leftovers() -> dict:
 
 
 def file_cabinet() -> dict:
-    """Goal 36: writing tools onto the table, paper into the cabinet; the meant pencil is in a closed box in the
-    closed cabinet (open cabinet, open box, pick from box)."""
+    """Goal 36: pencils onto the table, documents into the cabinet. The human has moved two pencils; the third is
+    in a closed box in the closed cabinet (open cabinet, open box, pick from box). 'The tool' also fits the pen."""
     objs = all_locations(cabinet={"open": False}, refrigerator={"open": False})
     objs.update({
         "box#0": receptacle("box", "cabinet", "inside", color="green"),
         "box#1": receptacle("box", "floor", color="red", open=True),
         "pencil#0": thing("TOOL", "writing_tool", "pencil", "box#0", "inside"),
+        "pencil#1": thing("TOOL", "writing_tool", "pencil", "sofa"),
+        "pencil#2": thing("TOOL", "writing_tool", "pencil", "box#1", "inside"),
         "pen#0": thing("TOOL", "writing_tool", "pen", "sofa"),
         "document#0": thing("THING", "paper_product", "document", "bed", dusty=True),
-        "marker#0": thing("TOOL", "writing_tool", "marker", "box#1", "inside"),
     })
     return make_episode(
         goal_idx=36, task_idx=900003, objects=objs,
         actions=[_act("human-move", "floor", "sofa"),
-                 _act("human-pick-up-at-location", "pen#0", "sofa"),
+                 _act("human-pick-up-at-location", "pencil#1", "sofa"),
                  _act("human-move", "sofa", "table"),
-                 _act("human-put-ontop-location", "pen#0", "table"),
+                 _act("human-put-ontop-location", "pencil#1", "table"),
                  _act("human-move", "table", "floor"),
-                 _act("human-pick-up-from-receptacle-at-location", "marker#0", "box#1", "floor"),
+                 _act("human-pick-up-from-receptacle-at-location", "pencil#2", "box#1", "floor"),
                  _act("human-move", "floor", "table"),
-                 _act("human-put-ontop-location", "marker#0", "table")],
+                 _act("human-put-ontop-location", "pencil#2", "table")],
         rest_of_plan=[_act("human-move", "table", "cabinet"),
                       _act("human-open-location", "cabinet"),
                       _act("human-open-receptacle-at-location", "box#0", "cabinet"),
                       _act("human-pick-up-from-receptacle-at-location", "pencil#0", "box#0", "cabinet"),
                       _act("human-move", "cabinet", "table"),
-                      _act("human-put-ontop-location", "pencil#0", "table")],
+                      _act("human-put-ontop-location", "pencil#0", "table"),
+                      _act("human-move", "table", "bed"),
+                      _act("human-pick-up-at-location", "document#0", "bed"),
+                      _act("human-move", "bed", "cabinet"),
+                      _act("human-put-inside-location", "document#0", "cabinet")],
         goal="(and (forall (?x - phyobj) (or (not (type-pencil ?x)) (and (ontop ?x table)))) "
              "(forall (?x - phyobj) (or (not (type-document ?x)) (and (inside ?x cabinet)))))",
         subgoal="(forall (?x - phyobj) (or (not (type-pencil ?x)) (and (ontop ?x table))))",
         useful=["pencil#0", "document#0"],
-        meaning={"type": "pencil"}, utterance={"class": "TOOL"}, sentence="Give me the tool.")
+        meaning={"type": "pencil", "inside": "box#0"}, utterance={"class": "TOOL"}, sentence="Give me the tool.")
 
 
 EPISODES = {"demo-boxing-books": boxing_books, "demo-leftovers": leftovers, "demo-file-cabinet": file_cabinet}
