@@ -31,11 +31,16 @@ def per_episode(files, fn) -> list[float]:
     return out
 
 
-def best_pass(files, fn, repeat) -> tuple[float, float]:
-    """(mean, median) ms per episode of the fastest pass."""
-    passes = [per_episode(files, fn) for _ in range(repeat)]
-    best = min(passes, key=sum)
-    return statistics.fmean(best), statistics.median(best)
+def best_pass(files, fn, repeat) -> tuple[float, float, float]:
+    """(mean, median, CPU) ms per episode of the fastest pass; CPU time (process_time) is not inflated by other
+    jobs on a shared machine the way wall time is."""
+    passes = []
+    for _ in range(repeat):
+        c = time.process_time()
+        wall = per_episode(files, fn)
+        passes.append((wall, (time.process_time() - c) * 1000 / len(files)))
+    best, cpu = min(passes, key=lambda p: sum(p[0]))
+    return statistics.fmean(best), statistics.median(best), min(p[1] for p in passes)
 
 
 def main() -> int:
@@ -51,14 +56,14 @@ def main() -> int:
     for f in files:
         f.read_bytes()
 
-    json_mean, json_med = best_pass(files, lambda f: json.loads(f.read_bytes()), args.repeat)
-    load_mean, load_med = best_pass(files, load_episode, args.repeat)
+    json_mean, json_med, json_cpu = best_pass(files, lambda f: json.loads(f.read_bytes()), args.repeat)
+    load_mean, load_med, load_cpu = best_pass(files, load_episode, args.repeat)
 
     def load_plan(f):
         ep = load_episode(f)
         plan_handover(ep.observation.world, ep.truth.meant)
 
-    lp_mean, lp_med = best_pass(files, load_plan, args.repeat)
+    lp_mean, lp_med, lp_cpu = best_pass(files, load_plan, args.repeat)
     worlds = [load_episode(f).observation.world for f in files]
     t = time.perf_counter()
     for w in worlds:
@@ -69,10 +74,11 @@ def main() -> int:
     wall = time.perf_counter() - t
 
     print(f"episodes: {len(files)}  ({args.dev})")
-    print(f"json.loads alone        : {json_mean:6.3f} ms/episode mean, {json_med:6.3f} median")
-    print(f"load_episode            : {load_mean:6.3f} ms/episode mean, {load_med:6.3f} median  (target 3 ms)")
-    print(f"load + plan_handover(A(m)): {lp_mean:6.3f} ms/episode mean, {lp_med:6.3f} median")
-    print(f"plan_lengths(every movable object): {pl_ms:6.3f} ms/episode")
+    print("ms per episode              wall mean  wall median   CPU mean")
+    print(f"json.loads alone             {json_mean:9.3f}  {json_med:11.3f}  {json_cpu:9.3f}")
+    print(f"load_episode (target 3 ms)   {load_mean:9.3f}  {load_med:11.3f}  {load_cpu:9.3f}")
+    print(f"load + plan_handover(A(m))   {lp_mean:9.3f}  {lp_med:11.3f}  {lp_cpu:9.3f}")
+    print(f"plan_lengths(every movable object): {pl_ms:.3f} ms/episode (wall mean)")
     print(f"eval --agent oracle --jobs {args.jobs}: {wall:6.2f} s wall for {summary['n']} episodes "
           f"(target 60 s); success_at_demo all = {summary['levels']['all']['success_at_demo']}")
     return 0
