@@ -1,10 +1,11 @@
+import re
 import json
 import shutil
 
 import pytest
 
 from symbolic_fiser.cli import main
-from symbolic_fiser.demo import DEFAULT_AGENT, embedded_episodes
+from symbolic_fiser.demo import DEFAULT_AGENT, demo_episodes, embedded_episodes
 from symbolic_fiser.evaluation import metrics as metrics_mod
 from symbolic_fiser.evaluation import run_eval, summarize
 from conftest import DEV, needs_dev
@@ -105,9 +106,13 @@ def test_demo_command(capsys):
     assert main(["demo"]) == 0
     out = capsys.readouterr().out
     assert f"agent: {DEFAULT_AGENT}" in out
-    assert out.count("== demo-") == len(embedded_episodes()) >= 2
+    shipped = demo_episodes()
+    assert len(shipped) >= 4 and all(p.name.startswith("task-bring_me-") for p in shipped)
+    assert out.count("== task-bring_me-") == len(shipped)
     assert "said:" in out and "chose:" in out and "did:" in out
-    assert f"{len(embedded_episodes())}/{len(embedded_episodes())} episodes solved" in out
+    assert "goals it inferred from the actions" in out and "listener (" in out
+    m = re.search(r"(\d+)/(\d+) episodes solved", out)
+    assert m and int(m.group(2)) == len(shipped) and int(m.group(1)) >= 1
 
 
 def test_embedded_episodes_are_rebuilt_identically(tmp_path):

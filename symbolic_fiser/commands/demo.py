@@ -14,10 +14,29 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _why(info: dict, world) -> list[str]:
+    """A few readable lines of what the agent weighed (its posterior and listener, when it has them)."""
+    lines = []
+    plan = info.get("plan")
+    if plan:
+        lines.append("goals it inferred from the actions (top 3):")
+        for g in plan.get("top_goals", [])[:3]:
+            lines.append(f"    {g.get('p', 0):.3f}  {g.get('key', '')}  ({g.get('name', '')})")
+    listener = info.get("listener")
+    if listener:
+        lines.append(f"listener ({listener.get('mode')}): candidates  prior / literal / pragmatic")
+        for row in listener.get("table", [])[:4]:
+            lines.append(f"    {row['object']:<16} {row['prior']:.3f} / {row['literal']:.3f} / {row['pragmatic']:.3f}")
+    if not lines and info:
+        text = json.dumps(info)
+        lines.append(f"why: {text if len(text) <= 200 else text[:197] + '...'}")
+    return lines
+
+
 def run(args) -> int:
     from ..actions.human import replay
     from ..agents import registry
-    from ..demo import embedded_episodes
+    from ..demo import demo_episodes
     from ..episode import EpisodeError, load_episode
     from ..evaluation.loop import decide, simulate
 
@@ -26,7 +45,7 @@ def run(args) -> int:
     except KeyError as e:
         print(f"error: {e.args[0]}", file=sys.stderr)
         return 2
-    paths = args.episodes or embedded_episodes()
+    paths = args.episodes or demo_episodes()
     if not paths:
         print("error: no embedded demo episodes (run `python3 -m symbolic_fiser.demo.build`)", file=sys.stderr)
         return 2
@@ -48,9 +67,8 @@ def run(args) -> int:
         decision = decide(agent, ep)
         target = obs.world.display_name(decision.target) if decision.target else "nothing"
         print(f"chose: {target} ({decision.target})")
-        if decision.info:
-            info = json.dumps(decision.info)
-            print(f"    why: {info if len(info) <= 200 else info[:197] + '...'}")
+        for line in _why(decision.info or {}, obs.world):
+            print(f"    {line}")
         outcome = simulate(ep, list(decision.actions))
         print("did:")
         for i, step in enumerate(outcome.rollout.steps, 1):

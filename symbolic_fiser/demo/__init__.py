@@ -1,11 +1,20 @@
-"""The demo: small hand-designed episodes that ship with the package (written by `build.py`, never copied from
-benchmark files), and the default agent the `demo` command runs."""
+"""The demo: episodes that ship with the package, and the default agent the `demo` command runs.
+
+* `demo_episodes()`: the demo's default set, 12 episodes (3 per level) written by the project's own generator
+  (`symbolic_fiser.generation.demo_set` rebuilds them byte-identically); never copied from benchmark files.
+* `embedded_episodes()`: three small hand-designed episodes (written by `build.py`), used as test fixtures.
+"""
 from pathlib import Path
 
-#: The agent `symbolic-fiser demo` runs by default. The lead switches this to "fiser" once that agent lands.
-DEFAULT_AGENT = "oracle"
+#: The agent `symbolic-fiser demo` runs by default.
+DEFAULT_AGENT = "fiser"
 
 EPISODES_DIR = Path(__file__).resolve().parent / "episodes"
+DEMO_DIR = Path(__file__).resolve().parent / "generated"
+
+
+def demo_episodes() -> list[Path]:
+    return sorted(DEMO_DIR.glob("*.json"))
 
 
 def embedded_episodes() -> list[Path]:
