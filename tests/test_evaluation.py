@@ -1,10 +1,11 @@
+import re
 import json
 import shutil
 
 import pytest
 
 from symbolic_fiser.cli import main
-from symbolic_fiser.demo import DEFAULT_AGENT, embedded_episodes
+from symbolic_fiser.demo import DEFAULT_AGENT, demo_episodes, embedded_episodes
 from symbolic_fiser.evaluation import metrics as metrics_mod
 from symbolic_fiser.evaluation import run_eval, summarize
 from conftest import DEV, needs_dev
@@ -27,8 +28,11 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     assert set(s) == {"agent", "n", "levels", "ms_per_episode", "failures"}
     assert s["agent"] == "oracle" and s["n"] == 3
     assert set(s["levels"]) == {"1", "2", "3", "4", "all"}
-    assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0}
-    assert s["levels"]["4"] == {"n": 0, "success_at_demo": None, "success_at_40": None}
+    assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0, "object_accuracy": 1.0,
+                                  "fail_sentence": 0.0, "fail_goal": 0.0, "fail_object": 0.0, "fail_plan": 0.0}
+    empty = {"n": 0, "success_at_demo": None, "success_at_40": None, "object_accuracy": None,
+             "fail_sentence": None, "fail_goal": None, "fail_object": None, "fail_plan": None}
+    assert s["levels"]["4"] == empty
     assert set(s["ms_per_episode"]) == {"median", "p95"}
     assert len(s["failures"]) == 1 and s["failures"][0]["episode"] == "zz-broken.json"
     assert "<json>" in s["failures"][0]["error"]
@@ -102,9 +106,13 @@ def test_demo_command(capsys):
     assert main(["demo"]) == 0
     out = capsys.readouterr().out
     assert f"agent: {DEFAULT_AGENT}" in out
-    assert out.count("== demo-") == len(embedded_episodes()) >= 2
+    shipped = demo_episodes()
+    assert len(shipped) >= 4 and all(p.name.startswith("task-bring_me-") for p in shipped)
+    assert out.count("== task-bring_me-") == len(shipped)
     assert "said:" in out and "chose:" in out and "did:" in out
-    assert f"{len(embedded_episodes())}/{len(embedded_episodes())} episodes solved" in out
+    assert "goals it inferred from the actions" in out and "listener (" in out
+    m = re.search(r"(\d+)/(\d+) episodes solved", out)
+    assert m and int(m.group(2)) == len(shipped) and int(m.group(1)) >= 1
 
 
 def test_embedded_episodes_are_rebuilt_identically(tmp_path):
@@ -129,3 +137,13 @@ def test_oracle_solves_every_dev_episode_in_two_jobs():
     assert s["n"] == 668 and not s["failures"]
     for lv in ("1", "2", "3", "4", "all"):
         assert s["levels"][lv]["success_at_demo"] == 1.0, lv
+
+
+def test_metric_modules_are_discovered():
+    import pkgutil
+    import sys
+    from pathlib import Path
+    import symbolic_fiser.evaluation as ev
+    mods = [m.name for m in pkgutil.iter_modules([str(Path(ev.__file__).parent)]) if m.name.endswith("_metrics")]
+    assert all(f"symbolic_fiser.evaluation.{m}" in sys.modules for m in mods)
+    assert "success" in metrics_mod.METRICS
