@@ -52,16 +52,50 @@ def choose(names: Sequence[str], scores: np.ndarray, world, near_tie: float = NE
                                  "plan_length": lengths.get(names[i])} for i in ranked[:8]]}
 
 
-def context_mixture(posterior, mass: float = CONTEXT_MASS, max_goals: int = MAX_GOALS) -> list:
-    """[(P(g | obs), rewards_g)] for the most probable goals holding `mass` of the posterior (renormalised)."""
+def context_goals(posterior, mass: float = CONTEXT_MASS, max_goals: int = MAX_GOALS) -> list[int]:
+    """Indices of the most probable goals holding `mass` of the posterior (at most `max_goals`)."""
     probs = np.asarray(posterior.probs, dtype=np.float64)
     if probs.size == 0:
         return []
     order = np.argsort(-probs, kind="stable")
     k = min(int(np.searchsorted(np.cumsum(probs[order]), mass)) + 1, max_goals, probs.size)
-    keep = order[:k]
-    total = probs[keep].sum()
-    return [(float(probs[i] / total), posterior.rewards(posterior.goals[i])) for i in keep]
+    return [int(i) for i in order[:k]]
+
+
+def context_mixture(posterior, keep: Sequence[int]) -> list:
+    """[(P(g | obs), rewards_g)] for the goals `keep` (weights renormalised over them)."""
+    total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    return [(float(posterior.probs[i]) / total, posterior.rewards(posterior.goals[i])) for i in keep]
+
+
+def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, scores, k: int = 5) -> dict:
+    """The goal and remaining-sub-goal posteriors once the sentence is heard.
+
+    P(g | actions, sentence) comes from the per-goal listener (or stays P(g | actions)); within a goal, the meant
+    object's sub-goal is weighted by the listener's P(object meant) over the objects each unfinished sub-goal
+    still needs (the goal's own reward weighting when the listener gives none of them any mass)."""
+    score = dict(zip(names, np.asarray(scores, dtype=np.float64)))
+    qsvo: dict[tuple, float] = {}
+    goals = []
+    for i, w in zip(keep, goal_weights):
+        goal = posterior.goals[i]
+        goals.append((goal, float(w)))
+        rewards = posterior.model.handover(goal)
+        parts = posterior.model.parts(goal)
+        mass = [sum(score.get(x, 0.0) for x in p.needed if x in rewards) if not p.satisfied else 0.0
+                for p in parts]
+        total = sum(mass)
+        split = ([(goal.subgoals[j], m / total) for j, m in enumerate(mass) if m > 0] if total > 0
+                 else posterior.subgoal_weights(goal))
+        for sub, share in split:
+            qsvo[sub.qsvo] = qsvo.get(sub.qsvo, 0.0) + float(w) * share
+    z = sum(qsvo.values()) or 1.0
+    ranked_q = sorted(qsvo.items(), key=lambda kv: -kv[1])[:k]
+    ranked_g = sorted(goals, key=lambda gw: -gw[1])[:k]
+    from ..evaluation.plan_metrics import subgoal_row
+    return {"qsvo": [{"qsvo": list(q), "p": p / z} for q, p in ranked_q],
+            "top_goals": [{"key": g.key, "name": getattr(g, "name", g.key), "p": p,
+                           "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in ranked_g]}
 
 
 def _finish(world, target: str | None, info: dict, t0: float) -> Decision:
@@ -80,6 +114,7 @@ class ListenerAgent:
     name = "fiser"
     privileged = False
     which = "pragmatic"  # which listener's scores decide
+    speakers = "per-goal"  # the speaker model the listener inverts: "per-goal" or "mixture"
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
         self.near_tie = near_tie
@@ -93,19 +128,26 @@ class ListenerAgent:
             self._domain = load_domain()
         return self._domain
 
-    def context(self, observation, truth) -> tuple[list, dict]:
+    def context(self, observation, truth) -> tuple[list, dict, Any]:
+        """The listener's context: [(weight, rewards)], the info it adds, and the posterior (or None)."""
         post = infer_goals(observation, self.domain, **self.plan_config)
-        return context_mixture(post), {"plan": plan_digest(post)}
+        keep = context_goals(post)
+        return context_mixture(post, keep), {"plan": plan_digest(post)}, (post, keep)
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
-        mixture, info = self.context(observation, truth)
-        result = listen_observation(observation, mixture)
+        mixture, info, context = self.context(observation, truth)
+        result = listen_observation(observation, mixture, speakers=self.speakers)
+        scores = getattr(result, self.which)
         info["listener"] = result.to_info()
         info["listener"]["decided_by"] = self.which
         if result.sentence_error:
             info["sentence_error"] = result.sentence_error
-        target, why = choose(result.names, getattr(result, self.which), observation.world, self.near_tie)
+        if context is not None:
+            post, keep = context
+            weights = result.goal_posterior if result.goal_posterior is not None else [w for w, _ in mixture]
+            info["task"] = sentence_subgoals(post, keep, weights, result.names, scores)
+        target, why = choose(result.names, scores, observation.world, self.near_tie)
         info["decision"] = why
         return _finish(observation.world, target, info, t0)
 
@@ -113,6 +155,12 @@ class ListenerAgent:
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + nearest of the near-ties")
 class FiserAgent(ListenerAgent):
     name = "fiser"
+
+
+@register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
+class FiserMixtureAgent(ListenerAgent):
+    name = "fiser-mixture"
+    speakers = "mixture"
 
 
 @register("fiser-literal", description="ablation: goal prior + literal listener (no RSA)")
@@ -127,7 +175,7 @@ class FiserNoGoalAgent(ListenerAgent):
 
     def context(self, observation, truth):
         world = observation.world
-        return [(1.0, {n: 0.0 for n in world.movables})], {}
+        return [(1.0, {n: 0.0 for n in world.movables})], {}, None
 
 
 @register("goal-oracle", privileged=True,
@@ -142,4 +190,4 @@ class GoalOracleAgent(ListenerAgent):
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         rewards = CostModel(observation.world).handover(goal)
-        return [(1.0, {k: float(v) for k, v in rewards.items()})], {}
+        return [(1.0, {k: float(v) for k, v in rewards.items()})], {}, None

@@ -7,7 +7,11 @@
   - fail_goal: the object is wrong and plan recognition's top goal was not the true goal;
   - fail_object: the object is wrong although the top goal was right (the listener's part);
   - fail_plan: the object is right but the plan did not deliver it within the demo length.
-Agents without a target or a posterior digest get None where a figure does not apply.
+* qsvo_accuracy_sentence / goal_top1_sentence: as qsvo_accuracy / goal_top1, but from the agent's posterior once
+  the sentence is heard (``decision.info["task"]``: the fiser agents), where plan recognition alone has only the
+  actions.
+Agents without a target or a posterior digest get None where a figure does not apply; a failure of an agent that
+infers no goal (heuristic, goal-oracle) is never put down to the goal.
 """
 from __future__ import annotations
 
@@ -39,6 +43,16 @@ def task_recognition(episode, decision, outcome) -> dict[str, float | None]:
             causes["fail_plan"] = 1.0
         else:
             goal_right = _top_goal_right(decision, truth)
-            causes["fail_object" if goal_right else "fail_goal"] = 1.0
+            causes["fail_goal" if goal_right is False else "fail_object"] = 1.0
     out.update(causes)
     return out
+
+
+@metric
+def sentence_recognition(episode, decision, outcome) -> dict[str, float | None]:
+    task = (decision.info or {}).get("task")
+    if task is None or episode.truth.goal is None:
+        return {}
+    from .plan_metrics import metrics_from_digest
+    m = metrics_from_digest(dict(task, useful={}), episode.truth)
+    return {"qsvo_accuracy_sentence": m["qsvo_accuracy"], "goal_top1_sentence": m["goal_top1"]}
