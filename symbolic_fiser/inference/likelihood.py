@@ -130,7 +130,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             pick_mass = {}
             for j, pj in cur.items():
                 p = parts[j]
-                soft = _softmax_fetch(m0, p.needed, at, cfg.beta)
+                soft = _softmax_fetch(m0, p.candidates, at, cfg.beta)
                 if a.target in soft:
                     pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(subs[j])
@@ -192,7 +192,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             cur = _current(parts, active)
             p = 0.0
             for j, pj in cur.items():
-                soft = _softmax_fetch(m0, parts[j].needed, at, cfg.beta)
+                soft = _softmax_fetch(m0, parts[j].candidates, at, cfg.beta)
                 p += pj * sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
@@ -308,8 +308,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             fc = np.zeros(len(subs))
             for sid, s in enumerate(subs):
                 c = m0.subgoal(s)
-                if a.target in c.needed:
-                    ff[sid] = _softmax_fetch(m0, c.needed, at, cfg.beta)[a.target] * (1 - cfg.target_move)
+                if a.target in c.candidates:
+                    ff[sid] = _softmax_fetch(m0, c.candidates, at, cfg.beta)[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(s)
                 if a.target in cands and w0[a.target].movable:
                     fc[sid] = cfg.target_move / len(cands)
@@ -359,8 +359,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         tr = np.zeros(len(subs))
         for sid, s in enumerate(subs):
             c = m0.subgoal(s)
-            if c.needed:
-                soft = _softmax_fetch(m0, c.needed, at, cfg.beta)
+            if c.candidates:
+                soft = _softmax_fetch(m0, c.candidates, at, cfg.beta)
                 tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
         unsat0 = idx.valid & ~idx.gather(_sat(m0, subs), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)

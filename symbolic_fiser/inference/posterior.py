@@ -60,7 +60,7 @@ class GoalPosterior:
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
-                for x in p.needed:
+                for x in p.candidates:
                     if x in rewards:
                         serve.setdefault(x, []).append(j)
         if not serve:

@@ -43,6 +43,8 @@ class SubgoalCost:
     target_closed: frozenset[str]  # closed containers to open to put into the target
     extra: int  # actions beyond pick/put/move/open (closing a box for goal 54)
     plan: int  # sequential plan estimate for this sub-goal alone (each fetch from the target's location)
+    candidates: tuple[str, ...] = ()  # objects the human may fetch next for it (∃x: any of the type)
+    exists_type: str | None = None  # for an unfinished ∃x sub-goal: the subject type (any one object will do)
 
 
 class CostModel:
@@ -129,7 +131,7 @@ class CostModel:
         if not needed and not extra:
             return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
         plan = self._plan(needed, loc, tclosed) + extra
-        return SubgoalCost(False, target, loc, needed, tclosed if needed else frozenset(), extra, plan)
+        return SubgoalCost(False, target, loc, needed, tclosed if needed else frozenset(), extra, plan, needed)
 
     def _plan(self, needed: tuple[str, ...], target_loc: str | None, tclosed: frozenset[str]) -> int:
         if not needed:
@@ -160,7 +162,8 @@ class CostModel:
             if any(self.placed(x, sub, target) for x in subjects):
                 return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
             best = min(subjects, key=lambda x: (self._plan((x,), loc, tclosed), x))
-            return SubgoalCost(False, target, loc, (best,), tclosed, 0, self._plan((best,), loc, tclosed))
+            return SubgoalCost(False, target, loc, (best,), tclosed, 0, self._plan((best,), loc, tclosed),
+                               tuple(subjects), sub.subject_type)
         options = [self._for_target(sub, t, subjects) for t in targets if t not in subjects]
         if not options:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
@@ -188,7 +191,7 @@ class CostModel:
         before = _relaxed(self, parts, None)
         out: dict[str, int] = {}
         for p in parts:
-            for x in p.needed:
+            for x in p.candidates:
                 if x in out:
                     continue
                 after = _relaxed(self, parts, x)
@@ -198,25 +201,46 @@ class CostModel:
 
 
 def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) -> int:
+    """Delete-relaxed count: the human never leaves a location, and one pick of an object serves every ∃x
+    sub-goal of its type (the relaxation keeps it "held" while it is put in each place)."""
     at = model.human_at
     locations: set[str] = set()
     opens: set[str] = set()
     acts = 0
+    used = False
+    exists_groups: dict[str, int] = {}
     for p in parts:
         if p.target_location is not None:
             locations.add(p.target_location)
         opens |= p.target_closed
         acts += p.extra
+        if p.exists_type is not None:
+            exists_groups[p.exists_type] = exists_groups.get(p.exists_type, 0) + 1
+            continue
         for x in p.needed:
             acts += 1  # put
             if x == holding:
+                used = True
                 continue
             f = model.fetch(x)
             acts += 1  # pick
             if f.location is not None:
                 locations.add(f.location)
             opens |= f.closed
-    if holding is not None and not any(holding in p.needed for p in parts):
+    held_type = model.world[holding].type if holding is not None else None
+    for t, k in exists_groups.items():
+        acts += k  # one put per place
+        if t == held_type:
+            used = True
+            continue
+        best = min((model.fetch(x) for x in model.of_type(t)),
+                   key=lambda f: (int(f.location != at and f.location not in locations) + len(f.closed - opens),
+                                  f.name))
+        acts += 1
+        if best.location is not None:
+            locations.add(best.location)
+        opens |= best.closed
+    if holding is not None and not used:
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
     return acts + len(locations) + len(opens)
