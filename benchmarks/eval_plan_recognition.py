@@ -29,6 +29,9 @@ def main(argv=None) -> int:
     ap.add_argument("--limit", type=int)
     ap.add_argument("--json")
     ap.add_argument("--failures", type=int, default=0, help="print this many qsvo/top5 failures")
+    ap.add_argument("--diag-au", action="store_true",
+                    help="diagnostic only: also score qsvo(meant=uniform over the file's A(u)), a stand-in for "
+                         "a literal listener (reads truth: not a metric of the agent)")
     args = ap.parse_args(argv)
     files = []
     for p in args.paths:
@@ -47,6 +50,10 @@ def main(argv=None) -> int:
         post = infer_goals(ep.observation, goals=goals)
         m = metrics_from_digest(plan_digest(post), ep.truth)
         t2 = time.perf_counter()
+        if args.diag_au:
+            au = ep.truth.in_utterance
+            q = post.qsvo(meant={x: 1.0 / len(au) for x in au}) if au else post.qsvo()
+            m["diag_qsvo_given_AU"] = float(next(iter(q)) == logic.read_benchmark_subgoal(ep.truth.subgoal).qsvo)
         t_ground.append(1000 * (t1 - t0))
         t_infer.append(1000 * (t2 - t1))
         for level in (str(ep.truth.level), "all"):
@@ -61,6 +68,8 @@ def main(argv=None) -> int:
                 print(f"   {p:.3f} {g.key}")
             print("   qsvo", list(post.qsvo().items())[:3])
     names = ["qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall"]
+    if args.diag_au:
+        names.append("diag_qsvo_given_AU")
     out = {"n": len(files), "levels": {}}
     print(f"{'level':>5} {'n':>4} " + " ".join(f"{n:>16}" for n in names))
     for level in ["1", "2", "3", "4", "all"]:

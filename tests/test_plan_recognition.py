@@ -104,3 +104,14 @@ def test_vectorised_likelihood_equals_the_goal_by_goal_reference():
     b = loglik_matrix_fast(goals, Trajectory(obs), cfg)
     assert np.allclose(a, b)
     assert a.sum(axis=0).argmin() == 2  # cups into the cabinet explains nothing
+
+
+def test_qsvo_follows_the_meant_object_when_the_listener_gives_one():
+    # books to the shelf started; cups into the cabinet not started: from the actions alone the book sub-goal
+    # is the more likely, but if the listener says a cup is meant, the cup sub-goal is the remaining one.
+    obs = books_to_shelf_obs()
+    g = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    post = infer_goals(obs, goals=[g])
+    cup = ("forall", "cup", "inside", "cabinet")
+    assert next(iter(post.qsvo(meant={"cup#0": 0.5, "cup#1": 0.5}))) == cup
+    assert next(iter(post.qsvo(meant={"book#1": 1.0}))) == ("forall", "book", "ontop", "shelf")

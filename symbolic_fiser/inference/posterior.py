@@ -77,12 +77,34 @@ class GoalPosterior:
         return [(goal.subgoals[j], w / z) for j, w in sorted(weight.items())]
 
     # -- marginals -------------------------------------------------------------------------------------------
-    def qsvo(self) -> dict[tuple[str, str, str, str], float]:
-        """Posterior over the QSVO of the sub-goal the meant object serves (the remaining sub-goal)."""
+    def qsvo(self, meant: dict[str, float] | None = None) -> dict[tuple[str, str, str, str], float]:
+        """Posterior over the QSVO of the sub-goal the meant object serves (the remaining sub-goal).
+
+        Without `meant`: from the actions alone (each goal's useful objects weighted as the speaker's P(m | g)
+        weights them). With `meant` (name → P(that object is meant), e.g. from the listener, which has read
+        the sentence): Σ_g P(g) Σ_x P(x | g, meant) · [x serves s in g], where P(x | g, meant) ∝ P(x meant) ·
+        exp(reward_beta · reward_g(x)) over the objects useful for g (the literal listener weighted by P(m | g))."""
         out: Counter = Counter()
         for i in self._live():
-            for sub, w in self.subgoal_weights(self.goals[i]):
-                out[sub.qsvo] += float(self.probs[i]) * w
+            g, pg = self.goals[i], float(self.probs[i])
+            if meant is None:
+                for sub, w in self.subgoal_weights(g):
+                    out[sub.qsvo] += pg * w
+                continue
+            rewards = self.model.handover(g)
+            parts = self.model.parts(g)
+            xs = [x for x, px in meant.items() if px > 0 and x in rewards]
+            if not xs:
+                continue
+            top = max(rewards[x] for x in xs)
+            wx = {x: meant[x] * float(np.exp(self.config.reward_beta * (rewards[x] - top))) for x in xs}
+            z = sum(wx.values())
+            for x, w in wx.items():
+                js = [j for j, p in enumerate(parts) if not p.satisfied and x in p.candidates]
+                for j in js:
+                    out[g.subgoals[j].qsvo] += pg * w / z / len(js)
+        if meant is not None and not out:
+            return self.qsvo()
         z = sum(out.values()) or 1.0
         return dict(sorted(((k, v / z) for k, v in out.items()), key=lambda kv: -kv[1]))
 
