@@ -115,3 +115,22 @@ def test_qsvo_follows_the_meant_object_when_the_listener_gives_one():
     cup = ("forall", "cup", "inside", "cabinet")
     assert next(iter(post.qsvo(meant={"cup#0": 0.5, "cup#1": 0.5}))) == cup
     assert next(iter(post.qsvo(meant={"book#1": 1.0}))) == ("forall", "book", "ontop", "shelf")
+
+
+def test_carry_detour_makes_relevant_objects_half_useful():
+    from symbolic_fiser.world import Obj
+    from inference_helpers import loc, scene, thing, act
+    w = scene(loc("floor"), loc("table"), loc("sofa"),
+              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "table", {}),
+              thing("pop#0", "floor", cls="FOOD", subclass="drink"), thing("pop#1", "floor", cls="FOOD", subclass="drink"),
+              thing("juice#0", "sofa", cls="FOOD", subclass="drink"), thing("book#0", "sofa"))
+    acts = [move("table", "floor"), pick("pop#0", "floor"), move("floor", "table"),
+            act("human-put-inside-receptacle-at-location", "pop#0", "ashcan#0", "table")]
+    obs = observe(w, acts)
+    g = goal(26, allin("pop", "ashcan#0", "inside"))
+    post = infer_goals(obs, goals=[g])
+    u = post.useful_given(g)
+    assert u["pop#1"] == 1.0
+    assert u["juice#0"] == 0.5 and u["pop#0"] == 0.5 and u["ashcan#0"] == 0.5
+    assert "book#0" not in u  # another subclass: the benchmark's planner has no operators for it
+    assert infer_goals(obs, goals=[g], ff_carry_tie=0.0).useful_given(g) == {"pop#1": 1.0}

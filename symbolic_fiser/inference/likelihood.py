@@ -40,6 +40,7 @@ class ModelConfig:
     cutoff: bool = True  # use the cut-off rule on the trajectory length
     cutoff_noise: float = 0.05
     reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
+    ff_carry_tie: float = 0.5  # P(the benchmark's FF count takes the carry-the-receptacle detour) when it ties
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
 
 

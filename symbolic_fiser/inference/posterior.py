@@ -112,9 +112,19 @@ class GoalPosterior:
         """name → P(useful): posterior mass of the goals under which handing the object over is useful."""
         out: Counter = Counter()
         for i in self._live():
-            for x in self.model.handover(self.goals[i]):
-                out[x] += float(self.probs[i])
+            for x, p in self.useful_given(self.goals[i]).items():
+                out[x] += float(self.probs[i]) * p
         return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+
+    def useful_given(self, goal) -> dict[str, float]:
+        """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
+        `ff_carry_tie` for those that are useful only when the benchmark's FF count takes the
+        carry-the-receptacle detour (see `CostModel.carry_detour`)."""
+        out = {x: 1.0 for x in self.model.handover(goal)}
+        if self.config.ff_carry_tie > 0:
+            for x in self.model.carry_detour(goal):
+                out.setdefault(x, self.config.ff_carry_tie)
+        return out
 
     def summary(self, k: int = 5) -> dict:
         """A JSON-serialisable digest (for Decision.info and explain --json)."""

@@ -200,6 +200,47 @@ class CostModel:
         return out
 
 
+    def carry_detour(self, goal) -> dict[str, int]:
+        """Objects that are useful only if the benchmark's FF count takes the "carry the receptacle" detour.
+
+        When the human stands (empty-handed) where a movable target receptacle R of an unfinished sub-goal is,
+        and that sub-goal's objects lie elsewhere, the relaxed planning graph reaches "x in R" equally early by
+        carrying R to x (pick R, put R there) as by fetching x; which achiever the FF extraction keeps depends on
+        the benchmark's operator order. With the detour the count is 2 higher, and then handing over any object
+        of the goal's relevant subclasses (whose hand-over costs one "put it down") does not raise it.
+        Returns name → reward (1 − cost after the hand-over) for those extra objects; {} if no detour applies."""
+        w = self.world
+        at = self.human_at
+        parts = [p for p in self.parts(goal) if not p.satisfied]
+        detour = False
+        for sub, p in zip(goal.subgoals, self.parts(goal)):
+            if p.satisfied or not p.needed or p.exists_type is not None:
+                continue
+            if any(self.fetch(x).location == at for x in p.needed):
+                continue
+            for r in self.candidate_targets(sub):
+                o = w[r]
+                if o.movable and o.container == at and (w[at].is_open or not w[at].openable):
+                    detour = True
+        if not detour:
+            return {}
+        before = _relaxed(self, parts, None) + 2
+        useful = self.handover(goal)
+        subclasses = set()
+        for sub in goal.subgoals:
+            for t in (sub.subject_type, sub.target_type):
+                names = self.of_type(t)
+                if names and w[names[0]].movable:
+                    subclasses.add(w[names[0]].subclass)
+        out: dict[str, int] = {}
+        for o in w:
+            if o.movable and o.subclass in subclasses and o.name not in useful and o.name != w.human_holding:
+                after = _relaxed(self, parts, o.name)
+                if after <= before:
+                    out[o.name] = 1 - after
+        return out
+
+
 def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) -> int:
     """Delete-relaxed count: the human never leaves a location, and one pick of an object serves every ∃x
     sub-goal of its type (the relaxation keeps it "held" while it is put in each place)."""
