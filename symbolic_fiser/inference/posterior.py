@@ -33,6 +33,13 @@ class GoalPosterior:
     history: list[Step]
     config: ModelConfig
     model: CostModel = field(repr=False)  # cost facts of the current world
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    def _handover(self, goal) -> dict[str, int]:
+        key = ("h", id(goal))
+        if key not in self._cache:
+            self._cache[key] = self.model.handover(goal)
+        return self._cache[key]
 
     # -- goals -----------------------------------------------------------------------------------------------
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
@@ -50,12 +57,12 @@ class GoalPosterior:
     def rewards(self, goal) -> dict[str, float]:
         """name → hand-over reward (1 − the goal's relaxed cost after handing it to the human) for each object
         useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
-        return {k: float(v) for k, v in self.model.handover(goal).items()}
+        return {k: float(v) for k, v in self._handover(goal).items()}
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
         weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
-        rewards = self.model.handover(goal)
+        rewards = self._handover(goal)
         parts = self.model.parts(goal)
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
@@ -91,7 +98,7 @@ class GoalPosterior:
                 for sub, w in self.subgoal_weights(g):
                     out[sub.qsvo] += pg * w
                 continue
-            rewards = self.model.handover(g)
+            rewards = self._handover(g)
             parts = self.model.parts(g)
             xs = [x for x, px in meant.items() if px > 0 and x in rewards]
             if not xs:
@@ -120,7 +127,7 @@ class GoalPosterior:
         """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
         `ff_carry_tie` for those that are useful only when the benchmark's FF count takes the
         carry-the-receptacle detour (see `CostModel.carry_detour`)."""
-        out = {x: 1.0 for x in self.model.handover(goal)}
+        out = {x: 1.0 for x in self._handover(goal)}
         if self.config.ff_carry_tie > 0:
             for x in self.model.carry_detour(goal):
                 out.setdefault(x, self.config.ff_carry_tie)
