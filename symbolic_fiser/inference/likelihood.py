@@ -184,7 +184,8 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         end += math.log(cfg.done_floor)
     else:
         k = traj.last_put
-        if k < n - 1:  # a trailing walk / opens with an empty hand: the start of the next fetch
+        trailing = k < n - 1
+        if trailing:  # a trailing walk / opens with an empty hand: the start of the next fetch
             s0 = k + 1
             m0 = traj.models[s0]
             parts = m0.parts(goal)
@@ -201,7 +202,13 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             share = sum(1 for j in unsat if subs[j].quantifier == "exists") / max(1, len(unsat))
             end += math.log((1 - eta) * share + eta)
         if cfg.cutoff:
-            end += math.log(_cutoff_prob(traj, final_model.plan_cost(goal), cfg))
+            rem = final_model.plan_cost(goal)
+            p_cut = _cutoff_prob(traj, rem, cfg)
+            if trailing and completed_last:  # the walk starts a new sub-goal: blocked before it if that is ∀
+                unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
+                p_all = sum(1 for j in unsat if subs[j].quantifier != "exists") / max(1, len(unsat))
+                p_cut = p_all * _cutoff_prob(traj, rem, cfg, blocked=True) + (1 - p_all) * p_cut
+            end += math.log(p_cut)
     out[n - 1] += end
     return out
 
@@ -221,9 +228,16 @@ def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
     return (1 - cfg.put_slip) / max(1, len(cands))
 
 
-def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig) -> float:
+def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig, blocked: bool = False) -> float:
+    """P(the human stops after exactly n actions | remaining plan cost). The stop step s is uniform on
+    [⌊(L−4)/2⌋, L−5] and the human stops at the first allowed position ≥ s, so n is hit by the s in
+    (previous allowed position, n]. `blocked`: the previous empty-handed position (just before the trailing walk)
+    was not allowed, because that walk starts a new ∀ sub-goal."""
     n = traj.n
-    prev = max((m for m in range(n) if traj.hand_empty[m]), default=-1)
+    empty = [m for m in range(n) if traj.hand_empty[m]]
+    if blocked and empty and empty[-1] == n - 1:
+        empty = empty[:-1]
+    prev = max(empty, default=-1)
     total = 0.0
     weights = {-2: 1, -1: 2, 0: 3, 1: 2, 2: 1}
     for d, wgt in weights.items():
@@ -372,8 +386,15 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if cfg.cutoff:
         plan = np.array([mf.subgoal(s).plan if not mf.subgoal(s).satisfied else 0 for s in subs] or [0])
         remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
-        table = {r: math.log(_cutoff_prob(traj, int(r), cfg)) for r in np.unique(remaining)}
-        end += np.array([table[r] for r in remaining])
+        free = {r: _cutoff_prob(traj, int(r), cfg) for r in np.unique(remaining)}
+        p_cut = np.array([free[r] for r in remaining])
+        if k < n - 1:
+            blocked = {r: _cutoff_prob(traj, int(r), cfg, blocked=True) for r in np.unique(remaining)}
+            p_b = np.array([blocked[r] for r in remaining])
+            n_forall = (unsat_f & ~idx.gather(idx.exists, False)).sum(axis=1)
+            p_all = n_forall / np.maximum(1, unsat_f.sum(axis=1))
+            p_cut = np.where(completed, p_all * p_b + (1 - p_all) * p_cut, p_cut)
+        end += np.log(p_cut)
     end = np.where(all_done, math.log(cfg.done_floor), end)
     out[n - 1] += end
     return out
