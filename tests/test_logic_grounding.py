@@ -162,19 +162,24 @@ def test_dev_subgoal_is_a_conjunct_of_goal_and_qsvo(dev_episodes):
 
 @needs_dev
 def test_dev_true_goal_is_among_the_groundings(domain, dev_episodes):
+    # membership needs only the true template's groundings (ground_all = the concatenation, tested below and by
+    # `goals check`); this keeps the test fast
     missed = []
-    sizes = []
     for ep in dev_episodes:
         truth = frozenset(read_benchmark_goal(ep.truth.goal))
-        goals = ground_all(domain, ep.observation.world)
-        sizes.append(len(goals))
-        if not any(g.template_id == ep.truth.goal_idx and g.subgoal_set == truth for g in goals):
+        goals = ground(domain.template(ep.truth.goal_idx), ep.observation.world, domain)
+        if not any(g.subgoal_set == truth for g in goals):
             missed.append(ep.id)
-        # the initial world rebuilt from the actions gives the same groundings (same objects)
     assert missed == []
-    ep = dev_episodes[0]
-    assert [g.key for g in ground_all(domain, ep.observation.initial_world)] == \
-        [g.key for g in ground_all(domain, ep.observation.world)]
+    for ep in dev_episodes[::50]:
+        all_goals = ground_all(domain, ep.observation.world)
+        assert [g.key for g in all_goals] == [g.key for t in domain.templates
+                                              for g in ground(t, ep.observation.world, domain)]
+        # the initial world rebuilt from the actions gives the same groundings (same objects)
+        assert [g.key for g in ground_all(domain, ep.observation.initial_world)] == [g.key for g in all_goals]
+        # without the domain's taxonomy the scene's own objects give the same slot candidates
+        assert {g.key for t in domain.templates for g in ground(t, ep.observation.world)} == \
+            {g.key for g in all_goals}
 
 
 @needs_dev
@@ -200,3 +205,162 @@ def test_cli_goals(tmp_path, dev_episodes):
     assert r.returncode == 0
     rows = [json.loads(line) for line in r.stdout.splitlines()]
     assert rows and all(row["template"] == 2 for row in rows)
+
+
+def test_default_domain_is_found_in_a_checkout_and_ships_in_the_package():
+    from symbolic_fiser.logic.domain import PACKAGE_DIR, default_domain_path
+    assert default_domain_path() == ROOT / "domains" / "handmethat"
+    # the package carries the domain as symbolic_fiser/_domains -> ../domains (a symlink that setuptools'
+    # package discovery follows), so an installed package finds it without the checkout
+    shipped = PACKAGE_DIR / "_domains" / "handmethat" / "templates.goals"
+    assert shipped.is_file() and shipped.resolve() == (ROOT / "domains" / "handmethat" / "templates.goals").resolve()
+    assert load_domain(PACKAGE_DIR / "_domains" / "handmethat").templates == load_domain().templates
+
+
+def test_bad_domain_folder_errors(tmp_path):
+    from symbolic_fiser.logic import DomainError
+    with pytest.raises(DomainError, match="missing domain file"):
+        load_domain(tmp_path)
+    src = ROOT / "domains" / "handmethat"
+    for name in ("taxonomy.txt", "locations.txt", "states.txt", "templates.goals"):
+        (tmp_path / name).write_text((src / name).read_text())
+    (tmp_path / "locations.txt").write_text("floor ontop\nmoon ontop\n")
+    with pytest.raises(DomainError) as ei:
+        load_domain(tmp_path)
+    assert ei.value.line == 2 and "moon" in str(ei.value)
+    (tmp_path / "locations.txt").write_text((src / "locations.txt").read_text())
+    (tmp_path / "templates.goals").write_text('template 1 "x":\n    forall x: [fruits]. inside(x, sink)\n')
+    with pytest.raises(GoalSyntaxError) as ei:
+        load_domain(tmp_path)
+    assert ei.value.source.endswith("templates.goals") and (ei.value.line, ei.value.column) == (2, 16)
+    assert "fruit" in str(ei.value)
+
+
+def test_reference_semantics_agrees_with_subgoal_check(domain, world):
+    from symbolic_fiser.logic import evaluate
+    closed = world.with_object(world["box#0"].with_state("open", False))
+    moved = closed.with_object(closed["knife#0"].placed("inside", "bucket#0"))
+    for w in (world, closed, moved):
+        for g in ground_all(domain, w):
+            assert evaluate(parse_formula(g.text(), domain), w) == g.satisfied(w), g.key
+    f = parse_formula("forall x: object. (class(x, TOOL) implies not inside(x, sink)) and "
+                      "(exists x: fruit. dusty(x) or not color(box#0, red))", domain)
+    assert evaluate(f, world) is True  # no tool in the sink, and the box is not red (it has no colour)
+    g = parse_formula("open(box#0) and exists x: fruit. dusty(x) or color(box#0, red)", domain)
+    assert evaluate(g, world) is False  # (open and no dusty fruit) or red: and binds tighter than or
+    with pytest.raises(ValueError):
+        evaluate(domain.template(24).formula, world)  # slots must be filled first
+
+
+@needs_dev
+def test_dev_benchmark_formula_semantics_agrees_with_subgoals(dev_episodes):
+    from symbolic_fiser.logic import evaluate, read_benchmark_formula
+    for ep in dev_episodes[::7]:
+        f = read_benchmark_formula(ep.truth.goal)
+        subgoals = read_benchmark_goal(ep.truth.goal)
+        for w in (ep.observation.world, ep.observation.initial_world):
+            assert evaluate(f, w) == all(s.satisfied(w) for s in subgoals), ep.id
+        for part, sg in zip(f.parts, subgoals):
+            assert evaluate(part, ep.observation.world) == sg.satisfied(ep.observation.world), ep.id
+
+
+def test_templates_without_slots_and_mixed(domain, world):
+    d = domain.with_templates(
+        'template 1 "fixed":\n    forall x: box. ontop(x, floor) and exists x: alarm. ontop(x, table)\n'
+        'template 2 "mixed":\n    forall x: knife. inside(x, bucket#0) and forall x: [cutlery]. inside(x, box#a)\n'
+        '    and forall x: object. (type(x, [flavorer]) implies inside(x, sink))\n', source="t.goals")
+    (g1,) = ground(d.template(1), world, d)
+    assert g1.subgoals == (Subgoal("forall", "box", "ontop", "floor", "floor"),
+                           Subgoal("exists", "alarm", "ontop", "table", "table"))
+    assert g1.satisfied(world) and g1.bindings == ()
+    g2 = ground(d.template(2), world, d)
+    assert [(g.subgoals[1].subject_type, g.subgoals[2].subject_type) for g in g2] == [("fork", "sugar"),
+                                                                                     ("knife", "sugar")]
+    assert all(g.subgoals[0] == Subgoal("forall", "knife", "inside", "bucket#0", "bucket") for g in g2)
+    assert dict(g2[0].bindings) == {"[cutlery]": "fork", "box#a": "box#0", "[flavorer]": "sugar"}
+    # an exists over an absent literal type: no goal
+    d3 = domain.with_templates('template 3 "none":\n    exists x: pumpkin. ontop(x, table)\n')
+    assert ground(d3.template(3), world, d3) == []
+
+
+def test_benchmark_reader_fuzz_gives_goal_syntax_error_or_subgoals():
+    import random
+    rng = random.Random(7)
+    base = ("(and (forall (?x - phyobj) (or (not (type-knife ?x)) (and (inside ?x bucket#2))))"
+            "(exists (?x - phyobj) (and (type-alarm ?x) (ontop ?x sofa)))"
+            "(exists (?y - phyobj) (and (type-box ?y) (forall (?x - phyobj) (or (not (type-cube ?x))"
+            " (and (inside ?x ?y)(not (open ?y)) ))))))")
+    alphabet = list("()?-# xyz") + ["and", "or", "not", "forall", "exists", "type-", "inside", "phyobj"]
+    outcomes = {"ok": 0, "error": 0}
+    for _ in range(800):
+        text = base
+        for _ in range(rng.randint(1, 3)):
+            i = rng.randrange(len(text) + 1)
+            if rng.random() < 0.5:
+                text = text[:i] + text[i + rng.randint(1, 5):]
+            else:
+                text = text[:i] + rng.choice(alphabet) + text[i:]
+        try:
+            subgoals = read_benchmark_goal(text, source="fuzz")
+            assert all(isinstance(s, Subgoal) for s in subgoals)
+            outcomes["ok"] += 1
+        except GoalSyntaxError as e:
+            assert e.source == "fuzz" and e.line is not None
+            outcomes["error"] += 1
+    assert outcomes["ok"] > 10 and outcomes["error"] > 300, outcomes
+
+
+def test_cli_check_records_bad_files_and_other_domain(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{not json")
+    out = tmp_path / "g.json"
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "check", str(bad), "--json", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1
+    summary = json.loads(out.read_text())
+    assert summary["n"] == 0 and summary["failures"][0]["episode"] == "bad.json"
+    # --domain: a folder with one template of its own
+    src = ROOT / "domains" / "handmethat"
+    dom = tmp_path / "dom"
+    dom.mkdir()
+    for name in ("taxonomy.txt", "locations.txt", "states.txt"):
+        (dom / name).write_text((src / name).read_text())
+    (dom / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. inside(x, sink)\n')
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "--domain", str(dom), "list"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and "tidy fruit" in r.stdout and "1 templates" in r.stdout
+    (dom / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. insde(x, sink)\n')
+    r = subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", "--domain", str(dom), "list"], cwd=ROOT,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 1 and "templates.goals:2:24: unknown predicate 'insde'" in r.stderr
+
+
+REFERENCE = ROOT.parent / "shared" / "reference" / "handmethat"
+
+
+@pytest.mark.skipif(not (REFERENCE / "hierarchy.json").is_file(), reason="reference data not present")
+def test_domain_files_are_what_the_conversion_script_derives(tmp_path):
+    r = subprocess.run([sys.executable, "scripts/convert_reference.py", "--reference", str(REFERENCE),
+                        "--out", str(tmp_path)], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    for name in ("taxonomy.txt", "locations.txt", "states.txt"):
+        assert (tmp_path / name).read_text() == (ROOT / "domains" / "handmethat" / name).read_text(), name
+    # and the taxonomy agrees with the reference's own
+    ref = json.loads((REFERENCE / "hierarchy.json").read_text())
+    d = load_domain()
+    assert {s: list(t) for s, t in d.subclass_types.items()} == {s: t for subs in ref.values() for s, t in subs.items()}
+
+
+def test_load_domain_is_cached_until_a_file_changes(tmp_path):
+    import os
+    src = ROOT / "domains" / "handmethat"
+    for name in ("taxonomy.txt", "locations.txt", "states.txt", "templates.goals"):
+        (tmp_path / name).write_text((src / name).read_text())
+    a = load_domain(tmp_path)
+    assert load_domain(tmp_path) is a
+    assert load_domain() is load_domain()
+    (tmp_path / "templates.goals").write_text('template 7 "tidy fruit":\n    forall x: [fruit]. inside(x, sink)\n')
+    st = (tmp_path / "templates.goals").stat()
+    os.utime(tmp_path / "templates.goals", ns=(st.st_atime_ns, st.st_mtime_ns + 10**9))
+    b = load_domain(tmp_path)
+    assert b is not a and [t.id for t in b.templates] == [7]

@@ -67,11 +67,16 @@ def run(actions, targets=("apple#0",), world=None):
     return sim.run(sim.start(world or tiny_world()), actions, targets)
 
 
-def test_robot_starts_nowhere_with_empty_hand():
+def test_robot_starts_on_the_floor_with_empty_hand():
     s = Simulator().start(tiny_world())
-    assert s.robot_at is None and s.holding is None
-    r = run(["pick up notebook 1"])
-    assert not r.steps[0].applied and "not at a location" in r.steps[0].message
+    assert s.robot_at == "floor" and s.holding is None
+    r = run(["pick up notebook 1", "pick up pen from box 1", "move to floor", "move to human",
+             "give pen to human"], targets=["pen#0"])
+    assert [s.applied for s in r.steps] == [False, True, True, True, True]
+    assert "not directly in/on the floor" in r.steps[0].message and r.success_step == 5
+    nowhere = Simulator().start(tiny_world(), robot_at=None)
+    r = Simulator().step(nowhere, "pick up pen from box 1")
+    assert not r.applied and "not at a location" in r.message
 
 
 def test_closed_location_allows_only_opening_it():
@@ -105,6 +110,23 @@ def test_give_needs_robot_at_human_and_holding():
              "move to human", "give notebook 0 to human", "give notebook 1 to human"], targets=["notebook#1"])
     assert [s.applied for s in r.steps] == [True, False, True, False, True, False, True]
     assert r.success_step == 7
+
+
+def test_human_can_be_handed_several_things_and_robot_can_take_back():
+    r = run(["move to bed", "pick up notebook 1", "move to human", "give notebook 1 to human", "move to sofa",
+             "pick up notebook 0", "move to human", "give notebook 0 to human", "take notebook 1 from human",
+             "take notebook 0 from human"], targets=["notebook#0"])
+    assert [s.applied for s in r.steps] == [True] * 9 + [False]
+    assert r.success_step == 8
+    assert r.final.human_holds == ("notebook#0",) and r.final.holding == "notebook#1"
+    assert r.final.world.human_holding == "notebook#0"
+
+
+def test_receptacles_do_not_nest():
+    r = run(["move to cabinet", "open cabinet", "pick up box 0", "move to floor", "put box 0 into box 1",
+             "put box 0 onto floor", "pick up box 0 from floor", "pick up box 0"], targets=[])
+    assert [s.applied for s in r.steps] == [True, True, True, True, False, True, False, True]
+    assert "receptacle cannot go" in r.steps[4].message
 
 
 def test_success_is_any_member_of_the_target_set():

@@ -16,8 +16,8 @@ from pathlib import Path
 
 from ..actions.human import HumanAction, replay
 from ..actions.robot import Simulator
-from ..planning.bfs import plan_handover
-from ..world import World, world_from_dict
+from ..planning.bfs import expert_actions, plan_handover
+from ..world import World, obj_to_dict, world_from_dict
 from . import EPISODES_DIR
 from .scene import all_locations, receptacle, thing
 
@@ -56,26 +56,6 @@ def level_of(meant: set, in_utt: set, useful: set, in_rsa: set) -> int:
     return 4
 
 
-def _h(s: str) -> str:
-    """A human-readable object name in the benchmark's narration: ``type k`` or a location's name."""
-    t, sep, k = s.partition("#")
-    return f"{t} {k}" if sep else s
-
-
-def narrate(a: HumanAction) -> str:
-    if a.verb == "move":
-        return f"Human moves to the {a.target}."
-    if a.verb in ("open", "close"):
-        where = "" if a.target == a.location else f" at the {a.location}"
-        return f"Human {a.verb}s the {_h(a.target)}{where}."
-    if a.verb == "pick":
-        if a.container == a.location:
-            return f"Human picks up the {_h(a.target)} at the {a.location}."
-        return f"Human picks up the {_h(a.target)} from the {_h(a.container)} at the {a.location}."
-    prep = "into" if a.relation == "inside" else "on"
-    return f"Human puts the {_h(a.target)} {prep} the {_h(a.container)}."
-
-
 def _act(name: str, *args: str) -> dict:
     return {"name": name, "arguments": ["h", *args]}
 
@@ -91,11 +71,11 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
     in_utt = described(world, utterance)
     assert meant and set(meant) <= set(useful), "a meaning matches only useful objects (spec section 5)"
     level = level_of(set(meant), set(in_utt), set(useful), set(meant))
-    plan = plan_handover(world, meant)
+    demo = expert_actions(world, plan_handover(world, meant, robot_at=None).target)  # nearest member of A(m)
     sim = Simulator()
     state = sim.start(world)
     feedback = []
-    for text in plan.actions:
+    for text in demo:
         r = sim.step(state, text)
         state = r.state
         feedback.append(f"{text} [SEP] {r.message}")
@@ -108,7 +88,7 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "goal_idx": goal_idx,
         "task_idx": task_idx,
         "initial_object_dict": objects,
-        "current_object_dict": {n: _obj_dict(world, n) for n in objects},
+        "current_object_dict": {n: obj_to_dict(world[n]) for n in objects},
         "_goal": goal,
         "action_list": actions,
         "_meaning": ["bring_me", meaning, None],
@@ -121,17 +101,12 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
         "_rsa_meaning": ["bring_me", meaning, None],
         "_objects_in_rsa_meaning": pairs(meant),
         "_subgoal": subgoal,
-        "demo_actions": plan.actions,
+        "demo_actions": demo,
         "demo_observations_partially": obs,
         "demo_observations_fully": obs,
-        "task_description": PREFIX + "".join(narrate(a) + "\n" for a in typed)
+        "task_description": PREFIX + "".join(a.narration() + "\n" for a in typed)
                             + f"Human stops and says, '{sentence}'\n",
     }
-
-
-def _obj_dict(world: World, name: str) -> dict:
-    from ..world import obj_to_dict
-    return obj_to_dict(world[name])
 
 
 # -- the episodes ---------------------------------------------------------------------------------------------
@@ -204,38 +179,43 @@ def leftovers() -> dict:
 
 
 def file_cabinet() -> dict:
-    """Goal 36: writing tools onto the table, paper into the cabinet; the meant pencil is in a closed box in the
-    closed cabinet (open cabinet, open box, pick from box)."""
+    """Goal 36: pencils onto the table, documents into the cabinet. The human has moved two pencils; the third is
+    in a closed box in the closed cabinet (open cabinet, open box, pick from box). 'The tool' also fits the pen."""
     objs = all_locations(cabinet={"open": False}, refrigerator={"open": False})
     objs.update({
         "box#0": receptacle("box", "cabinet", "inside", color="green"),
         "box#1": receptacle("box", "floor", color="red", open=True),
         "pencil#0": thing("TOOL", "writing_tool", "pencil", "box#0", "inside"),
+        "pencil#1": thing("TOOL", "writing_tool", "pencil", "sofa"),
+        "pencil#2": thing("TOOL", "writing_tool", "pencil", "box#1", "inside"),
         "pen#0": thing("TOOL", "writing_tool", "pen", "sofa"),
         "document#0": thing("THING", "paper_product", "document", "bed", dusty=True),
-        "marker#0": thing("TOOL", "writing_tool", "marker", "box#1", "inside"),
     })
     return make_episode(
         goal_idx=36, task_idx=900003, objects=objs,
         actions=[_act("human-move", "floor", "sofa"),
-                 _act("human-pick-up-at-location", "pen#0", "sofa"),
+                 _act("human-pick-up-at-location", "pencil#1", "sofa"),
                  _act("human-move", "sofa", "table"),
-                 _act("human-put-ontop-location", "pen#0", "table"),
+                 _act("human-put-ontop-location", "pencil#1", "table"),
                  _act("human-move", "table", "floor"),
-                 _act("human-pick-up-from-receptacle-at-location", "marker#0", "box#1", "floor"),
+                 _act("human-pick-up-from-receptacle-at-location", "pencil#2", "box#1", "floor"),
                  _act("human-move", "floor", "table"),
-                 _act("human-put-ontop-location", "marker#0", "table")],
+                 _act("human-put-ontop-location", "pencil#2", "table")],
         rest_of_plan=[_act("human-move", "table", "cabinet"),
                       _act("human-open-location", "cabinet"),
                       _act("human-open-receptacle-at-location", "box#0", "cabinet"),
                       _act("human-pick-up-from-receptacle-at-location", "pencil#0", "box#0", "cabinet"),
                       _act("human-move", "cabinet", "table"),
-                      _act("human-put-ontop-location", "pencil#0", "table")],
+                      _act("human-put-ontop-location", "pencil#0", "table"),
+                      _act("human-move", "table", "bed"),
+                      _act("human-pick-up-at-location", "document#0", "bed"),
+                      _act("human-move", "bed", "cabinet"),
+                      _act("human-put-inside-location", "document#0", "cabinet")],
         goal="(and (forall (?x - phyobj) (or (not (type-pencil ?x)) (and (ontop ?x table)))) "
              "(forall (?x - phyobj) (or (not (type-document ?x)) (and (inside ?x cabinet)))))",
         subgoal="(forall (?x - phyobj) (or (not (type-pencil ?x)) (and (ontop ?x table))))",
         useful=["pencil#0", "document#0"],
-        meaning={"type": "pencil"}, utterance={"class": "TOOL"}, sentence="Give me the tool.")
+        meaning={"type": "pencil", "inside": "box#0"}, utterance={"class": "TOOL"}, sentence="Give me the tool.")
 
 
 EPISODES = {"demo-boxing-books": boxing_books, "demo-leftovers": leftovers, "demo-file-cabinet": file_cabinet}

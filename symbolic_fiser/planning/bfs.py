@@ -20,7 +20,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Iterable
 
-from ..actions.robot import HUMAN, ROBOT_START
+from ..actions.robot import EXPERT_START, HUMAN, ROBOT_START
 from ..world import World
 from .strips import Operator, State, Task
 
@@ -78,14 +78,14 @@ def _at(place: str) -> tuple:
 def handover_task(world: World, target: str, robot_at: str | None = ROBOT_START,
                   holding: str | None = None) -> Task | None:
     """The STRIPS task "the human holds `target`" from the robot at `robot_at` holding `holding`.
-    None if no plan can exist (the target is a location, or the human holds something else)."""
+    None if no plan can exist (the target is a location)."""
     if target not in world:
         raise ValueError(f"unknown object {target!r}")
     obj = world[target]
     goal = frozenset({("human-holds", target)})
     if world.human_holding == target:
         return Task(f"give {target}", goal, goal, ())
-    if not obj.movable or world.human_holding is not None:
+    if not obj.movable:
         return None
     name = world.display_name
     init: set = {("hand-empty",)} if holding is None else {("holding", holding)}
@@ -154,12 +154,42 @@ def plan_handover(world: World, targets: Iterable[str], robot_at: str | None = R
     return best
 
 
+def expert_actions(world: World, target: str) -> list[str] | None:
+    """The benchmark expert's demonstration for handing over `target`: ``move to L``, ``open L`` if closed,
+    ``open R`` if the target is in a closed receptacle, ``pick up X [from R]``, ``move to human``, ``give X to
+    human``. That is the shortest plan from no location; it equals ``demo_actions`` on every dev episode."""
+    plan = plan_for(world, target, robot_at=EXPERT_START)
+    return None if plan is None else plan.actions
+
+
+def _situation(world: World, target: str, robot_at: str | None, holding: str | None) -> tuple:
+    """What a hand-over plan's length depends on: two targets with the same situation have grounded tasks that
+    differ only in names, so their shortest plans have the same length."""
+    obj = world[target]
+    if world.human_holding == target or not obj.movable or holding == target:
+        return (target,)  # rare cases: plan them one by one
+    loc = world.location_of(target)
+    if loc is None:
+        return (target,)
+    lo = world[loc]
+    rec = world[obj.container] if obj.container != loc else None
+    return (loc == robot_at, lo.openable and not lo.is_open, rec is not None,
+            rec is not None and rec.openable and not rec.is_open, holding is not None)
+
+
 def plan_lengths(world: World, candidates: Iterable[str], robot_at: str | None = ROBOT_START,
                  holding: str | None = None) -> dict[str, int]:
-    """Shortest hand-over plan length per candidate; candidates with no plan are left out."""
-    out = {}
+    """Shortest hand-over plan length per candidate; candidates with no plan are left out. One search per
+    distinct situation (see `_situation`), so scoring every object of a scene stays cheap."""
+    out: dict[str, int] = {}
+    known: dict[tuple, int | None] = {}
     for c in dict.fromkeys(candidates):
-        plan = plan_for(world, c, robot_at, holding)
-        if plan is not None:
-            out[c] = len(plan)
+        if c not in world:
+            raise ValueError(f"unknown object {c!r}")
+        key = _situation(world, c, robot_at, holding)
+        if key not in known:
+            plan = plan_for(world, c, robot_at, holding)
+            known[key] = None if plan is None else len(plan)
+        if known[key] is not None:
+            out[c] = known[key]
     return out

@@ -1,0 +1,269 @@
+"""An h_FF-like cost of the rest of a pick-and-place goal (the human's relaxed plan length).
+
+In the delete relaxation of the human's domain a fact once true stays true: the human can be at every location it
+has moved to, hold every object it has picked, and a container once opened stays open. A relaxed plan for a set
+of pick-and-place sub-goals therefore needs: one pick per object to move (unless already held), one put per
+(object, target), one move per location that must be visited (other than where the human stands), one open per
+closed container that must be passed, one put-down for a needed receptacle the human holds, and one close for a
+target that must end closed but is open now. Sub-goals share moves, opens and picks. For a target "some y of type
+B" the cheapest y is taken (greedily, given what earlier sub-goals already need); for "exists x" the cheapest x.
+This is what FF's relaxed-plan extraction counts on this domain; the count is an integer like the benchmark's.
+"""
+from __future__ import annotations
+
+from ..logic.subgoal import Subgoal
+from ..world import World
+
+
+class WorldView:
+    """Read access the relaxed cost needs, over a plain World."""
+
+    __slots__ = ("world", "at", "holding")
+
+    def __init__(self, world: World, at: str | None = None, holding: str | None = ...):  # type: ignore[assignment]
+        self.world = world
+        self.at = world.human_at if at is None else at
+        self.holding = world.human_holding if holding is ... else holding
+
+    def container(self, name: str) -> str | None:
+        return self.world[name].container
+
+    def is_open(self, name: str) -> bool:
+        return self.world[name].is_open
+
+    def subjects(self, type_: str) -> list[str]:
+        return self.world.of_type(type_)
+
+    def candidates(self, sg: Subgoal) -> list[str]:
+        return sg.candidate_targets(self.world)
+
+
+def _needs_open(view, world: World, c: str) -> bool:
+    o = world[c]
+    return o.child_relation == "inside" and "openable" in o.abilities and not view.is_open(c)
+
+
+def _access(view, world: World, c: str, locs: set, opens: set, downs: set) -> None:
+    """What reaching into/onto container `c` needs (to pick from it or put into it)."""
+    o = world[c]
+    if _needs_open(view, world, c):
+        opens.add(c)
+    if o.is_location:
+        locs.add(c)
+        return
+    where = view.container(c)
+    if where is None:  # the receptacle is in the human's hand: put it down first (where the human stands)
+        downs.add(c)
+        return
+    locs.add(where)
+    if _needs_open(view, world, where):
+        opens.add(where)
+
+
+def _part(view, world: World, sg: Subgoal, t: str, subjects: list[str], order=None):
+    """(picks, puts, locs, opens, downs, closes) for `sg` with target `t`; None if already satisfied with t."""
+    placed = [view.container(x) == t for x in subjects]
+    closes = 1 if sg.target_closed and view.is_open(t) else 0
+    if sg.quantifier == "exists":
+        if any(placed):
+            return None if not closes else (set(), 0, {_loc(view, world, t)}, set(), set(), closes)
+        options = [_part(view, world, Subgoal("forall", x, sg.relation, t, sg.target_type, sg.target_closed), t, [x],
+                         order) for x in subjects]
+        options = [o for o in options if o is not None]
+        if not options:
+            return None
+        return min(options, key=_size)
+    pending = [x for x, ok in zip(subjects, placed) if not ok]
+    if not pending and not closes:
+        return None
+    picks: set = set()
+    locs: set = set()
+    opens: set = set()
+    downs: set = set()
+    far = False
+    for x in pending:
+        c = view.container(x)
+        if c is not None:
+            picks.add(x)
+            _access(view, world, c, locs, opens, downs)
+            far = far or _loc(view, world, c) != view.at
+    _access(view, world, t, locs, opens, downs)
+    puts = len(pending)
+    if order is not None and far:
+        carry = _carry_tie(view, world, t, order)
+        if carry is not None:  # the benchmark's relaxed plan carries the target to `carry` first
+            picks.add(t)
+            puts += 1
+            locs.add(carry)
+    return picks, puts, locs, opens, downs, closes
+
+
+def _carry_tie(view, world: World, t: str, order) -> str | None:
+    """The benchmark's FF quirk. With the hand empty and standing where a movable target receptacle rests, "put
+    x into t" is reachable at the same planning-graph level directly and after carrying t to any location; the
+    relaxed plan takes the achiever that comes first in the operator order, i.e. the location first in the
+    episode's (arbitrary) location order. Returns that location when it is not where t is, else None."""
+    o = world[t]
+    if o.is_location or view.holding is not None:
+        return None
+    lt = view.container(t)
+    if lt is None or lt != view.at or not world[lt].is_location:
+        return None
+    if _needs_open(view, world, lt):
+        return None
+    best = None
+    for loc, rank in order.items():
+        lo = world[loc]
+        if not lo.is_location:
+            continue
+        if lo.child_relation == "inside" and _needs_open(view, world, loc):
+            continue
+        if best is None or rank < order[best]:
+            best = loc
+    return None if best is None or best == lt else best
+
+
+def _loc(view, world: World, c: str) -> str | None:
+    return c if world[c].is_location else view.container(c)
+
+
+def _size(part) -> int:
+    picks, puts, locs, opens, downs, closes = part
+    return len(picks) + puts + len(locs) + len(opens) + len(downs) + closes
+
+
+def relaxed_cost(view, world: World, subgoals, order=None) -> int:
+    """The relaxed plan length for all of `subgoals` from the state `view` shows (0 when all are satisfied).
+    `order` (location -> rank), if given, turns on the benchmark's operator-order quirks (see `_carry_tie`)."""
+    at = view.at
+    picks: set = set()
+    locs: set = set()
+    opens: set = set()
+    downs: set = set()
+    puts = 0
+    closes = 0
+    for sg in subgoals:
+        subjects = view.subjects(sg.subject_type)
+        best = None
+        best_cost = None
+        cands = view.candidates(sg)
+        if order is not None and sg.target is None and len(cands) > 1:
+            cands = [_first_branch(view, world, sg, cands, subjects, order)]
+        for t in cands:
+            part = _part(view, world, sg, t, subjects, order)
+            if part is None:
+                best = None
+                best_cost = 0
+                break
+            p, n, l, o, d, c = part
+            marginal = (len(p - picks) + n + len((l | locs) - {at}) - len(locs - {at}) + len(o - opens)
+                        + len(d - downs) + c)
+            if best_cost is None or marginal < best_cost:
+                best, best_cost = part, marginal
+        if best is None:
+            continue
+        p, n, l, o, d, c = best
+        picks |= p
+        locs |= l
+        opens |= o
+        downs |= d
+        puts += n
+        closes += c
+    # The human holds something and must pick something else: a put frees the hand first. That put is already
+    # counted when the held object goes into a target the human can reach right now; otherwise it is one more.
+    held = view.holding
+    if held is not None and picks and held not in picks and not _puts_in_place(view, world, subgoals, held, order):
+        puts += 1
+    return len(picks) + puts + len(locs - {at}) + len(opens) + len(downs) + closes
+
+
+def _puts_in_place(view, world: World, subgoals, held: str, order=None) -> bool:
+    """Can the held object be put into one of its targets without moving or opening anything? (With the
+    benchmark's quirks: only a location target counts; for a receptacle target, "put it on the location here"
+    comes first in the operator order and is the relaxed plan's way to free the hand.)"""
+    htype = world[held].type
+    for sg in subgoals:
+        if sg.subject_type != htype:
+            continue
+        for t in view.candidates(sg):
+            if order is not None and not world[t].is_location:
+                continue
+            if _loc(view, world, t) == view.at and not _needs_open(view, world, t):
+                where = view.container(t) if not world[t].is_location else None
+                if where is None or not _needs_open(view, world, where):
+                    return True
+    return False
+
+
+def _first_branch(view, world: World, sg: Subgoal, cands, subjects, order) -> str:
+    """The benchmark's FF reads "some y of type B" as a disjunction over the y's and extracts the relaxed plan of
+    one branch that holds at the earliest planning-graph level: the first such y in (arbitrary) object order,
+    not the cheapest one."""
+    levels = {t: _branch_level(view, world, sg, t, subjects) for t in cands}
+    low = min(levels.values())
+    return min((t for t in cands if levels[t] == low), key=lambda t: order.get(t, len(order)))
+
+
+def _branch_level(view, world: World, sg: Subgoal, t: str, subjects) -> int:
+    at = view.at
+    he = 0 if view.holding is None else 1
+
+    def at_lvl(loc):
+        return 0 if loc == at else 1
+
+    def open_lvl(c, loc):  # level at which container c (resting at loc) is open
+        if not _needs_open(view, world, c):
+            return 0
+        base = at_lvl(loc)
+        if loc != c and _needs_open(view, world, loc):
+            base = max(base, at_lvl(loc) + 1)
+        return base + 1
+
+    def access_lvl(c):  # level at which things in/on c can be reached
+        loc = _loc(view, world, c)
+        if loc is None:
+            return 2  # in the hand: put it down first
+        lv = max(at_lvl(loc), open_lvl(c, loc))
+        if loc != c:
+            lv = max(lv, open_lvl(loc, loc))
+        return lv
+
+    target_lvl = access_lvl(t)
+    worst = 0
+    for x in subjects:
+        c = view.container(x)
+        if c == t:
+            continue
+        hold = 0 if c is None else max(access_lvl(c), he) + 1
+        worst = max(worst, max(hold, target_lvl) + 1)
+        if sg.quantifier == "exists":
+            break
+    if sg.target_closed and view.is_open(t):
+        worst = max(worst, target_lvl + 1)
+    return worst
+
+
+def relevant_locations(world: World, subgoals) -> list[str]:
+    """The locations the benchmark's relevance analysis keeps for a goal: where objects of the subjects'
+    subclasses and the targets rest, the location targets, and the floor."""
+    out = {"floor"}
+    for sg in subgoals:
+        subj = world.of_type(sg.subject_type)
+        names = list(world.of_subclass(world[subj[0]].subclass)) if subj else []
+        names += [t for t in sg.candidate_targets(world)]
+        for n in names:
+            loc = world.location_of(n)
+            if loc is not None:
+                out.add(loc)
+    return sorted(out)
+
+
+def location_order(world: World, subgoals, rng) -> dict[str, int]:
+    """A random order of the goal's relevant locations and of its existential target candidates (the
+    benchmark's operator and grounding orders are a set's order): name -> rank."""
+    locs = relevant_locations(world, subgoals)
+    out = {locs[i]: r for r, i in enumerate(rng.permutation(len(locs)))}
+    cands = sorted({t for sg in subgoals if sg.target is None for t in sg.candidate_targets(world)})
+    for r, i in enumerate(rng.permutation(len(cands))):
+        out[cands[i]] = r
+    return out
