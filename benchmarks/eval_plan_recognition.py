@@ -29,6 +29,8 @@ def main(argv=None) -> int:
     ap.add_argument("--limit", type=int)
     ap.add_argument("--json")
     ap.add_argument("--failures", type=int, default=0, help="print this many qsvo/top5 failures")
+    ap.add_argument("--listener", action="store_true",
+                    help="also score qsvo given the sentence: qsvo(meant=the pragmatic listener's P(object))")
     ap.add_argument("--diag-au", action="store_true",
                     help="diagnostic only: also score qsvo(meant=uniform over the file's A(u)), a stand-in for "
                          "a literal listener (reads truth: not a metric of the agent)")
@@ -50,6 +52,12 @@ def main(argv=None) -> int:
         post = infer_goals(ep.observation, goals=goals)
         m = metrics_from_digest(plan_digest(post), ep.truth)
         t2 = time.perf_counter()
+        if args.listener:
+            from symbolic_fiser.language import listen_observation
+            res = listen_observation(ep.observation, post)
+            meant = {x: float(p) for x, p in zip(res.names, res.pragmatic) if p > 0}
+            m2 = metrics_from_digest(plan_digest(post, meant=meant), ep.truth)
+            m["qsvo_with_listener"] = m2["qsvo_accuracy"]
         if args.diag_au:
             au = ep.truth.in_utterance
             q = post.qsvo(meant={x: 1.0 / len(au) for x in au}) if au else post.qsvo()
@@ -68,6 +76,8 @@ def main(argv=None) -> int:
                 print(f"   {p:.3f} {g.key}")
             print("   qsvo", list(post.qsvo().items())[:3])
     names = ["qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall"]
+    if args.listener:
+        names.append("qsvo_with_listener")
     if args.diag_au:
         names.append("diag_qsvo_given_AU")
     out = {"n": len(files), "levels": {}}

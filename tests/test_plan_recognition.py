@@ -134,3 +134,15 @@ def test_carry_detour_makes_relevant_objects_half_useful():
     assert u["juice#0"] == 0.5 and u["pop#0"] == 0.5 and u["ashcan#0"] == 0.5
     assert "book#0" not in u  # another subclass: the benchmark's planner has no operators for it
     assert infer_goals(obs, goals=[g], ff_carry_tie=0.0).useful_given(g) == {"pop#1": 1.0}
+
+
+def test_plan_digest_is_json_and_reads_the_qsvo_given_the_sentence_when_told():
+    import json
+    from symbolic_fiser.evaluation.plan_metrics import plan_digest
+    obs = books_to_shelf_obs()
+    g = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    post = infer_goals(obs, goals=[g])
+    d = json.loads(json.dumps(plan_digest(post)))
+    assert d["qsvo_from"] == "actions" and d["top_goals"][0]["subgoals"][0][1] == "book"
+    d2 = plan_digest(post, meant={"cup#0": 1.0})
+    assert d2["qsvo_from"] == "actions+sentence" and d2["qsvo"][0]["qsvo"] == ["forall", "cup", "inside", "cabinet"]

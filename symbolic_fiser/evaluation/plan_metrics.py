@@ -18,9 +18,16 @@ def subgoal_row(s: Subgoal) -> list:
     return [s.quantifier, s.subject_type, s.relation, s.target, s.target_type, s.target_closed]
 
 
-def plan_digest(posterior, k: int = 5) -> dict:
-    """What an agent stores in Decision.info["plan"]: JSON-serialisable, enough for the metrics below."""
+def plan_digest(posterior, k: int = 5, meant: dict[str, float] | None = None) -> dict:
+    """What an agent stores in Decision.info["plan"]: JSON-serialisable, enough for the metrics below.
+    `meant` (name → P(meant), e.g. the listener's pragmatic column): the QSVO is then read given the sentence
+    (`GoalPosterior.qsvo(meant=...)`), which is what an agent that has heard the sentence should report."""
     d = posterior.summary(k)
+    if meant is not None:
+        d["qsvo"] = [{"qsvo": list(q), "p": p} for q, p in list(posterior.qsvo(meant=meant).items())[:k]]
+        d["qsvo_from"] = "actions+sentence"
+    else:
+        d["qsvo_from"] = "actions"
     d["top_goals"] = [dict(row, subgoals=[subgoal_row(s) for s in g.subgoals])
                       for row, (g, _) in zip(d["top_goals"], posterior.top(k))]
     d["useful"] = {x: p for x, p in posterior.useful_objects().items() if p >= 0.01}
