@@ -146,3 +146,39 @@ def test_plan_digest_is_json_and_reads_the_qsvo_given_the_sentence_when_told():
     assert d["qsvo_from"] == "actions" and d["top_goals"][0]["subgoals"][0][1] == "book"
     d2 = plan_digest(post, meant={"cup#0": 1.0})
     assert d2["qsvo_from"] == "actions+sentence" and d2["qsvo"][0]["qsvo"] == ["forall", "cup", "inside", "cabinet"]
+
+
+def test_stopping_right_after_finishing_a_forall_subgoal_needs_an_exists_next():
+    # all three books go to the shelf and the human stops with the last put: under "books, then cups (∀)" the
+    # human would have gone on to the first step of the cup sub-goal; under "books, then one pen (∃)" stopping
+    # is allowed.
+    from symbolic_fiser.logic.subgoal import Subgoal
+    w = house()
+    acts = [move("table", "floor")]
+    for i, b in enumerate(["book#0", "book#1", "book#2"]):
+        if i:
+            acts.append(move("shelf", "floor"))
+        acts += [pick(b, "floor"), move("floor", "shelf"), put_on(b, "shelf")]
+    obs = observe(w, acts)
+    forall_next = goal(9, allin("book", "shelf"), allin("cup", "shelf"))
+    exists_next = goal(9, allin("book", "shelf"), Subgoal("exists", "pen", "ontop", "shelf", "shelf"))
+    post = infer_goals(obs, goals=[forall_next, exists_next], cutoff=False)
+    assert post.probs[1] > 10 * post.probs[0]
+
+
+def test_cutoff_rule_disfavours_goals_far_too_big_for_the_trajectory():
+    # one book placed, then a walk: a goal with a huge remaining plan makes a stop this early unlikely
+    from inference_helpers import loc, scene, thing
+    objs = [loc("floor"), loc("table"), loc("shelf"), loc("sofa"), thing("book#0", "floor"), thing("book#1", "floor")]
+    objs += [thing(f"cup#{i}", "sofa") for i in range(3)] + [thing(f"pen#{i}", "sofa") for i in range(3)]
+    objs += [thing(f"hat#{i}", "sofa") for i in range(3)]
+    w = scene(*objs)
+    acts = [move("table", "floor"), pick("book#0", "floor"), move("floor", "shelf"), put_on("book#0", "shelf"),
+            move("shelf", "floor")]
+    obs = observe(w, acts)
+    small = goal(1, allin("book", "shelf"))
+    big = goal(1, allin("book", "shelf"), allin("cup", "table"), allin("pen", "table"), allin("hat", "table"))
+    with_cut = infer_goals(obs, goals=[small, big])
+    without = infer_goals(obs, goals=[small, big], cutoff=False)
+    assert with_cut.probs[0] > without.probs[0]
+    assert with_cut.probs[0] > 0.9
