@@ -143,7 +143,6 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         elif a.verb == "put":
             m_before = traj.models[i]
             m_after = traj.models[i + 1]
-            parts_b = None
             joint = {}
             for (j, kind), mass in pick_mass.items():
                 sub = subs[j]
@@ -169,7 +168,6 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     else:
                         active = jbest
             pick_mass, pick_total = {}, 0.0
-            del parts_b
         elif a.verb == "close":
             parts = traj.models[i].parts(goal)
             ok = any(subs[j].target_closed and p.target == a.target and not p.needed

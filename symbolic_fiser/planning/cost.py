@@ -8,8 +8,9 @@ between the human and it) that are computed once per world and shared by every g
   never "leaves" a location in the relaxation), one open per distinct closed container on the way. It scores
   hand-overs: an object is *useful* when handing it to the human does not raise this cost, and its reward is
   ``1 - cost after the hand-over`` (the benchmark's scale: about -2 to -15 for useful objects).
-* `plan_cost` — a sequential estimate of the real plan (each object: walk to it, open what is closed, pick,
-  walk to the target, open it, put), sub-goals one after another. It sizes the whole plan for the cut-off rule.
+* `plan_cost` — a sequential estimate of the real plan (each object a round trip from the target: walk to it,
+  pick, walk back, put; plus one open per closed container), sub-goals one after another. It sizes the whole
+  plan for the cut-off rule; it does not depend on where the human stands, so it is shared along a trajectory.
 
 A goal is anything with ``.subgoals`` (a tuple of `Subgoal`); per-sub-goal facts are cached in a `CostModel`,
 one per world, so the hundreds of groundings of a scene, which share most of their sub-goals, cost little.
