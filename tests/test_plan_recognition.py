@@ -104,3 +104,81 @@ def test_vectorised_likelihood_equals_the_goal_by_goal_reference():
     b = loglik_matrix_fast(goals, Trajectory(obs), cfg)
     assert np.allclose(a, b)
     assert a.sum(axis=0).argmin() == 2  # cups into the cabinet explains nothing
+
+
+def test_qsvo_follows_the_meant_object_when_the_listener_gives_one():
+    # books to the shelf started; cups into the cabinet not started: from the actions alone the book sub-goal
+    # is the more likely, but if the listener says a cup is meant, the cup sub-goal is the remaining one.
+    obs = books_to_shelf_obs()
+    g = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    post = infer_goals(obs, goals=[g])
+    cup = ("forall", "cup", "inside", "cabinet")
+    assert next(iter(post.qsvo(meant={"cup#0": 0.5, "cup#1": 0.5}))) == cup
+    assert next(iter(post.qsvo(meant={"book#1": 1.0}))) == ("forall", "book", "ontop", "shelf")
+
+
+def test_carry_detour_makes_relevant_objects_half_useful():
+    from symbolic_fiser.world import Obj
+    from inference_helpers import loc, scene, thing, act
+    w = scene(loc("floor"), loc("table"), loc("sofa"),
+              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "table", {}),
+              thing("pop#0", "floor", cls="FOOD", subclass="drink"), thing("pop#1", "floor", cls="FOOD", subclass="drink"),
+              thing("juice#0", "sofa", cls="FOOD", subclass="drink"), thing("book#0", "sofa"))
+    acts = [move("table", "floor"), pick("pop#0", "floor"), move("floor", "table"),
+            act("human-put-inside-receptacle-at-location", "pop#0", "ashcan#0", "table")]
+    obs = observe(w, acts)
+    g = goal(26, allin("pop", "ashcan#0", "inside"))
+    post = infer_goals(obs, goals=[g])
+    u = post.useful_given(g)
+    assert u["pop#1"] == 1.0
+    assert u["juice#0"] == 0.5 and u["pop#0"] == 0.5 and u["ashcan#0"] == 0.5
+    assert "book#0" not in u  # another subclass: the benchmark's planner has no operators for it
+    assert infer_goals(obs, goals=[g], ff_carry_tie=0.0).useful_given(g) == {"pop#1": 1.0}
+
+
+def test_plan_digest_is_json_and_reads_the_qsvo_given_the_sentence_when_told():
+    import json
+    from symbolic_fiser.evaluation.plan_metrics import plan_digest
+    obs = books_to_shelf_obs()
+    g = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    post = infer_goals(obs, goals=[g])
+    d = json.loads(json.dumps(plan_digest(post)))
+    assert d["qsvo_from"] == "actions" and d["top_goals"][0]["subgoals"][0][1] == "book"
+    d2 = plan_digest(post, meant={"cup#0": 1.0})
+    assert d2["qsvo_from"] == "actions+sentence" and d2["qsvo"][0]["qsvo"] == ["forall", "cup", "inside", "cabinet"]
+
+
+def test_stopping_right_after_finishing_a_forall_subgoal_needs_an_exists_next():
+    # all three books go to the shelf and the human stops with the last put: under "books, then cups (∀)" the
+    # human would have gone on to the first step of the cup sub-goal; under "books, then one pen (∃)" stopping
+    # is allowed.
+    from symbolic_fiser.logic.subgoal import Subgoal
+    w = house()
+    acts = [move("table", "floor")]
+    for i, b in enumerate(["book#0", "book#1", "book#2"]):
+        if i:
+            acts.append(move("shelf", "floor"))
+        acts += [pick(b, "floor"), move("floor", "shelf"), put_on(b, "shelf")]
+    obs = observe(w, acts)
+    forall_next = goal(9, allin("book", "shelf"), allin("cup", "shelf"))
+    exists_next = goal(9, allin("book", "shelf"), Subgoal("exists", "pen", "ontop", "shelf", "shelf"))
+    post = infer_goals(obs, goals=[forall_next, exists_next], cutoff=False)
+    assert post.probs[1] > 10 * post.probs[0]
+
+
+def test_cutoff_rule_disfavours_goals_far_too_big_for_the_trajectory():
+    # one book placed, then a walk: a goal with a huge remaining plan makes a stop this early unlikely
+    from inference_helpers import loc, scene, thing
+    objs = [loc("floor"), loc("table"), loc("shelf"), loc("sofa"), thing("book#0", "floor"), thing("book#1", "floor")]
+    objs += [thing(f"cup#{i}", "sofa") for i in range(3)] + [thing(f"pen#{i}", "sofa") for i in range(3)]
+    objs += [thing(f"hat#{i}", "sofa") for i in range(3)]
+    w = scene(*objs)
+    acts = [move("table", "floor"), pick("book#0", "floor"), move("floor", "shelf"), put_on("book#0", "shelf"),
+            move("shelf", "floor")]
+    obs = observe(w, acts)
+    small = goal(1, allin("book", "shelf"))
+    big = goal(1, allin("book", "shelf"), allin("cup", "table"), allin("pen", "table"), allin("hat", "table"))
+    with_cut = infer_goals(obs, goals=[small, big])
+    without = infer_goals(obs, goals=[small, big], cutoff=False)
+    assert with_cut.probs[0] > without.probs[0]
+    assert with_cut.probs[0] > 0.9

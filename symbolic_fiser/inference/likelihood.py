@@ -40,6 +40,7 @@ class ModelConfig:
     cutoff: bool = True  # use the cut-off rule on the trajectory length
     cutoff_noise: float = 0.05
     reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
+    ff_carry_tie: float = 0.5  # P(the benchmark's FF count takes the carry-the-receptacle detour) when it ties
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
 
 
@@ -130,7 +131,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             pick_mass = {}
             for j, pj in cur.items():
                 p = parts[j]
-                soft = _softmax_fetch(m0, p.needed, at, cfg.beta)
+                soft = _softmax_fetch(m0, p.candidates, at, cfg.beta)
                 if a.target in soft:
                     pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(subs[j])
@@ -142,7 +143,6 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         elif a.verb == "put":
             m_before = traj.models[i]
             m_after = traj.models[i + 1]
-            parts_b = None
             joint = {}
             for (j, kind), mass in pick_mass.items():
                 sub = subs[j]
@@ -168,7 +168,6 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     else:
                         active = jbest
             pick_mass, pick_total = {}, 0.0
-            del parts_b
         elif a.verb == "close":
             parts = traj.models[i].parts(goal)
             ok = any(subs[j].target_closed and p.target == a.target and not p.needed
@@ -183,7 +182,8 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         end += math.log(cfg.done_floor)
     else:
         k = traj.last_put
-        if k < n - 1:  # a trailing walk / opens with an empty hand: the start of the next fetch
+        trailing = k < n - 1
+        if trailing:  # a trailing walk / opens with an empty hand: the start of the next fetch
             s0 = k + 1
             m0 = traj.models[s0]
             parts = m0.parts(goal)
@@ -192,7 +192,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             cur = _current(parts, active)
             p = 0.0
             for j, pj in cur.items():
-                soft = _softmax_fetch(m0, parts[j].needed, at, cfg.beta)
+                soft = _softmax_fetch(m0, parts[j].candidates, at, cfg.beta)
                 p += pj * sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
@@ -200,7 +200,13 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             share = sum(1 for j in unsat if subs[j].quantifier == "exists") / max(1, len(unsat))
             end += math.log((1 - eta) * share + eta)
         if cfg.cutoff:
-            end += math.log(_cutoff_prob(traj, final_model.plan_cost(goal), cfg))
+            rem = final_model.plan_cost(goal)
+            p_cut = _cutoff_prob(traj, rem, cfg)
+            if trailing and completed_last:  # the walk starts a new sub-goal: blocked before it if that is ∀
+                unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
+                p_all = sum(1 for j in unsat if subs[j].quantifier != "exists") / max(1, len(unsat))
+                p_cut = p_all * _cutoff_prob(traj, rem, cfg, blocked=True) + (1 - p_all) * p_cut
+            end += math.log(p_cut)
     out[n - 1] += end
     return out
 
@@ -220,9 +226,16 @@ def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
     return (1 - cfg.put_slip) / max(1, len(cands))
 
 
-def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig) -> float:
+def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig, blocked: bool = False) -> float:
+    """P(the human stops after exactly n actions | remaining plan cost). The stop step s is uniform on
+    [⌊(L−4)/2⌋, L−5] and the human stops at the first allowed position ≥ s, so n is hit by the s in
+    (previous allowed position, n]. `blocked`: the previous empty-handed position (just before the trailing walk)
+    was not allowed, because that walk starts a new ∀ sub-goal."""
     n = traj.n
-    prev = max((m for m in range(n) if traj.hand_empty[m]), default=-1)
+    empty = [m for m in range(n) if traj.hand_empty[m]]
+    if blocked and empty and empty[-1] == n - 1:
+        empty = empty[:-1]
+    prev = max(empty, default=-1)
     total = 0.0
     weights = {-2: 1, -1: 2, 0: 3, 1: 2, 2: 1}
     for d, wgt in weights.items():
@@ -308,8 +321,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             fc = np.zeros(len(subs))
             for sid, s in enumerate(subs):
                 c = m0.subgoal(s)
-                if a.target in c.needed:
-                    ff[sid] = _softmax_fetch(m0, c.needed, at, cfg.beta)[a.target] * (1 - cfg.target_move)
+                if a.target in c.candidates:
+                    ff[sid] = _softmax_fetch(m0, c.candidates, at, cfg.beta)[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(s)
                 if a.target in cands and w0[a.target].movable:
                     fc[sid] = cfg.target_move / len(cands)
@@ -359,8 +372,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         tr = np.zeros(len(subs))
         for sid, s in enumerate(subs):
             c = m0.subgoal(s)
-            if c.needed:
-                soft = _softmax_fetch(m0, c.needed, at, cfg.beta)
+            if c.candidates:
+                soft = _softmax_fetch(m0, c.candidates, at, cfg.beta)
                 tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
         unsat0 = idx.valid & ~idx.gather(_sat(m0, subs), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
@@ -371,8 +384,15 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if cfg.cutoff:
         plan = np.array([mf.subgoal(s).plan if not mf.subgoal(s).satisfied else 0 for s in subs] or [0])
         remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
-        table = {r: math.log(_cutoff_prob(traj, int(r), cfg)) for r in np.unique(remaining)}
-        end += np.array([table[r] for r in remaining])
+        free = {r: _cutoff_prob(traj, int(r), cfg) for r in np.unique(remaining)}
+        p_cut = np.array([free[r] for r in remaining])
+        if k < n - 1:
+            blocked = {r: _cutoff_prob(traj, int(r), cfg, blocked=True) for r in np.unique(remaining)}
+            p_b = np.array([blocked[r] for r in remaining])
+            n_forall = (unsat_f & ~idx.gather(idx.exists, False)).sum(axis=1)
+            p_all = n_forall / np.maximum(1, unsat_f.sum(axis=1))
+            p_cut = np.where(completed, p_all * p_b + (1 - p_all) * p_cut, p_cut)
+        end += np.log(p_cut)
     end = np.where(all_done, math.log(cfg.done_floor), end)
     out[n - 1] += end
     return out
