@@ -33,6 +33,13 @@ class GoalPosterior:
     history: list[Step]
     config: ModelConfig
     model: CostModel = field(repr=False)  # cost facts of the current world
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    def _handover(self, goal) -> dict[str, int]:
+        key = ("h", id(goal))
+        if key not in self._cache:
+            self._cache[key] = self.model.handover(goal)
+        return self._cache[key]
 
     # -- goals -----------------------------------------------------------------------------------------------
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
@@ -50,17 +57,17 @@ class GoalPosterior:
     def rewards(self, goal) -> dict[str, float]:
         """name → hand-over reward (1 − the goal's relaxed cost after handing it to the human) for each object
         useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
-        return {k: float(v) for k, v in self.model.handover(goal).items()}
+        return {k: float(v) for k, v in self._handover(goal).items()}
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
         weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
-        rewards = self.model.handover(goal)
+        rewards = self._handover(goal)
         parts = self.model.parts(goal)
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
-                for x in p.needed:
+                for x in p.candidates:
                     if x in rewards:
                         serve.setdefault(x, []).append(j)
         if not serve:
@@ -77,12 +84,34 @@ class GoalPosterior:
         return [(goal.subgoals[j], w / z) for j, w in sorted(weight.items())]
 
     # -- marginals -------------------------------------------------------------------------------------------
-    def qsvo(self) -> dict[tuple[str, str, str, str], float]:
-        """Posterior over the QSVO of the sub-goal the meant object serves (the remaining sub-goal)."""
+    def qsvo(self, meant: dict[str, float] | None = None) -> dict[tuple[str, str, str, str], float]:
+        """Posterior over the QSVO of the sub-goal the meant object serves (the remaining sub-goal).
+
+        Without `meant`: from the actions alone (each goal's useful objects weighted as the speaker's P(m | g)
+        weights them). With `meant` (name → P(that object is meant), e.g. from the listener, which has read
+        the sentence): Σ_g P(g) Σ_x P(x | g, meant) · [x serves s in g], where P(x | g, meant) ∝ P(x meant) ·
+        exp(reward_beta · reward_g(x)) over the objects useful for g (the literal listener weighted by P(m | g))."""
         out: Counter = Counter()
         for i in self._live():
-            for sub, w in self.subgoal_weights(self.goals[i]):
-                out[sub.qsvo] += float(self.probs[i]) * w
+            g, pg = self.goals[i], float(self.probs[i])
+            if meant is None:
+                for sub, w in self.subgoal_weights(g):
+                    out[sub.qsvo] += pg * w
+                continue
+            rewards = self._handover(g)
+            parts = self.model.parts(g)
+            xs = [x for x, px in meant.items() if px > 0 and x in rewards]
+            if not xs:
+                continue
+            top = max(rewards[x] for x in xs)
+            wx = {x: meant[x] * float(np.exp(self.config.reward_beta * (rewards[x] - top))) for x in xs}
+            z = sum(wx.values())
+            for x, w in wx.items():
+                js = [j for j, p in enumerate(parts) if not p.satisfied and x in p.candidates]
+                for j in js:
+                    out[g.subgoals[j].qsvo] += pg * w / z / len(js)
+        if meant is not None and not out:
+            return self.qsvo()
         z = sum(out.values()) or 1.0
         return dict(sorted(((k, v / z) for k, v in out.items()), key=lambda kv: -kv[1]))
 
@@ -90,9 +119,19 @@ class GoalPosterior:
         """name → P(useful): posterior mass of the goals under which handing the object over is useful."""
         out: Counter = Counter()
         for i in self._live():
-            for x in self.model.handover(self.goals[i]):
-                out[x] += float(self.probs[i])
+            for x, p in self.useful_given(self.goals[i]).items():
+                out[x] += float(self.probs[i]) * p
         return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+
+    def useful_given(self, goal) -> dict[str, float]:
+        """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
+        `ff_carry_tie` for those that are useful only when the benchmark's FF count takes the
+        carry-the-receptacle detour (see `CostModel.carry_detour`)."""
+        out = {x: 1.0 for x in self._handover(goal)}
+        if self.config.ff_carry_tie > 0:
+            for x in self.model.carry_detour(goal):
+                out.setdefault(x, self.config.ff_carry_tie)
+        return out
 
     def summary(self, k: int = 5) -> dict:
         """A JSON-serialisable digest (for Decision.info and explain --json)."""

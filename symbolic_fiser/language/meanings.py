@@ -15,8 +15,7 @@ enumerates only those, which is exact for the prior and much smaller than the fu
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
@@ -32,7 +31,7 @@ THRESHOLD = 1e-3  # meanings under this after normalising are dropped
 CLASS, SUBCLASS, TYPE, POSITION, STATE = 1, 2, 3, 4, 5
 _KIND = {"class": CLASS, "subclass": SUBCLASS, "type": TYPE, "inside": POSITION, "ontop": POSITION}
 LEVEL_NAMES = (None, "class", "subclass", "type")
-MAX_STATES = 4  # a receptacle has at most open, dusty, colour, size
+MAX_STATES = 4  # a benchmark receptacle has at most open, dusty, colour, size (more are allowed, just slower)
 
 
 class WorldFeatures:
@@ -48,7 +47,9 @@ class WorldFeatures:
         self.n_objects = len(movables) + len(locations)
         ids: dict[tuple[str, object], int] = {}
         # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
-        attrs = np.full((self.n_movable, 4 + MAX_STATES), -1, dtype=np.int64)
+        n_states = max((len(o.states) for o in movables), default=0)
+        self.max_states = max(n_states, MAX_STATES)
+        attrs = np.full((self.n_movable, 4 + self.max_states), -1, dtype=np.int64)
         self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
         feat_of: list[int] = []  # (feature, object) pairs of the membership matrix
         obj_of: list[int] = []
@@ -70,8 +71,6 @@ class WorldFeatures:
             self.parent[row[1]] = row[0]
             if j < self.n_movable:
                 st = row[4:] if o.relation is not None else row[3:]
-                if len(st) > MAX_STATES:
-                    raise ValueError(f"{o.name}: more than {MAX_STATES} states")
                 attrs[j, :3] = row[:3]
                 if o.relation is not None:
                     attrs[j, 3] = row[3]
@@ -119,6 +118,7 @@ class WorldFeatures:
         return Utterance.from_dict({self.keys[i][0]: self.keys[i][1] for i in row if i != self.pad})
 
 
+@lru_cache(maxsize=8)
 def _template(n_cat: int, n_rest: int) -> np.ndarray:
     """Index rows into [PAD, cat1..cat_n_cat, rest1..rest_n_rest]: one category option (or none) and any
     subset of the rest."""
@@ -128,10 +128,11 @@ def _template(n_cat: int, n_rest: int) -> np.ndarray:
             r = [c]
             r += [1 + n_cat + j if mask >> j & 1 else 0 for j in range(n_rest)]
             rows.append(r)
-    return np.array(rows, dtype=np.int64)
+    out = np.array(rows, dtype=np.int64)
+    out.setflags(write=False)
+    return out
 
 
-_MEANING_TEMPLATE = _template(3, 1 + MAX_STATES)  # category ∈ {none, class, subclass, type}; position; states
 
 
 def _unique_rows(rows: np.ndarray) -> np.ndarray:
@@ -167,7 +168,8 @@ class MeaningSpace:
             gen = np.array(sorted({fx.index[n] for n in generators if n in fx.index}), dtype=np.int64)
         pad = np.full((len(gen), 1), fx.pad, dtype=np.int64)
         values = np.concatenate([pad, fx.attrs[gen]], axis=1)  # [PAD, class, subclass, type, pos, states...]
-        rows = values[:, _MEANING_TEMPLATE].reshape(-1, _MEANING_TEMPLATE.shape[1])
+        template = _template(3, 1 + fx.max_states)  # category ∈ {none, class, subclass, type}; position; states
+        rows = values[:, template].reshape(-1, template.shape[1])
         self.rows = _unique_rows(rows)
         kind = fx.kind[self.rows]
         self.n_keys = (self.rows != fx.pad).sum(axis=1)
@@ -207,30 +209,53 @@ def _reward_matrix(space: MeaningSpace, rewards_list: Sequence[Mapping[str, floa
     return R
 
 
+def prior_pairs(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]], beta: float = BETA,
+                key_cost: float = KEY_COST, threshold: float = THRESHOLD):
+    """P(m | g) for several goals, sparse: arrays (goal, meaning, p) of the nonzero entries, sorted by goal.
+
+    A meaning is possible for g when every object it matches is useful for g: counting, for each goal, the
+    useful objects inside each meaning (through the meanings that contain each object) and comparing with the
+    meaning's size needs work only in proportion to the useful objects, not goals × meanings × objects."""
+    M, G = len(space), len(rewards_list)
+    empty = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
+    if M == 0 or G == 0:
+        return empty
+    R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
+    g_of, o_of = np.nonzero(~np.isnan(R))
+    if len(g_of) == 0:
+        return empty
+    r_of = R[g_of, o_of]
+    ext = space.extension
+    count = ext.sum(axis=1)  # ≥ 1: a meaning matches the object it was made from
+    obj, mea = np.nonzero(ext.T)  # (object, meaning) pairs, by object
+    start = np.searchsorted(obj, np.arange(ext.shape[1] + 1))
+    lens = start[o_of + 1] - start[o_of]
+    total = int(lens.sum())
+    first = np.repeat(start[o_of] - (np.cumsum(lens) - lens), lens) + np.arange(total)
+    key = np.repeat(g_of, lens) * M + mea[first]  # (goal, meaning) of each useful object in each meaning
+    hits = np.bincount(key, minlength=G * M)
+    reward = np.bincount(key, weights=np.repeat(r_of, lens), minlength=G * M)
+    pair = np.flatnonzero((hits == np.tile(count, G)) & np.tile(~space.touches_location, G))
+    gi, mi = pair // M, pair % M
+    if len(pair) == 0:
+        return empty
+    logit = beta * (reward[pair] / count[mi] - key_cost * (space.n_keys[mi] - 1))
+    _, starts, pos = np.unique(gi, return_index=True, return_inverse=True)
+    p = np.exp(logit - np.maximum.reduceat(logit, starts)[pos])
+    p /= np.add.reduceat(p, starts)[pos]
+    p[p < threshold] = 0.0
+    p /= np.add.reduceat(p, starts)[pos]  # the best meaning of a goal always survives the cut
+    keep = p > 0
+    return gi[keep], mi[keep], p[keep]
+
+
 def meaning_priors(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]],
                    beta: float = BETA, key_cost: float = KEY_COST, threshold: float = THRESHOLD) -> np.ndarray:
     """P(m | g) for several goals at once: (G × M). A goal with no possible meaning gets a row of zeros."""
-    M = len(space)
-    if not rewards_list:
-        return np.zeros((0, M))
-    R = _reward_matrix(space, rewards_list)  # G × N, NaN = not useful
-    useful = ~np.isnan(R)
-    ext = space.extension.astype(np.float64)
-    count = ext.sum(axis=1)  # ≥ 1: a meaning matches the object it was made from
-    useless_hits = ext @ (~useful).T.astype(np.float64)  # M × G
-    mean = (ext @ np.where(useful, R, 0.0).T) / count[:, None]
-    possible = (useless_hits == 0) & ~space.touches_location[:, None]
-    logit = beta * (mean - key_cost * (space.n_keys[:, None] - 1))
-    logit = np.where(possible, logit, -np.inf)
-    top = logit.max(axis=0)
-    top = np.where(np.isfinite(top), top, 0.0)
-    p = np.exp(logit - top)
-    total = p.sum(axis=0)
-    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
-    p[p < threshold] = 0.0
-    total = p.sum(axis=0)
-    p = np.divide(p, total, out=np.zeros_like(p), where=total > 0)
-    return p.T
+    out = np.zeros((len(rewards_list), len(space)))
+    gi, mi, p = prior_pairs(space, rewards_list, beta, key_cost, threshold)
+    out[gi, mi] = p
+    return out
 
 
 def meaning_prior(space: MeaningSpace, rewards: Mapping[str, float], beta: float = BETA,
@@ -246,8 +271,10 @@ def mixture_prior(space: MeaningSpace, mixture: Sequence[tuple[float, Mapping[st
     if not mixture:
         return np.zeros(len(space))
     w = np.array([float(wt) for wt, _ in mixture])
-    P = meaning_priors(space, [r for _, r in mixture], **kw)
-    w = np.where(P.sum(axis=1) > 0, w, 0.0)
+    gi, mi, p = prior_pairs(space, [r for _, r in mixture], **kw)
+    has = np.zeros(len(w), dtype=bool)
+    has[gi] = True
+    w = np.where(has, w, 0.0)
     if w.sum() <= 0:
         return np.zeros(len(space))
-    return (w / w.sum()) @ P
+    return np.bincount(mi, weights=(w / w.sum())[gi] * p, minlength=len(space))

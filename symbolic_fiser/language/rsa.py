@@ -16,7 +16,7 @@ S ∝ L^α · e^{−α·Cost}, which needs no logarithm: each step renormalises,
 """
 from __future__ import annotations
 
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -26,19 +26,39 @@ from .utterance import Utterance
 ALPHA = 2.0  # speaker rationality (benchmark: BETA_query2)
 DEPTH = 10
 LEVEL_COSTS = np.array([0.0, 0.0, 1.0, 2.0])  # none, class, subclass, type
+FLOOR = 1e-100  # speaker probabilities below FLOOR × the row's best are set to 0
 
-_SUBSETS = np.array([[mask >> j & 1 for j in range(5)] for mask in range(32)], dtype=bool)  # of ≤ 5 other keys
+
+
+@lru_cache(maxsize=8)
+def _subsets(n: int) -> np.ndarray:
+    """Every subset of n items, as a (2^n × n) boolean matrix."""
+    out = np.array([[mask >> j & 1 for j in range(n)] for mask in range(1 << n)], dtype=bool).reshape(-1, n)
+    out.setflags(write=False)
+    return out
 
 
 class RSATables:
     """The recursion's results, all (meanings × utterances): ``speaker`` = S_depth; ``literal`` = L_0 and
-    ``pragmatic`` = L_depth are formed on first use (`listener_at` gives a few columns only)."""
+    ``pragmatic`` = L_depth are formed on first use (`listener_at` gives a few columns only). The sparse
+    recursion keeps S_depth as (meaning, utterance, value) triples and forms the dense table only if asked."""
 
-    def __init__(self, prior: np.ndarray, truth: np.ndarray, speaker: np.ndarray, depth: int):
+    def __init__(self, prior: np.ndarray, truth: np.ndarray, depth: int, speaker: np.ndarray | None = None,
+                 triples: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None):
         self.prior = prior
         self.truth = truth
-        self.speaker = speaker
         self.depth = depth
+        self._speaker = speaker
+        self.triples = triples
+
+    @property
+    def speaker(self) -> np.ndarray:
+        if self._speaker is None:
+            m, u, v = self.triples
+            S = np.zeros(self.truth.shape)
+            S[m, u] = v
+            self._speaker = S
+        return self._speaker
 
     def _listener(self, S: np.ndarray) -> np.ndarray:
         L = self.prior[:, None] * S
@@ -53,38 +73,85 @@ class RSATables:
     def pragmatic(self) -> np.ndarray:
         return self._listener(self.speaker) if self.depth else self.literal
 
+    def speaker_columns(self, columns) -> np.ndarray:
+        """Σ over `columns` of S_depth(u | m), per meaning (M,)."""
+        columns = np.asarray(list(columns), dtype=np.int64)
+        if self._speaker is None and self.triples is not None:
+            m, u, v = self.triples
+            keep = np.isin(u, columns)
+            return np.bincount(m[keep], weights=v[keep], minlength=len(self.prior))
+        return self.speaker[:, columns].sum(axis=1)
+
     def listener_at(self, columns, pragmatic: bool = True) -> np.ndarray:
         """L(m | said) for a said text whose readings are `columns`: ∝ P(m) · Σ_readings S(u | m)."""
-        S = self.speaker if pragmatic and self.depth else self.truth
-        v = self.prior * S[:, list(columns)].sum(axis=1)
+        if pragmatic and self.depth:
+            v = self.prior * self.speaker_columns(columns)
+        else:
+            v = self.prior * self.truth[:, list(columns)].sum(axis=1)
         total = v.sum()
         return v / total if total > 0 else v
 
 
 def rsa_tables(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
-               depth: int = DEPTH) -> RSATables:
+               depth: int = DEPTH, method: str = "auto") -> RSATables:
     """The RSA recursion. `prior_m` (M,), `truth` (M × U, truth[m, u] = u ⊨ m), `costs` (U,).
 
     Meanings with prior 0 get zero rows; an utterance true of no meaning with prior gets a zero column.
     Computed without forming every L_k: with c_k(u) = Σ_m P(m) S_k(u | m),
-    S_{k+1}(u | m) ∝ (P(m) S_k(u | m) / c_k(u))^α e^{−α Cost(u)} ∝ S_k(u | m)^α · e^{−α Cost(u)} / c_k(u)^α
-    (P(m)^α is constant along a row and goes with the row normalisation)."""
+    S_{k+1}(u | m) ∝ (P(m) S_k(u | m) / c_k(u))^α e^{−α Cost(u)} ∝ (S_k(u | m) / c_k(u))^α · e^{−α Cost(u)}
+    (P(m)^α is constant along a row and goes with the row normalisation).
+
+    S_k is zero wherever u ⊨ m is false, and the truth table is sparse (about 1 % of the entries on a big
+    scene), so ``method="sparse"`` runs the recursion on the true (m, u) pairs only; ``"dense"`` on the full
+    tables; ``"auto"`` picks sparse when under a quarter of the entries are true and the table is not tiny."""
     P = np.asarray(prior_m, dtype=np.float64)
     live = P > 0
     S0 = np.asarray(truth, dtype=np.float64) * live[:, None]
-    S = S0
     weight = np.exp(-alpha * np.asarray(costs, dtype=np.float64))
+    if method == "auto":
+        method = "sparse" if S0.size > 4096 and np.count_nonzero(S0) < 0.25 * S0.size else "dense"
+    if method == "sparse":
+        return RSATables(P, S0, depth, triples=_sparse_recursion(P, S0, weight, alpha, depth))
+    if method != "dense":
+        raise ValueError(f"method must be 'auto', 'dense' or 'sparse', got {method!r}")
+    S = S0
     square = alpha == 2.0
     for k in range(depth):
         c = P @ S
-        scale = np.where(c > 0, weight / np.where(c > 0, c, 1.0) ** alpha, 0.0)
-        S = (S * S if square else S ** alpha) * scale[None, :]
+        R = S / np.where(c > 0, c, 1.0)[None, :]  # L_k(m | u) / P(m): at most 1 / P(m), no overflow
+        S = (R * R if square else R ** alpha) * weight[None, :]
+        # Drop what is 1e-100 times below a row's best utterance: doubly-exponential decay would otherwise
+        # reach subnormal floats, on which arithmetic is ~100 times slower; the dropped part cannot matter.
+        S[S < FLOOR * S.max(axis=1, keepdims=True)] = 0.0
         row = S.sum(axis=1)
         S /= np.where(row > 0, row, 1.0)[:, None]
     if depth == 0:  # the literal speaker, normalised for sampling
         row = S.sum(axis=1)
         S = S / np.where(row > 0, row, 1.0)[:, None]
-    return RSATables(P, S0, S, depth)
+    return RSATables(P, S0, depth, speaker=S)
+
+
+def _sparse_recursion(P: np.ndarray, S0: np.ndarray, weight: np.ndarray, alpha: float, depth: int):
+    """The same recursion on the nonzero (m, u) pairs of S0, in row-major order."""
+    M, U = S0.shape
+    m, u = np.nonzero(S0)
+    v = S0[m, u]
+    if len(m) == 0:
+        return m, u, v
+    _, starts, pos = np.unique(m, return_index=True, return_inverse=True)  # m is sorted: rows are runs
+    Pm, w = P[m], weight[u]
+    square = alpha == 2.0
+    for k in range(depth):
+        c = np.bincount(u, weights=Pm * v, minlength=U)
+        R = v / np.where(c > 0, c, 1.0)[u]
+        v = (R * R if square else R ** alpha) * w
+        v[v < FLOOR * np.maximum.reduceat(v, starts)[pos]] = 0.0
+        row = np.add.reduceat(v, starts)
+        v /= np.where(row > 0, row, 1.0)[pos]
+    if depth == 0:
+        row = np.add.reduceat(v, starts)
+        v = v / np.where(row > 0, row, 1.0)[pos]
+    return m, u, v
 
 
 def rsa_listener(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha: float = ALPHA,
@@ -99,17 +166,20 @@ def rsa_speaker(prior_m: np.ndarray, truth: np.ndarray, costs: np.ndarray, alpha
     return rsa_tables(prior_m, truth, costs, alpha, depth).speaker
 
 
-def _unique_codes(codes: np.ndarray) -> np.ndarray:
-    """Distinct rows of a (n × words) uint64 array (lexicographic order)."""
+def _unique_codes(codes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Distinct rows of a (n × words) uint64 array (lexicographic order), and each row's index among them."""
     if codes.shape[1] == 1:
-        return np.unique(codes[:, 0])[:, None]
+        uniq, inverse = np.unique(codes[:, 0], return_inverse=True)
+        return uniq[:, None], inverse.reshape(-1)
     if len(codes) == 0:
-        return codes
+        return codes, np.zeros(0, dtype=np.int64)
     order = np.lexsort(codes.T[::-1])
     ordered = codes[order]
     keep = np.ones(len(ordered), dtype=bool)
     keep[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
-    return ordered[keep]
+    inverse = np.empty(len(codes), dtype=np.int64)
+    inverse[order] = np.cumsum(keep) - 1
+    return ordered[keep], inverse
 
 
 class UtteranceSet:
@@ -126,7 +196,7 @@ class UtteranceSet:
         is_cat = (kind >= CLASS) & (kind <= TYPE)
         cat = np.where(is_cat, mrows, pad).min(axis=1)  # the category feature (at most one), else PAD
         rest = np.where(is_cat, pad, mrows)
-        rest = np.sort(rest, axis=1)[:, :5]
+        rest = np.sort(rest, axis=1)[:, :max(mrows.shape[1] - 1, 0)]  # the non-category keys (≤ one per row)
         anc = fx.ancestors[cat]  # (subclass, class) above the category
         cat_kind = fx.kind[cat]
         cls = np.where(cat_kind == CLASS, cat, anc[:, 1])
@@ -151,10 +221,11 @@ class UtteranceSet:
 
         cat_codes = code(np.stack([np.full(len(mrows), pad), cls, sub, typ], axis=1)[:, :, None])  # Mk × 4 × W
         rest_bits = code(rest[:, :, None])  # Mk × 5 × W
-        rest_codes = np.bitwise_or.reduce(np.where(_SUBSETS[None, :, :, None], rest_bits[:, None, :, :],
-                                                   np.uint64(0)), axis=2)  # Mk × 32 × W
+        subsets = _subsets(rest.shape[1])[None, :, :, None]
+        rest_codes = np.bitwise_or.reduce(np.where(subsets, rest_bits[:, None, :, :], np.uint64(0)),
+                                          axis=2)  # Mk × 2^keys × W
         all_codes = (cat_codes[:, :, None, :] | rest_codes[:, None, :, :]).reshape(-1, n_words)
-        codes = _unique_codes(all_codes)
+        codes, inverse = _unique_codes(all_codes)
         bits = np.unpackbits(np.ascontiguousarray(codes.astype("<u8")).view(np.uint8), axis=1, bitorder="little")
         bits = bits[:, :len(used)].astype(bool)  # U × F: the features of each utterance
         r, c = np.nonzero(bits)
@@ -169,9 +240,10 @@ class UtteranceSet:
         self.n_keys = n_keys
         self.level = level
         self.costs = (n_keys - 1) + LEVEL_COSTS[level]
-        # truth: the features of u ⊆ the features implied by m (its own + the ancestors of its category)
-        implied = code(every)  # Mk × W
-        self.truth = ~np.any((~implied)[:, None, :] & codes[None, :, :], axis=2)  # Mk × U
+        # truth: u ⊨ m exactly when u is one of m's relaxations, which are the codes made from m's own row
+        truth = np.zeros((len(mrows), len(codes)), dtype=bool)
+        truth[np.repeat(np.arange(len(mrows)), all_codes.shape[0] // max(len(mrows), 1)), inverse] = True
+        self.truth = truth  # Mk × U
         self._col = col
 
     def __len__(self) -> int:

@@ -8,8 +8,9 @@ between the human and it) that are computed once per world and shared by every g
   never "leaves" a location in the relaxation), one open per distinct closed container on the way. It scores
   hand-overs: an object is *useful* when handing it to the human does not raise this cost, and its reward is
   ``1 - cost after the hand-over`` (the benchmark's scale: about -2 to -15 for useful objects).
-* `plan_cost` — a sequential estimate of the real plan (each object: walk to it, open what is closed, pick,
-  walk to the target, open it, put), sub-goals one after another. It sizes the whole plan for the cut-off rule.
+* `plan_cost` — a sequential estimate of the real plan (each object a round trip from the target: walk to it,
+  pick, walk back, put; plus one open per closed container), sub-goals one after another. It sizes the whole
+  plan for the cut-off rule; it does not depend on where the human stands, so it is shared along a trajectory.
 
 A goal is anything with ``.subgoals`` (a tuple of `Subgoal`); per-sub-goal facts are cached in a `CostModel`,
 one per world, so the hundreds of groundings of a scene, which share most of their sub-goals, cost little.
@@ -43,6 +44,8 @@ class SubgoalCost:
     target_closed: frozenset[str]  # closed containers to open to put into the target
     extra: int  # actions beyond pick/put/move/open (closing a box for goal 54)
     plan: int  # sequential plan estimate for this sub-goal alone (each fetch from the target's location)
+    candidates: tuple[str, ...] = ()  # objects the human may fetch next for it (∃x: any of the type)
+    exists_type: str | None = None  # for an unfinished ∃x sub-goal: the subject type (any one object will do)
 
 
 class CostModel:
@@ -129,7 +132,7 @@ class CostModel:
         if not needed and not extra:
             return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
         plan = self._plan(needed, loc, tclosed) + extra
-        return SubgoalCost(False, target, loc, needed, tclosed if needed else frozenset(), extra, plan)
+        return SubgoalCost(False, target, loc, needed, tclosed if needed else frozenset(), extra, plan, needed)
 
     def _plan(self, needed: tuple[str, ...], target_loc: str | None, tclosed: frozenset[str]) -> int:
         if not needed:
@@ -160,7 +163,8 @@ class CostModel:
             if any(self.placed(x, sub, target) for x in subjects):
                 return SubgoalCost(True, target, loc, (), frozenset(), 0, 0)
             best = min(subjects, key=lambda x: (self._plan((x,), loc, tclosed), x))
-            return SubgoalCost(False, target, loc, (best,), tclosed, 0, self._plan((best,), loc, tclosed))
+            return SubgoalCost(False, target, loc, (best,), tclosed, 0, self._plan((best,), loc, tclosed),
+                               tuple(subjects), sub.subject_type)
         options = [self._for_target(sub, t, subjects) for t in targets if t not in subjects]
         if not options:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
@@ -188,7 +192,7 @@ class CostModel:
         before = _relaxed(self, parts, None)
         out: dict[str, int] = {}
         for p in parts:
-            for x in p.needed:
+            for x in p.candidates:
                 if x in out:
                     continue
                 after = _relaxed(self, parts, x)
@@ -197,26 +201,88 @@ class CostModel:
         return out
 
 
+    def carry_detour(self, goal) -> dict[str, int]:
+        """Objects that are useful only if the benchmark's FF count takes the "carry the receptacle" detour.
+
+        When the human stands (empty-handed) where a movable target receptacle R of an unfinished sub-goal is,
+        and that sub-goal's objects lie elsewhere, the relaxed planning graph reaches "x in R" equally early by
+        carrying R to x (pick R, put R there) as by fetching x; which achiever the FF extraction keeps depends on
+        the benchmark's operator order. With the detour the count is 2 higher, and then handing over any object
+        of the goal's relevant subclasses (whose hand-over costs one "put it down") does not raise it.
+        Returns name → reward (1 − cost after the hand-over) for those extra objects; {} if no detour applies."""
+        w = self.world
+        at = self.human_at
+        parts = [p for p in self.parts(goal) if not p.satisfied]
+        detour = False
+        for sub, p in zip(goal.subgoals, self.parts(goal)):
+            if p.satisfied or not p.needed or p.exists_type is not None:
+                continue
+            if any(self.fetch(x).location == at for x in p.needed):
+                continue
+            for r in self.candidate_targets(sub):
+                o = w[r]
+                if o.movable and o.container == at and (w[at].is_open or not w[at].openable):
+                    detour = True
+        if not detour:
+            return {}
+        before = _relaxed(self, parts, None) + 2
+        useful = self.handover(goal)
+        subclasses = set()
+        for sub in goal.subgoals:
+            for t in (sub.subject_type, sub.target_type):
+                names = self.of_type(t)
+                if names and w[names[0]].movable:
+                    subclasses.add(w[names[0]].subclass)
+        out: dict[str, int] = {}
+        for o in w:
+            if o.movable and o.subclass in subclasses and o.name not in useful and o.name != w.human_holding:
+                after = _relaxed(self, parts, o.name)
+                if after <= before:
+                    out[o.name] = 1 - after
+        return out
+
+
 def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) -> int:
+    """Delete-relaxed count: the human never leaves a location, and one pick of an object serves every ∃x
+    sub-goal of its type (the relaxation keeps it "held" while it is put in each place)."""
     at = model.human_at
     locations: set[str] = set()
     opens: set[str] = set()
     acts = 0
+    used = False
+    exists_groups: dict[str, int] = {}
     for p in parts:
         if p.target_location is not None:
             locations.add(p.target_location)
         opens |= p.target_closed
         acts += p.extra
+        if p.exists_type is not None:
+            exists_groups[p.exists_type] = exists_groups.get(p.exists_type, 0) + 1
+            continue
         for x in p.needed:
             acts += 1  # put
             if x == holding:
+                used = True
                 continue
             f = model.fetch(x)
             acts += 1  # pick
             if f.location is not None:
                 locations.add(f.location)
             opens |= f.closed
-    if holding is not None and not any(holding in p.needed for p in parts):
+    held_type = model.world[holding].type if holding is not None else None
+    for t, k in exists_groups.items():
+        acts += k  # one put per place
+        if t == held_type:
+            used = True
+            continue
+        best = min((model.fetch(x) for x in model.of_type(t)),
+                   key=lambda f: (int(f.location != at and f.location not in locations) + len(f.closed - opens),
+                                  f.name))
+        acts += 1
+        if best.location is not None:
+            locations.add(best.location)
+        opens |= best.closed
+    if holding is not None and not used:
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
     return acts + len(locations) + len(opens)
