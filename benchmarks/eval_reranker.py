@@ -2,9 +2,9 @@
 
     python3 benchmarks/eval_reranker.py PATH... [--weights FILE] [--paraphrase SEED] [--limit N] [--json out.json]
 
-For each episode: candidates from the fiser stages (`FiserCandidates`: plan recognition, pragmatic listener,
-planner), then two choices: the listener's top candidate (`listener`; a stand-in for the `fiser` agent, which
-was not on main when this was written: its tie rule may differ) and the reranker's (`reranker`). Each choice is
+For each episode: candidates from the fiser stages (`FiserCandidates`: the `fiser` agent's plan recognition,
+listener context, pragmatic listener and near-tie choice), then two choices: the first candidate, which is the
+`fiser` agent's own choice (`listener` below), and the reranker's (`reranker@margin`). Each choice is
 planned with the breadth-first planner and run in the simulator; reported per level: success within the demo
 length and object accuracy (chosen object in A(m)), plus how often the reranker changed the choice.
 `--margins 0,0.2,...` also reports gated variants (the reranker overrides the listener only when its top

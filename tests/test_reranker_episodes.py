@@ -186,7 +186,8 @@ def test_rerank_agent_hands_over_the_best_candidate(tmp_path):
     rr = NumpyReranker(params, tok.vocab, DEFAULT_CONFIG)
     obs = episode_from_dict(episode_dict()).observation
     from symbolic_fiser.language.reranker.data import candidates_for
-    agent = RerankAgent(lambda o: candidates_for(o, ["book#1", "book#0"], listener_prob={"book#0": .8, "book#1": .2}), rr)
+    agent = RerankAgent(lambda o: candidates_for(o, ["book#1", "book#0"], listener_prob={"book#0": .8, "book#1": .2}), rr,
+                        margin=0.0)
     d = agent.act(obs)
     assert d.target == "book#0" and d.info["reranker"]["changed"] is True
     assert d.actions[-1] == "give book 0 to human" and "open cabinet" in d.actions
@@ -201,7 +202,6 @@ def test_fiser_candidates_on_a_shipped_demo_episode():
     from pathlib import Path
     import symbolic_fiser
     from symbolic_fiser.episode import load_episode
-    from symbolic_fiser.language.listener import listen_observation, mixture_from_posterior
     from symbolic_fiser.language.reranker.data import F_LISTENER_PROB, F_P_USEFUL, F_PLAN_LENGTH
     from symbolic_fiser.language.reranker.fiser_candidates import FiserCandidates
 
@@ -212,8 +212,9 @@ def test_fiser_candidates_on_a_shipped_demo_episode():
     assert 1 <= len(cands) <= 5
     post = fc.posterior(ep.observation)
     assert fc.posterior(ep.observation) is post  # cached for the same episode (paraphrases reuse it)
-    best = listen_observation(ep.observation, mixture_from_posterior(post, 1e-3)).best()
-    assert cands[0].name == best  # the listener's choice comes first
+    from symbolic_fiser.agents.fiser import FiserAgent
+    assert cands[0].name == FiserAgent().act(ep.observation).target  # fiser's own choice comes first
+    assert cands[0].features[12] == 1 and all(c.features[12] == 0 for c in cands[1:])  # listener_top
     f = np.stack([c.features for c in cands])
-    assert (np.diff(f[:, F_LISTENER_PROB]) <= 1e-12).all()
+    assert (np.diff(f[1:, F_LISTENER_PROB]) <= 1e-12).all()  # the rest in the listener's order
     assert (f[:, F_PLAN_LENGTH] >= 4).all() and ((0 <= f[:, F_P_USEFUL]) & (f[:, F_P_USEFUL] <= 1)).all()

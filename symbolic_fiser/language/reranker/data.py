@@ -254,7 +254,7 @@ def candidates_for(observation, names: Iterable[str], *, parse_failed: bool = Fa
 
 def candidates_from_listener(observation, result, *, p_useful: Mapping[str, float] | None = None,
                              plan_lengths: Mapping[str, float] | None = None, k: int = 8,
-                             parse_failed: bool | None = None) -> list[Candidate]:
+                             parse_failed: bool | None = None, first: str | None = None) -> list[Candidate]:
     """The seam to the fiser agent: the listener's top-`k` objects as Candidates, with every symbolic feature.
 
     `result` is a `symbolic_fiser.language.ListenerResult` (read duck-typed: ``names``, ``pragmatic``,
@@ -263,13 +263,16 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
     (the listener's own table order), objects with all three 0 left out; the first candidate is the listener's
     choice. `parse_failed` defaults to "the listener did not find the sentence among its utterances"
     (``result.mode != 'pragmatic'``); pass True when the sentence did not parse and the agent fell back to an
-    uninformative reading.
+    uninformative reading. `first`: the agent's own choice (e.g. fiser's nearest of the near-ties), put first.
     """
     prag = np.asarray(result.pragmatic, dtype=float)
     lit = np.asarray(result.literal, dtype=float)
     prior = np.asarray(result.prior, dtype=float)
     order = np.lexsort((-prior, -lit, -prag))
     chosen = [int(i) for i in order if prag[i] > 0 or lit[i] > 0 or prior[i] > 0][:k]
+    if first is not None and first in result.names:
+        j = list(result.names).index(first)
+        chosen = [j] + [i for i in chosen if i != j][:k - 1]
     names = [result.names[i] for i in chosen]
     top = prag[chosen].max() if chosen else 0.0
     if parse_failed is None:
