@@ -17,6 +17,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..inference.rewards import generator_rewards
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
 from ..planning.cost import CostModel
@@ -52,6 +53,41 @@ def choose(names: Sequence[str], scores: np.ndarray, world, near_tie: float = NE
                                  "plan_length": lengths.get(names[i])} for i in ranked[:8]]}
 
 
+def choose_expected(result, world, which: str = "pragmatic", near_tie: float = NEAR_TIE,
+                    min_share: float = 1e-4) -> tuple[str | None, dict]:
+    """The object most likely to succeed within the step limit, which is the expert's plan length for a random
+    member of A(m): E(o) = Σ_m L(m | u) · [o ∈ A(m)] · |{x ∈ A(m): len(x) ≥ len(o)}| / |A(m)|, over the meanings
+    holding the listener's mass (`min_share` of the best). Falls back to `choose` without a meaning posterior."""
+    scores = getattr(result, which)
+    pr = result.meaning_weights
+    if which != "pragmatic" or pr is None or result.extension is None or not np.sum(pr) > 0:
+        return choose(result.names, scores, world, near_tie)
+    pr = np.asarray(pr, dtype=np.float64)
+    rows = np.flatnonzero(pr >= pr.max() * min_share)
+    ext = np.asarray(result.extension[rows], dtype=bool)
+    cols = np.flatnonzero(ext.any(axis=0))
+    if cols.size == 0:
+        return choose(result.names, scores, world, near_tie)
+    names = [result.names[j] for j in cols]
+    lengths = plan_lengths(world, names)
+    big = 10**6
+    L = np.array([lengths.get(n, big) for n in names], dtype=np.float64)
+    E_ = ext[:, cols].astype(np.float64)
+    ge = (L[:, None] >= L[None, :]).astype(np.float64)  # x × o: len(x) ≥ len(o)
+    frac = (E_ @ ge) / np.maximum(E_.sum(axis=1, keepdims=True), 1)
+    w = pr[rows] / pr[rows].sum()
+    value = (w[:, None] * E_ * frac).sum(axis=0)
+    value[L >= big] = 0.0
+    if not value.max() > 0:
+        return choose(result.names, scores, world, near_tie)
+    sc = np.asarray(scores, dtype=np.float64)[cols]
+    ranked = sorted(range(len(cols)), key=lambda k: (-round(float(value[k]), 9), L[k], -sc[k], cols[k]))
+    pick = names[ranked[0]]
+    return pick, {"rule": "expected-success", "near_ties": [
+        {"object": names[k], "value": float(value[k]), "score": float(sc[k]),
+         "plan_length": lengths.get(names[k])} for k in ranked[:8]]}
+
+
 def context_goals(posterior, mass: float = CONTEXT_MASS, max_goals: int = MAX_GOALS) -> list[int]:
     """Indices of the most probable goals holding `mass` of the posterior (at most `max_goals`)."""
     probs = np.asarray(posterior.probs, dtype=np.float64)
@@ -66,6 +102,28 @@ def context_mixture(posterior, keep: Sequence[int]) -> list:
     """[(P(g | obs), rewards_g)] for the goals `keep` (weights renormalised over them)."""
     total = float(np.sum(posterior.probs[list(keep)])) or 1.0
     return [(float(posterior.probs[i]) / total, posterior.rewards(posterior.goals[i])) for i in keep]
+
+
+def context_components(posterior, keep: Sequence[int]) -> tuple[list, list[int]]:
+    """[(P(g | obs) · P(table | g), rewards)] over the goals `keep` and each goal's generator reward tables
+    (`GoalPosterior.reward_mixture`: one per distinct outcome of the unknown location order), and for each
+    component the index (into `keep`) of its goal."""
+    total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    mixture, owner = [], []
+    for k, i in enumerate(keep):
+        wg = float(posterior.probs[i]) / total
+        for wc, rewards in posterior.reward_mixture(posterior.goals[i]).components:
+            mixture.append((wg * wc, {x: float(v) for x, v in rewards.items()}))
+            owner.append(k)
+    return mixture, owner
+
+
+def per_goal(weights, owner: Sequence[int], n: int) -> list[float]:
+    """Sum component weights back to their goals."""
+    out = [0.0] * n
+    for w, k in zip(weights, owner):
+        out[k] += float(w)
+    return out
 
 
 def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, scores, k: int = 5) -> dict:
@@ -132,7 +190,8 @@ class ListenerAgent:
         """The listener's context: [(weight, rewards)], the info it adds, and the posterior (or None)."""
         post = infer_goals(observation, self.domain, **self.plan_config)
         keep = context_goals(post)
-        return context_mixture(post, keep), {"plan": plan_digest(post)}, (post, keep)
+        mixture, owner = context_components(post, keep)
+        return mixture, {"plan": plan_digest(post)}, (post, keep, owner)
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
@@ -144,10 +203,11 @@ class ListenerAgent:
         if result.sentence_error:
             info["sentence_error"] = result.sentence_error
         if context is not None:
-            post, keep = context
+            post, keep, owner = context
             weights = result.goal_posterior if result.goal_posterior is not None else [w for w, _ in mixture]
+            weights = per_goal(weights, owner, len(keep))
             info["task"] = sentence_subgoals(post, keep, weights, result.names, scores)
-        target, why = choose(result.names, scores, observation.world, self.near_tie)
+        target, why = choose_expected(result, observation.world, self.which, self.near_tie)
         info["decision"] = why
         return _finish(observation.world, target, info, t0)
 
@@ -189,5 +249,6 @@ class GoalOracleAgent(ListenerAgent):
             raise ValueError("the goal-oracle agent needs the episode's true goal")
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
-        rewards = CostModel(observation.world).handover(goal)
-        return [(1.0, {k: float(v) for k, v in rewards.items()})], {}, None
+        remaining = CostModel(observation.world).plan_cost(goal)
+        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining)
+        return [(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None

@@ -39,9 +39,16 @@ class ModelConfig:
     done_floor: float = 1e-4  # likelihood of a goal that is already achieved when the human stops
     cutoff: bool = True  # use the cut-off rule on the trajectory length
     cutoff_noise: float = 0.05
+    # the remaining plan length's error kernel: ((d, weight), ...) with L = n + remaining + d
+    cutoff_kernel: tuple = ((-2, 1.0), (-1, 2.0), (0, 3.0), (1, 2.0), (2, 1.0))
     reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
     ff_carry_tie: float = 0.5  # P(the benchmark's FF count takes the carry-the-receptacle detour) when it ties
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
+    # which object next: "ff" scores each candidate as the generator's weighted A* sees it (relaxed cost of the
+    # sub-goal after the chunk + g_weight · the chunk's length); "fetch": the cost of fetching it only
+    choice: str = "fetch"
+    choice_beta: float = 2.0  # rationality of the "ff" choice (per unit of f)
+    g_weight: float = 0.7  # the human's A* weight on the cost so far (spec section 5 step 3)
 
 
 class Trajectory:
@@ -101,6 +108,38 @@ def _softmax_fetch(model: CostModel, needed, at, beta) -> dict[str, float]:
     return dict(zip(needed, w.tolist()))
 
 
+def _choose_next(model: CostModel, part, at, cfg: ModelConfig) -> dict[str, float]:
+    """P(the human fetches x next | the sub-goal `part` is the one in progress), over its candidates."""
+    needed = part.candidates
+    if cfg.choice == "fetch" or not needed:
+        return _softmax_fetch(model, needed, at, cfg.beta)
+    if cfg.choice != "ff":
+        raise ValueError(f"unknown choice model {cfg.choice!r}: use 'ff' or 'fetch'")
+    T = part.target_location
+    fetch = {x: model.fetch(x) for x in needed}
+    exists = part.exists_type is not None
+    f = np.empty(len(needed))
+    for k, x in enumerate(needed):
+        fx = fetch[x]
+        chunk = int(fx.location != at) + len(fx.closed) + int(fx.location != T)
+        if exists:
+            h = 0
+        else:  # the rest of the sub-goal once x is in place (the human stands at the target then)
+            locs = set()
+            opens = set()
+            for y, fy in fetch.items():
+                if y != x:
+                    locs.add(fy.location)
+                    opens |= fy.closed
+            locs.discard(T)
+            locs.discard(None)
+            h = len(locs) + len(opens - fx.closed - part.target_closed)
+        f[k] = h + cfg.g_weight * chunk
+    w = np.exp(-cfg.choice_beta * (f - f.min()))
+    w /= w.sum()
+    return dict(zip(needed, w.tolist()))
+
+
 def _current(parts, active) -> dict[int, float]:
     unsat = [j for j, p in enumerate(parts) if not p.satisfied]
     if active is not None and active in unsat:
@@ -131,7 +170,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             pick_mass = {}
             for j, pj in cur.items():
                 p = parts[j]
-                soft = _softmax_fetch(m0, p.candidates, at, cfg.beta)
+                soft = _choose_next(m0, p, at, cfg)
                 if a.target in soft:
                     pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(subs[j])
@@ -192,7 +231,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             cur = _current(parts, active)
             p = 0.0
             for j, pj in cur.items():
-                soft = _softmax_fetch(m0, parts[j].candidates, at, cfg.beta)
+                soft = _choose_next(m0, parts[j], at, cfg)
                 p += pj * sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
@@ -237,7 +276,7 @@ def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig, blocked: bo
         empty = empty[:-1]
     prev = max(empty, default=-1)
     total = 0.0
-    weights = {-2: 1, -1: 2, 0: 3, 1: 2, 2: 1}
+    weights = dict(cfg.cutoff_kernel)
     for d, wgt in weights.items():
         L = n + max(0, remaining + d)
         lo = int((L - 4) / 2)
@@ -322,7 +361,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             for sid, s in enumerate(subs):
                 c = m0.subgoal(s)
                 if a.target in c.candidates:
-                    ff[sid] = _softmax_fetch(m0, c.candidates, at, cfg.beta)[a.target] * (1 - cfg.target_move)
+                    ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(s)
                 if a.target in cands and w0[a.target].movable:
                     fc[sid] = cfg.target_move / len(cands)
@@ -373,7 +412,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         for sid, s in enumerate(subs):
             c = m0.subgoal(s)
             if c.candidates:
-                soft = _softmax_fetch(m0, c.candidates, at, cfg.beta)
+                soft = _choose_next(m0, c, at, cfg)
                 tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
         unsat0 = idx.valid & ~idx.gather(_sat(m0, subs), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..planning.cost import CostModel
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
+from .rewards import RewardMixture, generator_rewards
 
 
 @dataclass
@@ -33,6 +34,7 @@ class GoalPosterior:
     history: list[Step]
     config: ModelConfig
     model: CostModel = field(repr=False)  # cost facts of the current world
+    initial_world: Any = field(default=None, repr=False)  # the world before the human acted
     _cache: dict = field(default_factory=dict, repr=False)
 
     def _handover(self, goal) -> dict[str, int]:
@@ -58,6 +60,19 @@ class GoalPosterior:
         """name → hand-over reward (1 − the goal's relaxed cost after handing it to the human) for each object
         useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
         return {k: float(v) for k, v in self._handover(goal).items()}
+
+    def reward_mixture(self, goal):
+        """The generator's own rewards for `goal` (`inference.rewards.generator_rewards`): a mixture over the
+        unknown location order of its relaxed-cost quirks, [(weight, {name: reward})]. Falls back to
+        `rewards(goal)` when the posterior has no initial world."""
+        key = ("m", id(goal))
+        if key not in self._cache:
+            if self.initial_world is None:
+                self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
+            else:
+                self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
+                                                     self.model.plan_cost(goal))
+        return self._cache[key]
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
@@ -195,7 +210,8 @@ def infer_goals(observation, domain=None, goals: Sequence | None = None,
             callback(step, goals)
     logpost = history[-1].log_probs
     probs = np.exp(logpost) if len(goals) else np.zeros(0)
-    return GoalPosterior(goals, probs, log_prior, contrib.sum(axis=0), history, cfg, traj.models[-1])
+    return GoalPosterior(goals, probs, log_prior, contrib.sum(axis=0), history, cfg, traj.models[-1],
+                         initial_world=traj.states[0])
 
 
 def _normalise(logp: np.ndarray) -> np.ndarray:

@@ -54,6 +54,8 @@ class ListenerResult:
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
     sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
     goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
+    meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u) over the meaning space
+    extension: np.ndarray | None = field(default=None, repr=False)  # meanings × names: o ∈ A(m)
 
     def top(self, which: str = "pragmatic", rel_tol: float = TIE_TOL) -> list[str]:
         """The objects tied for the highest score (within `rel_tol`, so rounding does not break a tie), in
@@ -177,7 +179,7 @@ def listen(utterance: Utterance | str, world: World,
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
                           n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings,
-                          goal_posterior=goal_posterior)
+                          goal_posterior=goal_posterior, meaning_weights=pr, extension=space.extension)
 
 
 def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,

@@ -1,0 +1,68 @@
+"""Hand-over rewards exactly as the episode generator scores them (spec section 5, step 4).
+
+The speaker's P(m | g) depends on the reward of every useful object, and the benchmark's (and our generator's)
+relaxed cost has operator-order quirks for goals whose target is a movable receptacle (the carry tie, the first
+branch of "some y": `generation/relaxed.py`). That order is a random permutation per episode, unknown to the
+robot, so the rewards of such a goal are a *mixture*: we draw `samples` location orders (a fixed seed, so the
+agent is deterministic), score the goal with the generator's own `usefulness` under each, and merge identical
+reward tables. A goal whose targets are all locations has one table (the order plays no part).
+
+`RewardMixture`: ``components`` = [(weight, {name: reward})], weights summing to 1.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..generation.relaxed import location_order
+from ..generation.useful import usefulness
+from ..world import World
+
+#: location orders drawn per order-sensitive goal
+ORDER_SAMPLES = 8
+
+
+@dataclass(frozen=True)
+class RewardMixture:
+    components: tuple[tuple[float, dict], ...]
+
+    def mean_useful(self) -> dict[str, float]:
+        """name → P(useful | goal) over the orders."""
+        out: dict[str, float] = {}
+        for w, r in self.components:
+            for x in r:
+                out[x] = out.get(x, 0.0) + w
+        return out
+
+
+def order_sensitive(world: World, subgoals) -> bool:
+    """Does the generator's relaxed cost of this goal depend on the (unknown) location order?"""
+    for sg in subgoals:
+        if sg.target is None:
+            return True
+        if not world[sg.target].is_location:
+            return True
+    return False
+
+
+def generator_rewards(world: World, initial_world: World, subgoals, remaining: int,
+                      samples: int = ORDER_SAMPLES, seed: int = 0) -> RewardMixture:
+    """The generator's useful objects and rewards for `subgoals` on `world` (the robot's current world).
+    `initial_world`: the world before the human acted (the generator draws its order over that world's relevant
+    locations); `remaining`: an estimate of the human's remaining plan length (scores the holders of relevant
+    objects, which are almost never useful)."""
+    subgoals = tuple(subgoals)
+    if not order_sensitive(world, subgoals):
+        return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}).useful_rewards()),))
+    rng = np.random.default_rng(seed)
+    tables: dict[tuple, list] = {}
+    for _ in range(samples):
+        order = location_order(initial_world, subgoals, rng)
+        r = usefulness(world, subgoals, remaining, order).useful_rewards()
+        key = tuple(sorted(r.items()))
+        if key in tables:
+            tables[key][0] += 1.0 / samples
+        else:
+            tables[key] = [1.0 / samples, r]
+    return RewardMixture(tuple((w, r) for w, r in tables.values()))
