@@ -46,7 +46,7 @@ class ModelConfig:
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
     # which object next: "ff" scores each candidate as the generator's weighted A* sees it (relaxed cost of the
     # sub-goal after the chunk + g_weight · the chunk's length); "fetch": the cost of fetching it only
-    choice: str = "fetch"
+    choice: str = "ff"
     choice_beta: float = 2.0  # rationality of the "ff" choice (per unit of f)
     g_weight: float = 0.7  # the human's A* weight on the cost so far (spec section 5 step 3)
 
