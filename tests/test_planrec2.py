@@ -97,3 +97,26 @@ def test_expected_success_prefers_the_object_that_beats_the_step_limit(monkeypat
     assert pick == "far" and why["rule"] == "expected-success"
     res.meaning_weights = np.array([0.8, 0.2])  # E(near) = 0.8, E(far) = 0.6
     assert fiser_mod.choose_expected(res, None)[0] == "near"
+
+
+def test_listener_masks_meanings_whose_first_object_serves_no_subgoal():
+    from language_world import kitchen
+    from symbolic_fiser.language import listen
+    w = kitchen()
+    goals = [(0.5, {"book#0": -2.0, "book#1": -2.0}), (0.5, {"apple#0": -2.0})]
+    plain = listen("Give me that.", w, goals, speakers="per-goal")
+    masked = listen("Give me that.", w, goals, speakers="per-goal", serving=[{"book#0", "book#1"}, set()])
+    i_apple = plain.names.index("apple#0")
+    assert plain.pragmatic[i_apple] > 0 and masked.pragmatic[i_apple] == 0
+    assert masked.goal_posterior[1] == 0 and np.isclose(masked.goal_posterior[0], 1)
+    # a sentence only unserved meanings fit: the listener falls back to the literal reading, not to nothing
+    one = [(1.0, {"book#0": -2.0, "book#1": -3.0})]
+    fb = listen("Give me the clean one.", w, one, speakers="per-goal", serving=[{"book#0"}])
+    assert fb.best() == "book#1"
+
+
+def test_serving_objects_are_what_the_unfinished_subgoals_need():
+    w = scene(loc("floor"), loc("table"), thing("book#0", "table"), thing("book#1", "floor"),
+              thing("cup#0", "floor"), thing("pen#0", "floor")).with_human(at="floor")
+    g = SimpleNamespace(subgoals=(allin("book", "table"), allin("cup", "table")))
+    assert fiser_mod.serving_objects(CostModel(w), g) == {"book#1", "cup#0"}

@@ -26,6 +26,8 @@ from .registry import Decision, register
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
 CONTEXT_MASS = 0.999
 MAX_GOALS = 64
+#: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
+LISTENER_MAX_GOALS = 32
 #: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
 NEAR_TIE = 0.05
 
@@ -118,6 +120,19 @@ def context_components(posterior, keep: Sequence[int]) -> tuple[list, list[int]]
     return mixture, owner
 
 
+def serving_objects(model: CostModel, goal) -> set[str]:
+    """Objects whose hand-over can serve one of `goal`'s unfinished sub-goals (the generator keeps an episode
+    only when the meant meaning's first object shortens some sub-goal's plan): the objects a sub-goal still
+    needs, and its movable target candidates."""
+    out: set[str] = set()
+    for sub, p in zip(goal.subgoals, model.parts(goal)):
+        if p.satisfied:
+            continue
+        out.update(p.candidates)
+        out.update(t for t in model.candidate_targets(sub) if model.world[t].movable)
+    return out
+
+
 def per_goal(weights, owner: Sequence[int], n: int) -> list[float]:
     """Sum component weights back to their goals."""
     out = [0.0] * n
@@ -173,6 +188,7 @@ class ListenerAgent:
     privileged = False
     which = "pragmatic"  # which listener's scores decide
     speakers = "per-goal"  # the speaker model the listener inverts: "per-goal" or "mixture"
+    mask_serving = True  # drop meanings whose first object serves no sub-goal (the generator's rejection)
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
         self.near_tie = near_tie
@@ -191,12 +207,16 @@ class ListenerAgent:
         post = infer_goals(observation, self.domain, **self.plan_config)
         keep = context_goals(post)
         mixture, owner = context_components(post, keep)
-        return mixture, {"plan": plan_digest(post)}, (post, keep, owner)
+        serve = {k: serving_objects(post.model, post.goals[i]) for k, i in enumerate(keep)}
+        serving = [serve[k] for k in owner] if self.mask_serving else None
+        return mixture, {"plan": plan_digest(post)}, (post, keep, owner), serving
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
-        mixture, info, context = self.context(observation, truth)
-        result = listen_observation(observation, mixture, speakers=self.speakers)
+        mixture, info, context, serving = self.context(observation, truth)
+        extra = {"serving": serving} if serving is not None and self.speakers == "per-goal" else {}
+        result = listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
+                                    **extra)
         scores = getattr(result, self.which)
         info["listener"] = result.to_info()
         info["listener"]["decided_by"] = self.which
@@ -235,7 +255,7 @@ class FiserNoGoalAgent(ListenerAgent):
 
     def context(self, observation, truth):
         world = observation.world
-        return [(1.0, {n: 0.0 for n in world.movables})], {}, None
+        return [(1.0, {n: 0.0 for n in world.movables})], {}, None, None
 
 
 @register("goal-oracle", privileged=True,
@@ -251,4 +271,6 @@ class GoalOracleAgent(ListenerAgent):
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         remaining = CostModel(observation.world).plan_cost(goal)
         mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining)
-        return [(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None
+        serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None
+        return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
+                None if serve is None else [serve] * len(mix.components))

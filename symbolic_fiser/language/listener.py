@@ -112,7 +112,7 @@ def _readings_found(utterance: Utterance, us) -> list[int]:
 def listen(utterance: Utterance | str, world: World,
            mixture: Sequence[tuple[float, Mapping[str, float]]], alpha: float = ALPHA, depth: int = DEPTH,
            features: WorldFeatures | None = None, speakers: str = "mixture",
-           max_goals: int = 32, min_prior: float = MIN_PRIOR) -> ListenerResult:
+           max_goals: int = 32, min_prior: float = MIN_PRIOR, serving=None) -> ListenerResult:
     """The pragmatic listener's reading of `utterance` (or a sentence, parsed against `world`) in `world`, with
     the context prior Σ_g w_g · P(m | g) given as ``[(w_g, rewards_g), ...]``.
 
@@ -122,6 +122,11 @@ def listen(utterance: Utterance | str, world: World,
     L(m | u) ∝ Σ_g w_g · P(m | g) · S_depth^g(u | m) (the `max_goals` heaviest goals; exact for one goal).
     Then ``goal_posterior`` is P(g | obs, u) ∝ w_g · Σ_m P(m | g) S^g(u | m), the goal posterior updated by
     the sentence (in the order of `mixture`).
+
+    ``serving`` (per-goal speakers only; aligned with `mixture`): for each goal the objects whose hand-over
+    serves one of its sub-goals. The generator drops an episode whose meaning's first object serves none
+    (`generation.pipeline`: no sub-goal shortened), after the speaker has reasoned with the full P(m | g), so
+    such meanings are masked out of the listener's joint (not out of the speakers' recursion).
 
     Meanings whose mixed prior is under `min_prior` (1e-6: a thousand times below the benchmark's own cut of
     0.001 per goal) are dropped before the recursion: a posterior spread over hundreds of goals would otherwise
@@ -170,7 +175,9 @@ def listen(utterance: Utterance | str, world: World,
         pr = np.zeros(len(space))
         pr[prag.kept] = prag.tables.listener_at(cols, pragmatic=True)  # L_depth(m | readings)
     else:
-        pr, goal_posterior = _per_goal(space, used, live, len(mixture), utterance, alpha, depth, max_goals)
+        serve = None if serving is None else [serving[i] for i in live]
+        pr, goal_posterior = _per_goal(space, used, live, len(mixture), utterance, alpha, depth, max_goals,
+                                       serve)
     if pr.sum() <= 0:
         pr = lit
     ext = space.extension.T.astype(np.float64)  # N × M
@@ -183,8 +190,14 @@ def listen(utterance: Utterance | str, world: World,
 
 
 def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,
-              max_goals: int):
-    """Σ_g w_g P(m | g) S^g(u | m) over the heaviest goals, normalised; and P(g | obs, u)."""
+              max_goals: int, serving=None):
+    """Σ_g w_g P(m | g) S^g(u | m) over the heaviest goals, normalised; and P(g | obs, u). `serving` (aligned
+    with `used`): per goal the objects a meaning's first object must be among (None: no mask)."""
+    first = None
+    if serving is not None and len(space):
+        ext = np.asarray(space.extension, dtype=bool)
+        first = ext.argmax(axis=1)  # a meaning's first object, in world order (the generator's A(m)[0])
+        snames = list(space.names)
     w = np.array([float(wt) for wt, _ in used])
     P = meaning_priors(space, [r for _, r in used])
     order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
@@ -196,6 +209,9 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
         if not cols:
             continue  # this goal's speaker never says it
         v = prag.prior * prag.tables.speaker_columns(cols)  # P(m | g) S^g(u | m)
+        if first is not None and serving[g] is not None:
+            ok = serving[g]
+            v = v * np.array([snames[first[m]] in ok for m in prag.kept], dtype=np.float64)
         joint[prag.kept] += w[g] * v
         evidence[live[g]] = w[g] * v.sum()
     total = joint.sum()
