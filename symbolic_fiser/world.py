@@ -120,19 +120,31 @@ class World:
     def with_object(self, obj: Obj) -> "World":
         objects = dict(self._objects)
         objects[obj.name] = obj
-        return World(objects, self.human_at, self.human_holding)
+        return self._keep_type_index(World(objects, self.human_at, self.human_holding), (obj,))
 
     def with_objects(self, objs: Iterable[Obj]) -> "World":
         objects = dict(self._objects)
+        objs = list(objs)
         for obj in objs:
             objects[obj.name] = obj
-        return World(objects, self.human_at, self.human_holding)
+        return self._keep_type_index(World(objects, self.human_at, self.human_holding), objs)
+
+    def _keep_type_index(self, new: "World", changed) -> "World":
+        """Share the by-type index with `new` when the changed objects keep their names and types (a move)."""
+        index = self.__dict__.get("_by_type")
+        if index is not None and all(o.name in self._objects and self._objects[o.name].type == o.type
+                                     for o in changed):
+            new.__dict__["_by_type"] = index
+        return new
 
     def with_human(self, at: str | None = ..., holding: str | None = ...) -> "World":  # type: ignore[assignment]
         w = World.__new__(World)
         w._objects = self._objects  # shared: never mutated
         w.human_at = self.human_at if at is ... else at
         w.human_holding = self.human_holding if holding is ... else holding
+        for key in ("_by_type", "_children", "locations", "movables"):  # they depend on the objects only
+            if key in self.__dict__:
+                w.__dict__[key] = self.__dict__[key]
         return w
 
     # -- queries --------------------------------------------------------------------------------------------

@@ -120,3 +120,15 @@ def test_serving_objects_are_what_the_unfinished_subgoals_need():
               thing("cup#0", "floor"), thing("pen#0", "floor")).with_human(at="floor")
     g = SimpleNamespace(subgoals=(allin("book", "table"), allin("cup", "table")))
     assert fiser_mod.serving_objects(CostModel(w), g) == {"book#1", "cup#0"}
+
+
+def test_moved_worlds_share_a_correct_type_index():
+    w = scene(loc("floor"), loc("table"), thing("book#0", "table"), thing("book#1", "floor"))
+    assert w.of_type("book") == ["book#0", "book#1"]  # builds the index
+    moved = w.with_object(w["book#0"].placed(None, None)).with_human(at="floor", holding="book#0")
+    assert moved.__dict__.get("_by_type") is w.__dict__["_by_type"]
+    assert moved.of_type("book") == ["book#0", "book#1"] and moved["book#0"].container is None
+    from symbolic_fiser.world import Obj
+    renamed = w.with_object(Obj("book#1", "THING", "misc", "pen", (), relation="ontop", container="floor",
+                                states={}))
+    assert "_by_type" not in renamed.__dict__ and renamed.of_type("pen") == ["book#1"]

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
-from ..inference.rewards import generator_rewards
+from ..inference.rewards import ORDER_SAMPLES, generator_rewards
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
 from ..planning.cost import CostModel
@@ -26,6 +26,8 @@ from .registry import Decision, register
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
 CONTEXT_MASS = 0.999
 MAX_GOALS = 64
+#: Goals lighter than this in the context get their reward tables from 2 location orders, not ORDER_SAMPLES
+FEW_ORDERS_BELOW = 0.05
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
 #: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
@@ -114,7 +116,8 @@ def context_components(posterior, keep: Sequence[int]) -> tuple[list, list[int]]
     mixture, owner = [], []
     for k, i in enumerate(keep):
         wg = float(posterior.probs[i]) / total
-        for wc, rewards in posterior.reward_mixture(posterior.goals[i]).components:
+        samples = ORDER_SAMPLES if wg >= FEW_ORDERS_BELOW else 2  # light goals: fewer location orders
+        for wc, rewards in posterior.reward_mixture(posterior.goals[i], samples).components:
             mixture.append((wg * wc, {x: float(v) for x, v in rewards.items()}))
             owner.append(k)
     return mixture, owner

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..planning.cost import CostModel
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
-from .rewards import RewardMixture, generator_rewards
+from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
 @dataclass
@@ -61,17 +61,17 @@ class GoalPosterior:
         useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
         return {k: float(v) for k, v in self._handover(goal).items()}
 
-    def reward_mixture(self, goal):
+    def reward_mixture(self, goal, samples: int = ORDER_SAMPLES):
         """The generator's own rewards for `goal` (`inference.rewards.generator_rewards`): a mixture over the
         unknown location order of its relaxed-cost quirks, [(weight, {name: reward})]. Falls back to
         `rewards(goal)` when the posterior has no initial world."""
-        key = ("m", id(goal))
+        key = ("m", id(goal), samples)
         if key not in self._cache:
             if self.initial_world is None:
                 self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
             else:
                 self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
-                                                     self.model.plan_cost(goal))
+                                                     self.model.plan_cost(goal), samples=samples)
         return self._cache[key]
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
