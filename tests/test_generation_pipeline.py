@@ -16,7 +16,8 @@ if not hasattr(language, "MeaningSpace"):
 
 from symbolic_fiser.actions.robot import Simulator  # noqa: E402
 from symbolic_fiser.episode import episode_from_dict, load_episode  # noqa: E402
-from symbolic_fiser.generation.pipeline import Generator, _level, generate_episode  # noqa: E402
+from symbolic_fiser.generation.pipeline import Generator, generate_episode  # noqa: E402
+from symbolic_fiser.language.speaking import hardness_level  # noqa: E402
 from symbolic_fiser.generation.run import dumps, generate, write  # noqa: E402
 from symbolic_fiser.generation.useful import usefulness  # noqa: E402
 from symbolic_fiser.language import (MeaningSpace, Pragmatics, Utterance, literal_objects,  # noqa: E402
@@ -103,6 +104,10 @@ def test_meanings_and_speaker_on_a_small_case():
         assert set(space.objects(best)) <= set(literal_objects(u, w))
         assert u.n_keys <= space.description(best).n_keys
     assert speaker(prag, best, np.random.default_rng(1)) == speaker(prag, best, np.random.default_rng(1))
+
+
+def _level(am, au, ag, ar):
+    return hardness_level(useful=ag, meant=am, in_utterance=au, in_reading=ar)
 
 
 def test_level_rule():

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from ..actions.human import HumanAction, replay
 from ..actions.robot import Simulator
+from ..language.speaking import hardness_level
 from ..planning.bfs import expert_actions, plan_handover
 from ..world import World, obj_to_dict, world_from_dict
 from . import EPISODES_DIR
@@ -46,15 +47,6 @@ def described(world: World, desc: dict) -> list[str]:
     return [o.name for o in world if o.movable and o.name != world.human_holding and matches(world, o.name, desc)]
 
 
-def level_of(meant: set, in_utt: set, useful: set, in_rsa: set) -> int:
-    if meant == in_utt:
-        return 1
-    if meant == useful & in_utt:
-        return 2
-    if meant == useful & in_rsa:
-        return 3
-    return 4
-
 
 def _act(name: str, *args: str) -> dict:
     return {"name": name, "arguments": ["h", *args]}
@@ -70,7 +62,7 @@ def make_episode(*, goal_idx: int, task_idx: int, objects: dict, actions: list[d
     meant = described(world, meaning)
     in_utt = described(world, utterance)
     assert meant and set(meant) <= set(useful), "a meaning matches only useful objects (spec section 5)"
-    level = level_of(set(meant), set(in_utt), set(useful), set(meant))
+    level = hardness_level(useful, meant, in_utt, meant)
     demo = expert_actions(world, plan_handover(world, meant, robot_at=None).target)  # nearest member of A(m)
     sim = Simulator()
     state = sim.start(world)

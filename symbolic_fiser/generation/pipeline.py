@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior, sample_meaning, speaker, surface_text
+from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
@@ -71,17 +72,6 @@ def file_name(episode: dict) -> str:
 
 def _pairs(names) -> list:
     return [[n, None] for n in names]
-
-
-def _level(am, au, ag, ar) -> int:
-    am, au, ag, ar = set(am), set(au), set(ag), set(ar)
-    if am == au:
-        return 1
-    if am == ag & au:
-        return 2
-    if am == ag & ar:
-        return 3
-    return 4
 
 
 def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng, loc_order=None) -> int:
@@ -143,7 +133,7 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
     col = prag.tables.pragmatic[:, u]
     r = int(prag.kept[int(rng.choice(len(col), p=col / col.sum()))])
     ar = space.objects(r)
-    level = _level(am, au, use.useful, ar)
+    level = hardness_level(use.useful, am, au, ar)
     sentence = surface_text(utt, cur, rng)
     target = am[int(rng.integers(len(am)))]
     return {
