@@ -210,8 +210,8 @@ def test_fiser_candidates_on_a_shipped_demo_episode():
     fc = FiserCandidates(k=5)
     cands = fc(ep.observation)
     assert 1 <= len(cands) <= 5
-    post = fc.posterior(ep.observation)
-    assert fc.posterior(ep.observation) is post  # cached for the same episode (paraphrases reuse it)
+    useful = fc.useful(ep.observation)
+    assert fc.useful(ep.observation) is useful  # cached for the same episode (paraphrases reuse it)
     from symbolic_fiser.agents.fiser import FiserAgent
     assert cands[0].name == FiserAgent().act(ep.observation).target  # fiser's own choice comes first
     assert cands[0].features[12] == 1 and all(c.features[12] == 0 for c in cands[1:])  # listener_top

@@ -1,57 +1,67 @@
-"""The fiser agent's top candidates as reranker input: plan recognition → pragmatic listener → `Candidate`s.
+"""The fiser agent's top candidates as reranker input: `fiser`'s own decision → `Candidate`s.
 
-`FiserCandidates()(observation)` does what the `fiser` agent (`symbolic_fiser/agents/fiser.py`) does up to its
-decision: plan recognition (`infer_goals`, the agent's domain and config), the listener's context (the goals
-holding 0.999 of the posterior, at most 64: `context_goals` / `context_mixture`), the per-goal-speaker
-pragmatic listener (`listen_observation`; a sentence it cannot read is taken as "that", and the candidates say
-so in `parse_failed`), and fiser's own choice (`choose`: the nearest of the near-ties). The candidates are that
-choice first, then the listener's next objects (pragmatic, literal, prior order), at most `k`, with every
-feature (`data.candidates_from_listener`; P(useful) from the posterior, plan lengths from the planner). When the
-listener has no referent at all, the most probably useful objects are the candidates.
+`FiserCandidates()(observation)` runs the registered `fiser` agent itself (`symbolic_fiser/agents/fiser.py`:
+plan recognition, listener context, pragmatic listener, its choice) and reads what it reports: the target, and
+the listener's table in ``Decision.info["listener"]`` (per object: prior, literal, pragmatic probability, in
+A(u); ``mode``; ``sentence_error`` when the sentence could not be read). The candidates are fiser's target first,
+then the table's next objects, at most `k`, with every feature (`data.candidates_from_listener`; P(useful) from
+plan recognition, plan lengths from the planner). Going through the agent's public output keeps this in step
+with whatever `fiser` decides, whatever its internals. When the listener has no referent at all, the most
+probably useful objects are the candidates.
 
-Plan recognition does not depend on the sentence, so the posterior of the last episode seen is kept (keyed by
-episode id and actions): paraphrased variants of one episode reuse it. One instance per process; not shared.
+Plan recognition's P(useful) does not depend on the sentence, so it is kept for the last episode seen (keyed
+by episode id and actions): paraphrased variants of one episode reuse it. One instance per process.
 """
 from __future__ import annotations
 
-from ...agents.fiser import FiserAgent, choose, context_goals, context_mixture
+from types import SimpleNamespace
+
+import numpy as np
+
 from ...inference import infer_goals
 from ...planning.bfs import plan_lengths
-from ..listener import listen_observation
 from .data import Candidate, candidates_for, candidates_from_listener
 
 
 class FiserCandidates:
-    def __init__(self, k: int = 8, agent: FiserAgent | None = None):
+    def __init__(self, k: int = 8, agent=None):
+        from ...agents.registry import get
         self.k = k
-        self.agent = agent if agent is not None else FiserAgent()
+        self.agent = agent if agent is not None else get("fiser")
         self._key = None
-        self._context = None
+        self._useful: dict[str, float] = {}
 
-    def context(self, observation):
-        """(posterior, listener mixture) for the observation's actions (cached for the last episode)."""
+    def useful(self, observation) -> dict[str, float]:
         key = (observation.episode_id, observation.actions)
         if key != self._key:
-            post = infer_goals(observation, self.agent.domain, **self.agent.plan_config)
-            self._context = (post, context_mixture(post, context_goals(post)))
+            domain = getattr(self.agent, "domain", None)
+            self._useful = infer_goals(observation, domain).useful_objects()
             self._key = key
-        return self._context
-
-    def posterior(self, observation):
-        return self.context(observation)[0]
+        return self._useful
 
     def __call__(self, observation) -> list[Candidate]:
-        post, mixture = self.context(observation)
-        useful = post.useful_objects()
-        result = listen_observation(observation, mixture, speakers=self.agent.speakers)
-        failed = getattr(result, "sentence_error", None) is not None or result.mode != "pragmatic"
+        decision = self.agent.act(observation)
+        listener = decision.info.get("listener", {})
+        rows = listener.get("table", [])
+        useful = self.useful(observation)
         world = observation.world
-        pick, _ = choose(result.names, getattr(result, self.agent.which), world, self.agent.near_tie)
-        if pick is None and not (result.literal > 0).any() and not (result.prior > 0).any():
-            ranked = sorted(useful, key=lambda n: (-useful[n], n))[:self.k]  # no referent: useful objects
+        if not rows:  # no referent: plan recognition's useful objects
+            ranked = sorted(useful, key=lambda n: (-useful[n], n))[:self.k]
             return candidates_for(observation, ranked, parse_failed=True, p_useful=useful,
                                   plan_length=plan_lengths(world, ranked))
-        probe = candidates_from_listener(observation, result, k=self.k, first=pick)  # names only
+        if decision.target is not None and all(r["object"] != decision.target for r in rows):
+            rows = [{"object": decision.target, "prior": 0.0, "literal": 0.0, "pragmatic": 0.0,
+                     "in_utterance": False}] + list(rows)  # fiser's pick outside the table: still first
+        result = SimpleNamespace(
+            names=tuple(r["object"] for r in rows),
+            pragmatic=np.array([r["pragmatic"] for r in rows], dtype=float),
+            literal=np.array([r["literal"] for r in rows], dtype=float),
+            prior=np.array([r["prior"] for r in rows], dtype=float),
+            in_utterance=np.array([bool(r["in_utterance"]) for r in rows]),
+            mode=listener.get("mode", "pragmatic"))
+        failed = bool(decision.info.get("sentence_error")) or result.mode != "pragmatic"
+        first = decision.target
+        probe = candidates_from_listener(observation, result, k=self.k, first=first)
         names = [c.name for c in probe]
         return candidates_from_listener(observation, result, p_useful=useful, plan_lengths=plan_lengths(world, names),
-                                        k=self.k, parse_failed=failed, first=pick)
+                                        k=self.k, parse_failed=failed, first=first)
