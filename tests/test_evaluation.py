@@ -147,3 +147,17 @@ def test_metric_modules_are_discovered():
     mods = [m.name for m in pkgutil.iter_modules([str(Path(ev.__file__).parent)]) if m.name.endswith("_metrics")]
     assert all(f"symbolic_fiser.evaluation.{m}" in sys.modules for m in mods)
     assert "success" in metrics_mod.METRICS
+
+
+def test_paraphrase_option_changes_the_sentence_deterministically(folder):
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.evaluation.loop import paraphrased
+    ep = load_episode(embedded_episodes()[0])
+    a, b = paraphrased(ep, 3), paraphrased(ep, 3)
+    assert a.observation.sentence == b.observation.sentence
+    assert a.observation.world is ep.observation.world and a.truth is ep.truth
+    sentences = {paraphrased(ep, s).observation.sentence for s in range(8)}
+    assert len(sentences - {ep.observation.sentence}) >= 2
+    one = run_eval([folder], "oracle", jobs=1, progress=False, paraphrase_seed=5)
+    two = run_eval([folder], "oracle", jobs=2, progress=False, paraphrase_seed=5)
+    assert [r.prediction() for r in one] == [r.prediction() for r in two]

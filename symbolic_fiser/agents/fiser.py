@@ -1,7 +1,10 @@
 """The full agent and its ablations: plan recognition → pragmatic listener → decision → breadth-first plan.
 
-* `fiser`: P(goal | actions) from plan recognition; the meaning prior Σ_g P(g | obs) · P(m | g); the depth-10
-  RSA listener over the sentence; hand over the object most likely in A(m) (nearest among near-ties).
+* `fiser`: P(goal | actions) from plan recognition; per-goal speakers (each goal's own P(m | g)) inverted by the
+  depth-10 RSA listener over the sentence, which also updates P(goal); hand over the object most likely to
+  succeed within the step limit (`choose_expected`: in A(m), and no farther than the expert's plan for a random
+  member of A(m)).
+* `fiser-mixture`: one RSA recursion over the mixture prior Σ_g P(g | obs) · P(m | g).
 * `fiser-literal`: the same goal prior, literal listener (L_0) instead of the pragmatic one.
 * `fiser-nogoal`: RSA with an uninformative context (every object possible, equal reward): no plan recognition.
 * `goal-oracle` (privileged): the same listener given the true goal instead of the posterior: how far the
@@ -235,7 +238,7 @@ class ListenerAgent:
         return _finish(observation.world, target, info, t0)
 
 
-@register("fiser", description="plan recognition + pragmatic (RSA) listener + nearest of the near-ties")
+@register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")
 class FiserAgent(ListenerAgent):
     name = "fiser"
 

@@ -15,6 +15,8 @@ def register(subparsers) -> None:
     p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
     p.add_argument("--out", metavar="predictions.jsonl", help="write one JSON line per episode")
     p.add_argument("--json", metavar="summary.json", help="write the summary as JSON")
+    p.add_argument("--paraphrase", type=int, metavar="SEED", default=None,
+                   help="the agent hears a paraphrase of each sentence (seeded per file): robustness check")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None,
                    help="always show the progress bar on stderr (default: only on a terminal)")
@@ -28,7 +30,8 @@ def run(args) -> int:
 
     try:
         registry.entry(args.agent)
-        records = run_eval(args.paths, args.agent, jobs=max(1, args.jobs), limit=args.limit, progress=args.progress)
+        records = run_eval(args.paths, args.agent, jobs=max(1, args.jobs), limit=args.limit, progress=args.progress,
+                           paraphrase_seed=args.paraphrase)
     except (KeyError, FileNotFoundError) as e:
         print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
         return 2

@@ -81,14 +81,29 @@ def decide(agent, episode: Episode) -> Decision:
     return decision
 
 
-def evaluate_episode(agent, path: str | Path) -> EpisodeRecord:
-    """Load, decide, simulate and score one episode file; errors are recorded, never raised."""
+def paraphrased(episode: Episode, seed: int) -> Episode:
+    """The episode with its sentence paraphrased (other verbs, synonyms, word orders, small typos), the same for
+    the same (seed, file name) whatever the order or process the episode is evaluated in."""
+    import dataclasses
+    import random
+
+    from ..language.reranker.paraphrase import paraphrase
+    rng = random.Random(f"{seed}:{Path(episode.path).name}")
+    obs = dataclasses.replace(episode.observation, sentence=paraphrase(episode.observation.sentence, rng))
+    return dataclasses.replace(episode, observation=obs)
+
+
+def evaluate_episode(agent, path: str | Path, paraphrase_seed: int | None = None) -> EpisodeRecord:
+    """Load, decide, simulate and score one episode file; errors are recorded, never raised. With
+    `paraphrase_seed`, the agent hears a paraphrase of the sentence instead (see `paraphrased`)."""
     t0 = time.perf_counter()
     name = Path(path).name
     try:
         episode = load_episode(path)
     except EpisodeError as e:
         return EpisodeRecord(name, None, [], None, {}, (time.perf_counter() - t0) * 1000, [str(e)])
+    if paraphrase_seed is not None:
+        episode = paraphrased(episode, paraphrase_seed)
     errors: list[str] = []
     try:
         decision = decide(agent, episode)
@@ -118,19 +133,21 @@ def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
 
 # -- running many ------------------------------------------------------------------------------------------------
 _worker_agent = None  # one agent per worker process, built by the pool initializer
+_worker_paraphrase: int | None = None
 
 
-def _init_worker(agent_name: str) -> None:
-    global _worker_agent
+def _init_worker(agent_name: str, paraphrase_seed: int | None = None) -> None:
+    global _worker_agent, _worker_paraphrase
     _worker_agent = registry.get(agent_name)
+    _worker_paraphrase = paraphrase_seed
 
 
 def _work(path: str) -> EpisodeRecord:
-    return evaluate_episode(_worker_agent, path)
+    return evaluate_episode(_worker_agent, path, _worker_paraphrase)
 
 
 def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit: int | None = None,
-             progress: bool | None = None) -> list[EpisodeRecord]:
+             progress: bool | None = None, paraphrase_seed: int | None = None) -> list[EpisodeRecord]:
     files = collect_paths(paths)
     if limit is not None:
         files = files[:limit]
@@ -140,11 +157,11 @@ def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit:
     if jobs <= 1 or len(files) < 2:
         agent = registry.get(agent_name)
         for f in files:
-            records.append(evaluate_episode(agent, f))
+            records.append(evaluate_episode(agent, f, paraphrase_seed))
             bar.update()
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name,)) as pool:
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed)) as pool:
             for rec in pool.imap(_work, [str(f) for f in files], chunksize=4):
                 records.append(rec)
                 bar.update()
