@@ -31,7 +31,7 @@ def load_default(path: str | Path | None = None) -> NumpyReranker:
 
 #: The reranker overrides the first (symbolic) candidate only when its own choice is more probable by more than
 #: this. Chosen on generated validation episodes (docs/reranker.md, model card "selection"), never on the dev set.
-DEFAULT_MARGIN = 0.3
+DEFAULT_MARGIN = 0.2
 
 
 class RerankAgent:
