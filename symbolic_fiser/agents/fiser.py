@@ -97,12 +97,7 @@ def choose_expected(result, world, which: str = "pragmatic", near_tie: float = N
 
 def context_goals(posterior, mass: float = CONTEXT_MASS, max_goals: int = MAX_GOALS) -> list[int]:
     """Indices of the most probable goals holding `mass` of the posterior (at most `max_goals`)."""
-    probs = np.asarray(posterior.probs, dtype=np.float64)
-    if probs.size == 0:
-        return []
-    order = np.argsort(-probs, kind="stable")
-    k = min(int(np.searchsorted(np.cumsum(probs[order]), mass)) + 1, max_goals, probs.size)
-    return [int(i) for i in order[:k]]
+    return posterior.most_probable(mass, max_goals)
 
 
 def context_mixture(posterior, keep: Sequence[int]) -> list:

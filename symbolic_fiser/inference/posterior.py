@@ -48,12 +48,17 @@ class GoalPosterior:
         order = np.argsort(-self.probs, kind="stable")[:k]
         return [(self.goals[i], float(self.probs[i])) for i in order]
 
-    def _live(self, mass: float = 1 - 1e-4) -> list[int]:
-        """Indices of the most probable goals that together hold `mass` of the posterior."""
+    def most_probable(self, mass: float = 1 - 1e-4, limit: int | None = None) -> list[int]:
+        """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`)."""
         order = np.argsort(-self.probs, kind="stable")
         cum = np.cumsum(self.probs[order])
         k = int(np.searchsorted(cum, mass)) + 1
+        if limit is not None:
+            k = min(k, limit)
         return [int(i) for i in order[:k]]
+
+    def _live(self, mass: float = 1 - 1e-4) -> list[int]:
+        return self.most_probable(mass)
 
     # -- per-goal consequences -------------------------------------------------------------------------------
     def rewards(self, goal) -> dict[str, float]:
