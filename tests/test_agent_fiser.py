@@ -78,3 +78,26 @@ def test_heuristic_candidates_are_untouched_objects_of_picked_types():
     assert cands == ["notebook#1"] and info["picked_types"] == ["notebook"]
     cands, _ = heuristic_candidates(shelving_observation("Give me the apple."))
     assert cands == ["apple#0"]  # picked types ∩ A(u) is empty: A(u) alone
+
+
+def test_tied_goals_are_those_with_the_same_prior_and_likelihood():
+    from types import SimpleNamespace
+    from symbolic_fiser.agents.fiser import tied_goals
+    post = SimpleNamespace(log_prior=np.log([0.25, 0.25, 0.25, 0.25]),
+                           log_likelihood=np.array([-3.0, -3.0, -2.0, -3.0 + 1e-3]))
+    assert tied_goals(post, 0) == [0, 1]  # goal 3 is 1e-3 nats away: told apart
+    assert tied_goals(post, 2) == [2]
+
+
+def test_tied_goal_oracle_keeps_the_true_goal_and_its_ties():
+    from pathlib import Path
+    from symbolic_fiser.episode import load_episode
+    import symbolic_fiser
+    assert entry("tied-goal-oracle").privileged
+    folder = Path(symbolic_fiser.__file__).parent / "demo" / "generated"
+    ep = load_episode(sorted(folder.glob("*.json"))[0])
+    with pytest.raises(ValueError):
+        get("tied-goal-oracle").act(ep.observation, truth=None)
+    d = get("tied-goal-oracle").act(ep.observation, truth=ep.truth)
+    assert d.info["tied_goals"] >= 1 and d.target is not None
+    assert d.info["task"]["top_goals"], "the sentence-updated goal posterior over the tie class is recorded"

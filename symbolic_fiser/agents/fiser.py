@@ -9,6 +9,9 @@
 * `fiser-nogoal`: RSA with an uninformative context (every object possible, equal reward): no plan recognition.
 * `goal-oracle` (privileged): the same listener given the true goal instead of the posterior: how far the
   listener alone can go once the goal is known.
+* `tied-goal-oracle` (privileged, diagnostic): the true goal together with every goal the actions cannot tell
+  from it (equal prior and likelihood under the plan-recognition model), then the sentence as in `fiser`: the
+  most an agent that reads only the actions and the sentence can reach if plan recognition were exact.
 """
 from __future__ import annotations
 
@@ -275,3 +278,44 @@ class GoalOracleAgent(ListenerAgent):
         serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
+
+
+#: Two goals are "tied" when their prior + log-likelihood of the actions differ by less than this (nats).
+TIE_NATS = 1e-6
+
+
+def tied_goals(posterior, index: int, tol: float = TIE_NATS) -> list[int]:
+    """Indices of the goals the actions cannot tell apart from goal `index`: the same log prior plus
+    log-likelihood under the plan-recognition model (most often the same template with another filling of a
+    sub-goal the human has not started). Includes `index`."""
+    score = np.asarray(posterior.log_prior, dtype=np.float64) + np.asarray(posterior.log_likelihood,
+                                                                            dtype=np.float64)
+    return [int(i) for i in np.flatnonzero(np.abs(score - score[index]) < tol)]
+
+
+@register("tied-goal-oracle", privileged=True,
+          description="the fiser listener given the true goal AND every goal the actions cannot tell from it")
+class TiedGoalOracleAgent(ListenerAgent):
+    """Privileged, a diagnostic between `fiser` and `goal-oracle`: plan recognition made exact up to what the
+    actions carry. Its context is the true goal together with the goals tied with it under the model (equal
+    prior and likelihood), equally weighted; the sentence then updates them as in `fiser`. The gap
+    goal-oracle − tied-goal-oracle is information that is not in the actions; tied-goal-oracle − fiser is
+    what plan recognition loses on goals it could tell apart."""
+
+    name = "tied-goal-oracle"
+    privileged = True
+
+    def context(self, observation, truth):
+        if truth is None or truth.goal is None:
+            raise ValueError("the tied-goal-oracle agent needs the episode's true goal")
+        from ..logic import read_benchmark_goal
+        post = infer_goals(observation, self.domain, **self.plan_config)
+        true = frozenset(read_benchmark_goal(truth.goal))
+        found = [i for i, g in enumerate(post.goals) if frozenset(g.subgoals) == true]
+        if not found:
+            raise ValueError("the true goal is not among the grounded goals")
+        keep = tied_goals(post, found[0])
+        keep = [found[0]] + [i for i in keep if i != found[0]]
+        mixture, owner = context_components(post, keep)
+        serve = {k: serving_objects(post.model, post.goals[i]) for k, i in enumerate(keep)}
+        return mixture, {"tied_goals": len(keep)}, (post, keep, owner), [serve[k] for k in owner]
