@@ -182,3 +182,19 @@ def test_cutoff_rule_disfavours_goals_far_too_big_for_the_trajectory():
     without = infer_goals(obs, goals=[small, big], cutoff=False)
     assert with_cut.probs[0] > without.probs[0]
     assert with_cut.probs[0] > 0.9
+
+
+def test_reweighted_posterior_moves_the_qsvo_with_the_new_goal_weights():
+    # the two equally likely groundings of test_two_goals_that_fit_equally_split_evenly; if the sentence makes
+    # the pen goal certain, the remaining sub-goal read with "a pen is meant" is the pen one, and the shape of
+    # the distribution is checked
+    obs = books_to_shelf_obs()
+    a = goal(7, allin("book", "shelf"), allin("cup", "cabinet", "inside"))
+    b = goal(7, allin("book", "shelf"), allin("pen", "cabinet", "inside"))
+    post = infer_goals(obs, goals=[a, b])
+    heard = post.reweighted(np.array([0.0, 1.0]))
+    assert heard.top(1)[0][0] is b and post.probs[0] > 0.4  # the original is untouched
+    q = heard.qsvo(meant={"pen#0": 1.0})
+    assert next(iter(q)) == ("forall", "pen", "inside", "cabinet")
+    with pytest.raises(ValueError):
+        post.reweighted(np.array([1.0]))

@@ -146,33 +146,19 @@ def per_goal(weights, owner: Sequence[int], n: int) -> list[float]:
 
 
 def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, scores, k: int = 5) -> dict:
-    """The goal and remaining-sub-goal posteriors once the sentence is heard.
-
-    P(g | actions, sentence) comes from the per-goal listener (or stays P(g | actions)); within a goal, the meant
-    object's sub-goal is weighted by the listener's P(object meant) over the objects each unfinished sub-goal
-    still needs (the goal's own reward weighting when the listener gives none of them any mass)."""
-    score = dict(zip(names, np.asarray(scores, dtype=np.float64)))
-    qsvo: dict[tuple, float] = {}
-    goals = []
-    for i, w in zip(keep, goal_weights):
-        goal = posterior.goals[i]
-        goals.append((goal, float(w)))
-        rewards = posterior.model.handover(goal)
-        parts = posterior.model.parts(goal)
-        mass = [sum(score.get(x, 0.0) for x in p.needed if x in rewards) if not p.satisfied else 0.0
-                for p in parts]
-        total = sum(mass)
-        split = ([(goal.subgoals[j], m / total) for j, m in enumerate(mass) if m > 0] if total > 0
-                 else posterior.subgoal_weights(goal))
-        for sub, share in split:
-            qsvo[sub.qsvo] = qsvo.get(sub.qsvo, 0.0) + float(w) * share
-    z = sum(qsvo.values()) or 1.0
-    ranked_q = sorted(qsvo.items(), key=lambda kv: -kv[1])[:k]
-    ranked_g = sorted(goals, key=lambda gw: -gw[1])[:k]
+    """The goal and remaining-sub-goal posteriors once the sentence is heard: P(g | actions, sentence) from the
+    per-goal listener (`goal_weights`, over the goals `keep`), and the meant object's sub-goal from
+    `GoalPosterior.qsvo(meant=...)` with the listener's P(object meant) (`names`, `scores`)."""
+    probs = np.zeros(len(posterior.goals))
+    total = float(np.sum(goal_weights)) or 1.0
+    probs[list(keep)] = np.asarray(goal_weights, dtype=np.float64) / total
+    heard = posterior.reweighted(probs)
+    meant = {x: float(s) for x, s in zip(names, np.asarray(scores, dtype=np.float64)) if s > 0}
+    qsvo = heard.qsvo(meant=meant) if meant else heard.qsvo()
     from ..evaluation.plan_metrics import subgoal_row
-    return {"qsvo": [{"qsvo": list(q), "p": p / z} for q, p in ranked_q],
+    return {"qsvo": [{"qsvo": list(q), "p": p} for q, p in list(qsvo.items())[:k]],
             "top_goals": [{"key": g.key, "name": getattr(g, "name", g.key), "p": p,
-                           "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in ranked_g]}
+                           "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in heard.top(k) if p > 0]}
 
 
 def _finish(world, target: str | None, info: dict, t0: float) -> Decision:

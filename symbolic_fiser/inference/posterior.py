@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -42,6 +42,14 @@ class GoalPosterior:
         if key not in self._cache:
             self._cache[key] = self.model.handover(goal)
         return self._cache[key]
+
+    def reweighted(self, probs: np.ndarray) -> "GoalPosterior":
+        """The same goals and cost facts with another distribution over them (e.g. updated by the sentence);
+        shares the per-goal caches."""
+        probs = np.asarray(probs, dtype=np.float64)
+        if probs.shape != self.probs.shape:
+            raise ValueError(f"expected {self.probs.shape[0]} probabilities, got {probs.shape}")
+        return replace(self, probs=probs)
 
     # -- goals -----------------------------------------------------------------------------------------------
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
