@@ -111,16 +111,56 @@ def _carry_tie(view, world: World, t: str, order) -> str | None:
         return None
     if _needs_open(view, world, lt):
         return None
-    best = None
-    for loc, rank in order.items():
-        lo = world[loc]
-        if not lo.is_location:
-            continue
-        if lo.child_relation == "inside" and _needs_open(view, world, loc):
-            continue
-        if best is None or rank < order[best]:
-            best = loc
+    ranks = order.ranks if isinstance(order, TracedOrder) else order
+    eligible = [loc for loc in ranks if world[loc].is_location
+                and not (world[loc].child_relation == "inside" and _needs_open(view, world, loc))]
+    best = order.first_of(eligible) if isinstance(order, TracedOrder) else _first_ranked(order, eligible)
     return None if best is None or best == lt else best
+
+
+def _first_ranked(order: dict, names) -> str | None:
+    """The first of `names` by rank in `order` (names it does not rank come last; ties: the order of `names`)."""
+    return min(names, key=lambda t: order.get(t, len(order)), default=None)
+
+
+class TracedOrder:
+    """A location order (name -> rank) that records the questions `relaxed_cost` asks it, so that a computation
+    done under it can be reused for another order that answers every one of them the same way.
+
+    The relaxed cost depends on the order only through two questions: which of these tied "some y" candidates
+    comes first (`first`), and which of the order's eligible locations comes first (`first_of`, the carry tie;
+    the eligible ones are the order's locations that pass a test of the world alone). `agrees(other)` re-asks
+    every recorded question of another order over the same names."""
+
+    def __init__(self, ranks: dict):
+        self.ranks = ranks
+        self._asked: dict[tuple, str | None] = {}
+
+    def first(self, names) -> str | None:
+        key = ("first", tuple(names))
+        if key not in self._asked:
+            self._asked[key] = _first_ranked(self.ranks, key[1])
+        return self._asked[key]
+
+    def first_of(self, eligible) -> str | None:
+        """`eligible`: some of the order's own names, in its iteration order (as `_carry_tie` lists them)."""
+        key = ("of", frozenset(eligible))
+        if key not in self._asked:
+            self._asked[key] = _first_ranked(self.ranks, eligible)
+        return self._asked[key]
+
+    def agrees(self, ranks: dict) -> bool:
+        """Would `ranks` answer every question asked so far as this order did?"""
+        if ranks.keys() != self.ranks.keys():
+            return False
+        for (kind, names), answer in self._asked.items():
+            if kind == "first":
+                again = _first_ranked(ranks, names)
+            else:
+                again = _first_ranked(ranks, [n for n in ranks if n in names])
+            if again != answer:
+                return False
+        return True
 
 
 def _loc(view, world: World, c: str) -> str | None:
@@ -201,7 +241,8 @@ def _first_branch(view, world: World, sg: Subgoal, cands, subjects, order) -> st
     not the cheapest one."""
     levels = {t: _branch_level(view, world, sg, t, subjects) for t in cands}
     low = min(levels.values())
-    return min((t for t in cands if levels[t] == low), key=lambda t: order.get(t, len(order)))
+    tied = [t for t in cands if levels[t] == low]
+    return order.first(tied) if isinstance(order, TracedOrder) else _first_ranked(order, tied)
 
 
 def _branch_level(view, world: World, sg: Subgoal, t: str, subjects) -> int:

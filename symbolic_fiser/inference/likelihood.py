@@ -302,9 +302,16 @@ class GoalIndex:
 
     def __init__(self, goals):
         ids: dict = {}
+        by_object: dict[int, int] = {}  # id(sub-goal) -> its id: groundings of a template share sub-goal objects
         rows = []
         for g in goals:
-            rows.append([ids.setdefault(s, len(ids)) for s in g.subgoals])
+            row = []
+            for s in g.subgoals:
+                sid = by_object.get(id(s))
+                if sid is None:
+                    sid = by_object[id(s)] = ids.setdefault(s, len(ids))
+                row.append(sid)
+            rows.append(row)
         self.subgoals = list(ids)
         k = max((len(r) for r in rows), default=1)
         self.G = np.full((len(rows), max(k, 1)), -1, dtype=np.int64)
@@ -313,13 +320,72 @@ class GoalIndex:
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])
+        # sub-goal ids by the types (subject or target) and the target names they mention
+        self.by_type: dict[str, set[int]] = {}
+        self.by_target: dict[str, set[int]] = {}
+        for sid, s in enumerate(self.subgoals):
+            self.by_type.setdefault(s.subject_type, set()).add(sid)
+            self.by_type.setdefault(s.target_type, set()).add(sid)
+            if s.target is not None:
+                self.by_target.setdefault(s.target, set()).add(sid)
 
     def gather(self, per_sub: np.ndarray, fill=0):
         return np.where(self.valid, per_sub[self.Gc], fill)
 
+    def mentioning(self, types, names) -> set[int]:
+        """Ids of the sub-goals whose subject or target type is in `types` or whose target is in `names`."""
+        out: set[int] = set()
+        for t in types:
+            out |= self.by_type.get(t, set())
+        for x in names:
+            out |= self.by_target.get(x, set())
+        return out
 
-def _sat(models: CostModel, subs) -> np.ndarray:
-    return np.array([models.subgoal(s).satisfied for s in subs] or [True])
+
+class SubgoalStates:
+    """The distinct sub-goals' cost facts at the states of a trajectory: `costs(k)[sid]` (a `SubgoalCost`) and
+    `sat(k)` (bool array over sub-goal ids), built on demand. A state whose cost model inherits from the one
+    before (see `CostModel.changes`) takes that state's facts and recomputes only the sub-goals its action
+    touches, so a step costs what it changes, not one look-up per sub-goal."""
+
+    def __init__(self, traj: Trajectory, index: GoalIndex):
+        self.traj = traj
+        self.index = index
+        self._costs: dict[int, list] = {}
+        self._sat: dict[int, np.ndarray] = {}
+
+    def costs(self, k: int) -> list:
+        if k not in self._costs:
+            self._build(k)
+        return self._costs[k]
+
+    def sat(self, k: int) -> np.ndarray:
+        if k not in self._sat:
+            self._build(k)
+        return self._sat[k]
+
+    def _build(self, k: int) -> None:
+        models, subs = self.traj.models, self.index.subgoals
+        start = k  # walk back to a state already built, or one that inherits nothing
+        while start not in self._costs and start > 0 and models[start].changes is not None:
+            start -= 1
+        for j in range(start, k + 1):
+            if j in self._costs:
+                continue
+            m = models[j]
+            changes = m.changes
+            if changes is None or j - 1 not in self._costs:
+                costs = [m.subgoal(s) for s in subs]
+                sat = np.array([c.satisfied for c in costs] or [True])
+            else:
+                costs, sat = self._costs[j - 1], self._sat[j - 1]
+                touched = self.index.mentioning(*changes)
+                if touched:
+                    costs, sat = list(costs), sat.copy()
+                    for sid in touched:
+                        costs[sid] = m.subgoal(subs[sid])
+                        sat[sid] = costs[sid].satisfied
+            self._costs[j], self._sat[j] = costs, sat
 
 
 def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
@@ -343,6 +409,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         return out
     idx = GoalIndex(goals)
     subs = idx.subgoals
+    states = SubgoalStates(traj, idx)
     eta = cfg.noise
     rows = np.arange(ng)
     active = np.full(ng, -1, dtype=np.int64)
@@ -358,14 +425,16 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             at = w0.human_at
             ff = np.zeros(len(subs))
             fc = np.zeros(len(subs))
-            for sid, s in enumerate(subs):
-                c = m0.subgoal(s)
+            costs = states.costs(s0)
+            # only sub-goals that mention the object's type or the object can have it as a candidate or target
+            for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,))):
+                s, c = subs[sid], costs[sid]
                 if a.target in c.candidates:
                     ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * (1 - cfg.target_move)
                 cands = m0.candidate_targets(s)
                 if a.target in cands and w0[a.target].movable:
                     fc[sid] = cfg.target_move / len(cands)
-            unsat = idx.valid & ~idx.gather(_sat(m0, subs), True)
+            unsat = idx.valid & ~idx.gather(states.sat(s0), True)
             w_pick = _weights(unsat, active)
             f_fetch, f_carry = idx.gather(ff), idx.gather(fc)
             pick_total = (w_pick * (f_fetch + f_carry)).sum(axis=1)
@@ -374,7 +443,9 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             if w_pick is None:
                 continue
             m_b, w_b = traj.models[i], traj.states[i]
-            pf = np.array([_put_prob(s, a, w_b, m_b, cfg) for s in subs])
+            pf = np.zeros(len(subs))  # needed only where the pick had a fetch probability (else jf is 0 anyway)
+            for sid in np.flatnonzero(ff):
+                pf[sid] = _put_prob(subs[sid], a, w_b, m_b, cfg)
             pc = 1.0 / traj.n_locations if w_b[a.container].is_location else cfg.put_slip
             jf = w_pick * f_fetch * idx.gather(pf)
             jc = w_pick * f_carry * pc
@@ -385,20 +456,19 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             jbf, jbc = jf.argmax(axis=1), jc.argmax(axis=1)
             explained = (1 - eta) * np.maximum(bf, bc) > eta * traj.noise_chunk()
             carry = bc > bf
-            sat_after = idx.gather(_sat(traj.models[i + 1], subs), True)
+            sat_after = idx.gather(states.sat(i + 1), True)
             done_f = sat_after[rows, jbf]
             new_active = np.where(carry, jbc, np.where(done_f, -1, jbf))
             active = np.where(explained, new_active, active)
             completed = explained & ~carry & done_f
             w_pick = None
         elif a.verb == "close":
-            m = traj.models[i]
-            ok_s = np.array([s.target_closed and m.subgoal(s).target == a.target and not m.subgoal(s).needed
-                             for s in subs])
+            costs = states.costs(i)
+            ok_s = np.array([s.target_closed and c.target == a.target and not c.needed
+                             for s, c in zip(subs, costs)])
             ok = idx.gather(ok_s, False).any(axis=1)
             out[i] = np.log((1 - eta) * ok + eta / traj.n_openable)
-    mf = traj.models[-1]
-    sat_f = idx.gather(_sat(mf, subs), True)
+    sat_f = idx.gather(states.sat(n), True)
     unsat_f = idx.valid & ~sat_f
     all_done = ~unsat_f.any(axis=1)
     end = np.zeros(ng)
@@ -409,19 +479,19 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         at = traj.states[s0].human_at
         dest = traj.states[-1].human_at
         tr = np.zeros(len(subs))
-        for sid, s in enumerate(subs):
-            c = m0.subgoal(s)
-            if c.candidates:
+        for sid, c in enumerate(states.costs(s0)):
+            # the sum below is 0 unless some candidate lies where the walk went
+            if c.candidates and any(m0.fetch(x).location == dest for x in c.candidates):
                 soft = _choose_next(m0, c, at, cfg)
                 tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
-        unsat0 = idx.valid & ~idx.gather(_sat(m0, subs), True)
+        unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)
     else:
         share = (unsat_f & idx.gather(idx.exists, False)).sum(axis=1) / np.maximum(1, unsat_f.sum(axis=1))
         end += np.where(completed, np.log((1 - eta) * share + eta), 0.0)
     if cfg.cutoff:
-        plan = np.array([mf.subgoal(s).plan if not mf.subgoal(s).satisfied else 0 for s in subs] or [0])
+        plan = np.array([c.plan if not c.satisfied else 0 for c in states.costs(n)] or [0])
         remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
         free = {r: _cutoff_prob(traj, int(r), cfg) for r in np.unique(remaining)}
         p_cut = np.array([free[r] for r in remaining])

@@ -5,7 +5,9 @@ relaxed cost has operator-order quirks for goals whose target is a movable recep
 branch of "some y": `generation/relaxed.py`). That order is a random permutation per episode, unknown to the
 robot, so the rewards of such a goal are a *mixture*: we draw `samples` location orders (a fixed seed, so the
 agent is deterministic), score the goal with the generator's own `usefulness` under each, and merge identical
-reward tables. A goal whose targets are all locations has one table (the order plays no part).
+reward tables. An order that answers every question the relaxed cost asked of an earlier order the same way
+(`generation.relaxed.TracedOrder`) gives that order's table without being scored again.
+A goal whose targets are all locations has one table (the order plays no part).
 
 `RewardMixture`: ``components`` = [(weight, {name: reward})], weights summing to 1.
 """
@@ -15,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..generation.relaxed import location_order
+from ..generation.relaxed import TracedOrder, location_order
 from ..generation.useful import usefulness
 from ..world import World
 
@@ -57,9 +59,16 @@ def generator_rewards(world: World, initial_world: World, subgoals, remaining: i
         return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}).useful_rewards()),))
     rng = np.random.default_rng(seed)
     tables: dict[tuple, list] = {}
+    scored: list[tuple[TracedOrder, dict]] = []  # orders scored so far, with what they asked and gave
     for _ in range(samples):
         order = location_order(initial_world, subgoals, rng)
-        r = usefulness(world, subgoals, remaining, order).useful_rewards()
+        # the score depends on the order only through the questions the relaxed cost asks of it: an order that
+        # answers all of them as an earlier one did gives the same table (exactly), so it is not scored again
+        r = next((table for traced, table in scored if traced.agrees(order)), None)
+        if r is None:
+            traced = TracedOrder(order)
+            r = usefulness(world, subgoals, remaining, traced).useful_rewards()
+            scored.append((traced, r))
         key = tuple(sorted(r.items()))
         if key in tables:
             tables[key][0] += 1.0 / samples

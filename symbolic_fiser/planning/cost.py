@@ -64,6 +64,15 @@ class CostModel:
         self._changed = changed or frozenset()
         self._changed_types = frozenset(world[x].type for x in self._changed)
 
+    @property
+    def changes(self) -> tuple[frozenset[str], frozenset[str]] | None:
+        """(types, names) whose facts may differ from the parent model's world; None without a parent (anything
+        may differ). A sub-goal keeps the parent's facts unless its subject or target type is among those types
+        or its target among those names."""
+        if self._parent is None:
+            return None
+        return self._changed_types, self._changed
+
     def _inherits(self, sub: Subgoal) -> bool:
         if self._parent is None:
             return False
