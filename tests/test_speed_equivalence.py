@@ -74,7 +74,7 @@ def test_traced_order_records_its_answers_and_checks_them_on_another_order():
 
 def test_incremental_subgoal_facts_equal_fresh_cost_models(demo):
     from symbolic_fiser.inference.likelihood import GoalIndex, SubgoalStates
-    for ep, goals in demo[:6]:
+    for ep, goals in demo:
         traj = Trajectory(ep.observation)
         idx = GoalIndex(goals)
         states = SubgoalStates(traj, idx)
@@ -82,3 +82,6 @@ def test_incremental_subgoal_facts_equal_fresh_cost_models(demo):
             fresh = CostModel(traj.states[k])
             assert states.costs(k) == [fresh.subgoal(s) for s in idx.subgoals]
             assert states.sat(k).tolist() == [fresh.subgoal(s).satisfied for s in idx.subgoals]
+            assert all(traj.models[k].fetch(o.name) == fresh.fetch(o.name) for o in traj.states[k])
+            assert all(traj.models[k].access(o.name) == fresh.access(o.name) for o in traj.states[k]
+                       if o.child_relation is not None)

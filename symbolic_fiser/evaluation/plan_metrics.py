@@ -22,16 +22,15 @@ def plan_digest(posterior, k: int = 5, meant: dict[str, float] | None = None) ->
     """What an agent stores in Decision.info["plan"]: JSON-serialisable, enough for the metrics below.
     `meant` (name → P(meant), e.g. the listener's pragmatic column): the QSVO is then read given the sentence
     (`GoalPosterior.qsvo(meant=...)`), which is what an agent that has heard the sentence should report."""
-    d = posterior.summary(k)
-    if meant is not None:
-        d["qsvo"] = [{"qsvo": list(q), "p": p} for q, p in list(posterior.qsvo(meant=meant).items())[:k]]
-        d["qsvo_from"] = "actions+sentence"
-    else:
-        d["qsvo_from"] = "actions"
-    d["top_goals"] = [dict(row, subgoals=[subgoal_row(s) for s in g.subgoals])
-                      for row, (g, _) in zip(d["top_goals"], posterior.top(k))]
-    d["useful"] = {x: p for x, p in posterior.useful_objects().items() if p >= 0.01}
-    return d
+    # GoalPosterior.summary's fields, each computed once (useful_objects() is the costly one)
+    qsvo = posterior.qsvo(meant=meant) if meant is not None else posterior.qsvo()
+    return {
+        "top_goals": [{"key": g.key, "name": getattr(g, "name", g.key), "p": p,
+                       "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in posterior.top(k)],
+        "qsvo": [{"qsvo": list(q), "p": p} for q, p in list(qsvo.items())[:k]],
+        "useful": {x: p for x, p in posterior.useful_objects().items() if p >= 0.01},
+        "qsvo_from": "actions+sentence" if meant is not None else "actions",
+    }
 
 
 def _truth_subgoals(truth):

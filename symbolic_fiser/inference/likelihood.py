@@ -91,12 +91,21 @@ class Trajectory:
 
 
 def _changed(action, world) -> frozenset[str] | None:
-    """Objects whose placement an action changes (None: it may change facts of many objects)."""
+    """Objects whose cost facts an action may change (None: any). A pick or put moves its object and whatever
+    is in or on it; an open or close changes the way to the container's contents: the object acted on and
+    everything below it, in `world` (after the action). A move changes no object."""
     if action.verb == "move":
         return frozenset()
-    if action.verb in ("pick", "put") and not world[action.target].is_receptacle:
-        return frozenset([action.target])
-    return None
+    if action.verb not in ("pick", "put", "open", "close"):
+        return None
+    out = {action.target}
+    stack = [action.target]
+    while stack:
+        for x in world.contents(stack.pop()):
+            if x not in out:
+                out.add(x)
+                stack.append(x)
+    return frozenset(out)
 
 
 def _softmax_fetch(model: CostModel, needed, at, beta) -> dict[str, float]:
@@ -313,10 +322,8 @@ class GoalIndex:
                 row.append(sid)
             rows.append(row)
         self.subgoals = list(ids)
-        k = max((len(r) for r in rows), default=1)
-        self.G = np.full((len(rows), max(k, 1)), -1, dtype=np.int64)
-        for i, r in enumerate(rows):
-            self.G[i, :len(r)] = r
+        k = max(max((len(r) for r in rows), default=1), 1)
+        self.G = np.array([r + [-1] * (k - len(r)) for r in rows], dtype=np.int64).reshape(len(rows), k)
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])

@@ -182,7 +182,8 @@ def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
     tids = [getattr(g, "template_id", None) for g in goals]
     counts = Counter(tids)
     n_t = len(counts)
-    return np.array([-np.log(n_t) - np.log(counts[t]) for t in tids])
+    per_template = {t: -np.log(n_t) - np.log(c) for t, c in counts.items()}  # one log per template
+    return np.array([per_template[t] for t in tids])
 
 
 def _config(config: dict) -> ModelConfig:

@@ -17,24 +17,23 @@ one per world, so the hundreds of groundings of a scene, which share most of the
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property
+from typing import NamedTuple
 
 from ..logic.subgoal import Subgoal
 from ..world import World
 
 
-@dataclass(frozen=True, slots=True)
-class Fetch:
-    """What reaching one object takes in a world."""
+class Fetch(NamedTuple):
+    """What reaching one object takes in a world. (Named tuples, not frozen dataclasses: these are made by the
+    hundred thousand, and a frozen dataclass is about five times slower to build.)"""
 
     name: str
     location: str | None  # None when held
     closed: frozenset[str]  # closed openable containers on its chain (receptacle, location)
 
 
-@dataclass(frozen=True, slots=True)
-class SubgoalCost:
+class SubgoalCost(NamedTuple):
     """One sub-goal's remaining work in one world (targets already chosen for ∃y / ∃x shapes)."""
 
     satisfied: bool
@@ -53,12 +52,15 @@ class CostModel:
 
     def __init__(self, world: World, by_type: dict[str, list[str]] | None = None,
                  parent: "CostModel | None" = None, changed: frozenset[str] | None = None):
-        """`parent`: the model of the world one action earlier, `changed`: the objects that action moved (None:
-        anything may have changed). Facts that do not involve a changed object are taken from the parent."""
+        """`parent`: the model of the world one action earlier, `changed`: every object whose placement, state or
+        chain of containers that action changed, i.e. the object moved, opened or closed and everything in or on
+        it (None: anything may have changed). Facts that do not involve a changed object are taken from the
+        parent."""
         self.world = world
         # objects by type never change along a trajectory: share one index between its worlds
         self._by_type = by_type if by_type is not None else type_index(world)
         self._fetch: dict[str, Fetch] = {}
+        self._access: dict[str, tuple[str | None, frozenset[str]]] = {}
         self._sub: dict[Subgoal, SubgoalCost] = {}
         self._parent = parent if changed is not None else None
         self._changed = changed or frozenset()
@@ -100,6 +102,16 @@ class CostModel:
 
     def access(self, container: str) -> tuple[str | None, frozenset[str]]:
         """Location of a container and the closed containers to open to put something into it."""
+        a = self._access.get(container)
+        if a is None:
+            if self._parent is not None and container not in self._changed:
+                a = self._parent.access(container)  # its chain is the parent's (the changed set holds it else)
+            else:
+                a = self._compute_access(container)
+            self._access[container] = a
+        return a
+
+    def _compute_access(self, container: str) -> tuple[str | None, frozenset[str]]:
         w = self.world
         obj = w[container]
         closed = [container] if obj.openable and not obj.is_open and obj.child_relation == "inside" else []
