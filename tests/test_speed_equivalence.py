@@ -85,3 +85,21 @@ def test_incremental_subgoal_facts_equal_fresh_cost_models(demo):
             assert all(traj.models[k].fetch(o.name) == fresh.fetch(o.name) for o in traj.states[k])
             assert all(traj.models[k].access(o.name) == fresh.access(o.name) for o in traj.states[k]
                        if o.child_relation is not None)
+
+
+def test_handover_memo_changes_no_usefulness(demo):
+    from symbolic_fiser.generation.relaxed import HandoverMemo
+    checked = 0
+    for ep, goals in demo:
+        world, initial = ep.observation.world, ep.observation.initial_world
+        memo = HandoverMemo(world)  # shared by all goals and orders of this world, as the posterior shares it
+        rng = np.random.default_rng(1)
+        for g in goals[::5][:40]:
+            order = location_order(initial, g.subgoals, rng) if checked % 2 else None
+            plain = usefulness(world, g.subgoals, 9, order)
+            fast = usefulness(world, g.subgoals, 9, order, memo)
+            assert plain == fast, g.key
+            checked += 1
+    assert checked >= 200
+    with pytest.raises(ValueError, match="another world"):
+        usefulness(demo[0][0].observation.world, demo[0][1][0].subgoals, 9, None, HandoverMemo(demo[1][0].observation.world))

@@ -163,6 +163,64 @@ class TracedOrder:
         return True
 
 
+class HandoverMemo:
+    """Sub-goal parts shared by the hand-over worlds of one world (`generation.useful.usefulness` scores every
+    relevant object x by the relaxed cost of the world in which the human holds x).
+
+    Handing x over changes x's container (it goes to the hand) and what the human holds, nothing else. The part
+    of a sub-goal for a target t (`_part`, `_branch_level`) reads the containers of the sub-goal's subjects, of
+    their containers and of t, open states, where the human stands, and, only through "the hand is empty",
+    the holding and the order (the carry tie needs an empty hand). So it is the same in the hand-over world of
+    every x outside those objects: computed once per (sub-goal, target), whatever the goal or the order."""
+
+    def __init__(self, world: World):
+        self.world = world
+        self._handed: dict[str, World] = {}
+        self._reads: dict[tuple, frozenset[str]] = {}
+        self._parts: dict[tuple, object] = {}
+        self._levels: dict[tuple, int] = {}
+
+    def handed_over(self, name: str) -> World:
+        """The world after the robot gives `name` to the (empty-handed) human."""
+        w = self._handed.get(name)
+        if w is None:
+            base = self.world
+            w = self._handed[name] = base.with_object(base[name].placed(None, None)).with_human(holding=name)
+        return w
+
+    def _shared(self, view, sg: Subgoal, t: str, subjects) -> tuple | None:
+        """The cache key when `view` shows the hand-over world of an object the part does not read, else None."""
+        held = view.holding
+        if held is None or self._handed.get(held) is not getattr(view, "world", None) \
+                or view.at != self.world.human_at:
+            return None
+        key = (sg, t)
+        reads = self._reads.get(key)
+        if reads is None:
+            w = self.world
+            reads = {t, *subjects}
+            reads.update(w[x].container for x in subjects)
+            reads.discard(None)
+            reads = self._reads[key] = frozenset(reads)
+        return None if held in reads else key
+
+    def part(self, view, world: World, sg: Subgoal, t: str, subjects, order=None):
+        key = self._shared(view, sg, t, subjects)
+        if key is None:
+            return _part(view, world, sg, t, subjects, order)
+        if key not in self._parts:
+            self._parts[key] = _part(view, world, sg, t, subjects, order)
+        return self._parts[key]
+
+    def level(self, view, world: World, sg: Subgoal, t: str, subjects) -> int:
+        key = self._shared(view, sg, t, subjects)
+        if key is None:
+            return _branch_level(view, world, sg, t, subjects)
+        if key not in self._levels:
+            self._levels[key] = _branch_level(view, world, sg, t, subjects)
+        return self._levels[key]
+
+
 def _loc(view, world: World, c: str) -> str | None:
     return c if world[c].is_location else view.container(c)
 
@@ -172,9 +230,11 @@ def _size(part) -> int:
     return len(picks) + puts + len(locs) + len(opens) + len(downs) + closes
 
 
-def relaxed_cost(view, world: World, subgoals, order=None) -> int:
+def relaxed_cost(view, world: World, subgoals, order=None, memo: "HandoverMemo | None" = None) -> int:
     """The relaxed plan length for all of `subgoals` from the state `view` shows (0 when all are satisfied).
-    `order` (location -> rank), if given, turns on the benchmark's operator-order quirks (see `_carry_tie`)."""
+    `order` (location -> rank), if given, turns on the benchmark's operator-order quirks (see `_carry_tie`).
+    `memo`: when `view` shows one of a world's hand-over worlds, the sub-goal parts it shares with the others."""
+    part_of = memo.part if memo is not None else _part
     at = view.at
     picks: set = set()
     locs: set = set()
@@ -188,9 +248,9 @@ def relaxed_cost(view, world: World, subgoals, order=None) -> int:
         best_cost = None
         cands = view.candidates(sg)
         if order is not None and sg.target is None and len(cands) > 1:
-            cands = [_first_branch(view, world, sg, cands, subjects, order)]
+            cands = [_first_branch(view, world, sg, cands, subjects, order, memo)]
         for t in cands:
-            part = _part(view, world, sg, t, subjects, order)
+            part = part_of(view, world, sg, t, subjects, order)
             if part is None:
                 best = None
                 best_cost = 0
@@ -235,11 +295,12 @@ def _puts_in_place(view, world: World, subgoals, held: str, order=None) -> bool:
     return False
 
 
-def _first_branch(view, world: World, sg: Subgoal, cands, subjects, order) -> str:
+def _first_branch(view, world: World, sg: Subgoal, cands, subjects, order, memo=None) -> str:
     """The benchmark's FF reads "some y of type B" as a disjunction over the y's and extracts the relaxed plan of
     one branch that holds at the earliest planning-graph level: the first such y in (arbitrary) object order,
     not the cheapest one."""
-    levels = {t: _branch_level(view, world, sg, t, subjects) for t in cands}
+    level_of = memo.level if memo is not None else _branch_level
+    levels = {t: level_of(view, world, sg, t, subjects) for t in cands}
     low = min(levels.values())
     tied = [t for t in cands if levels[t] == low]
     return order.first(tied) if isinstance(order, TracedOrder) else _first_ranked(order, tied)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from ..world import World
 from .human_planner import goal_cost
+from .relaxed import HandoverMemo, WorldView, relaxed_cost
 
 INF = 1000
 
@@ -53,7 +54,12 @@ def relevant_objects(world: World, subgoals) -> tuple[set[str], set[str]]:
     return targets, holders
 
 
-def usefulness(world: World, subgoals, remaining_steps: int, order=None) -> Usefulness:
+def usefulness(world: World, subgoals, remaining_steps: int, order=None,
+               memo: HandoverMemo | None = None) -> Usefulness:
+    """`memo` (a `HandoverMemo` of `world`, optional): the hand-over worlds and the sub-goal parts they share,
+    reused across calls on the same world (other goals, other orders); the result is the same without it."""
+    if memo is not None and memo.world is not world:
+        raise ValueError("the hand-over memo belongs to another world")
     h_now = goal_cost(world, subgoals, order=order)
     targets, holders = relevant_objects(world, subgoals)
     rewards: dict = {}
@@ -63,8 +69,12 @@ def usefulness(world: World, subgoals, remaining_steps: int, order=None) -> Usef
         if o.name in holders:
             rewards[o.name] = -remaining_steps
         elif o.name in targets:
-            after = handed_over(world, o.name)
-            h = goal_cost(after, subgoals, order=order)
+            if memo is None:
+                after = handed_over(world, o.name)
+                h = goal_cost(after, subgoals, order=order)
+            else:
+                after = memo.handed_over(o.name)
+                h = relaxed_cost(WorldView(after), after, subgoals, order, memo)
             if h:
                 rewards[o.name] = 1 - h
             else:  # as the benchmark: a zero cost earns 0 if the goal really holds, else -INF

@@ -99,6 +99,8 @@ def _changed(action, world) -> frozenset[str] | None:
     if action.verb not in ("pick", "put", "open", "close"):
         return None
     out = {action.target}
+    if world[action.target].child_relation is None:  # holds nothing (most picks and puts)
+        return frozenset(out)
     stack = [action.target]
     while stack:
         for x in world.contents(stack.pop()):

@@ -7,6 +7,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
@@ -83,8 +84,11 @@ class GoalPosterior:
             if self.initial_world is None:
                 self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
             else:
+                memo = self._cache.get("handover-memo")
+                if memo is None:  # hand-over worlds and sub-goal parts, shared by the goals of this world
+                    memo = self._cache["handover-memo"] = HandoverMemo(self.model.world)
                 self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
-                                                     self.model.plan_cost(goal), samples=samples)
+                                                     self.model.plan_cost(goal), samples=samples, memo=memo)
         return self._cache[key]
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:

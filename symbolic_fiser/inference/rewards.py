@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..generation.relaxed import TracedOrder, location_order
+from ..generation.relaxed import HandoverMemo, TracedOrder, location_order
 from ..generation.useful import usefulness
 from ..world import World
 
@@ -49,14 +49,16 @@ def order_sensitive(world: World, subgoals) -> bool:
 
 
 def generator_rewards(world: World, initial_world: World, subgoals, remaining: int,
-                      samples: int = ORDER_SAMPLES, seed: int = 0) -> RewardMixture:
+                      samples: int = ORDER_SAMPLES, seed: int = 0,
+                      memo: HandoverMemo | None = None) -> RewardMixture:
     """The generator's useful objects and rewards for `subgoals` on `world` (the robot's current world).
     `initial_world`: the world before the human acted (the generator draws its order over that world's relevant
     locations); `remaining`: an estimate of the human's remaining plan length (scores the holders of relevant
-    objects, which are almost never useful)."""
+    objects, which are almost never useful). `memo`: a `HandoverMemo` of `world` to share hand-over work
+    between the goals of one world (the tables are the same without it)."""
     subgoals = tuple(subgoals)
     if not order_sensitive(world, subgoals):
-        return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}).useful_rewards()),))
+        return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}, memo).useful_rewards()),))
     rng = np.random.default_rng(seed)
     tables: dict[tuple, list] = {}
     scored: list[tuple[TracedOrder, dict]] = []  # orders scored so far, with what they asked and gave
@@ -67,7 +69,7 @@ def generator_rewards(world: World, initial_world: World, subgoals, remaining: i
         r = next((table for traced, table in scored if traced.agrees(order)), None)
         if r is None:
             traced = TracedOrder(order)
-            r = usefulness(world, subgoals, remaining, traced).useful_rewards()
+            r = usefulness(world, subgoals, remaining, traced, memo).useful_rewards()
             scored.append((traced, r))
         key = tuple(sorted(r.items()))
         if key in tables:

@@ -203,8 +203,12 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
     order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
     joint = np.zeros(len(space))
     evidence = np.zeros(n_goals)
+    contexts: dict[bytes, Pragmatics] = {}  # goals with the same P(m | g) have the same speaker: build it once
     for g in order:
-        prag = Pragmatics(space, P[g], alpha, depth)
+        key = P[g].tobytes()
+        if key not in contexts:
+            contexts[key] = Pragmatics(space, P[g], alpha, depth)
+        prag = contexts[key]
         cols = _readings_found(utterance, prag.utterances)
         if not cols:
             continue  # this goal's speaker never says it
