@@ -312,20 +312,22 @@ class GoalIndex:
     """Goals as rows of sub-goal ids (padded with −1), over the distinct sub-goals of all goals."""
 
     def __init__(self, goals):
+        # Groundings of one template share their sub-goal objects, so sub-goals are told apart by object
+        # identity first (vectorised), then the distinct objects by value (ids in order of first use).
+        flat = [s for g in goals for s in g.subgoals]
+        lens = np.array([len(g.subgoals) for g in goals], dtype=np.int64)
+        objs = np.fromiter(map(id, flat), dtype=np.int64, count=len(flat))
+        _, first, inverse = np.unique(objs, return_index=True, return_inverse=True)
         ids: dict = {}
-        by_object: dict[int, int] = {}  # id(sub-goal) -> its id: groundings of a template share sub-goal objects
-        rows = []
-        for g in goals:
-            row = []
-            for s in g.subgoals:
-                sid = by_object.get(id(s))
-                if sid is None:
-                    sid = by_object[id(s)] = ids.setdefault(s, len(ids))
-                row.append(sid)
-            rows.append(row)
+        sid_of_obj = np.empty(len(first), dtype=np.int64)
+        for u in np.argsort(first, kind="stable"):
+            sid_of_obj[u] = ids.setdefault(flat[first[u]], len(ids))
         self.subgoals = list(ids)
-        k = max(max((len(r) for r in rows), default=1), 1)
-        self.G = np.array([r + [-1] * (k - len(r)) for r in rows], dtype=np.int64).reshape(len(rows), k)
+        k = max(int(lens.max(initial=1)), 1)
+        self.G = np.full((len(goals), k), -1, dtype=np.int64)
+        starts = np.cumsum(lens) - lens
+        rows = np.repeat(np.arange(len(goals)), lens)
+        self.G[rows, np.arange(len(flat)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])

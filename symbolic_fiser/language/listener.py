@@ -169,7 +169,7 @@ def listen(utterance: Utterance | str, world: World,
 
     cols = np.array(found)
     lit = np.zeros(len(space))
-    lit[prag.kept] = prag.tables.listener_at(cols, pragmatic=False)  # L_0(m | readings), mixture prior
+    lit[prag.kept] = prag.literal_at(cols)  # L_0(m | readings), mixture prior
     goal_posterior = None
     if speakers == "mixture":
         pr = np.zeros(len(space))

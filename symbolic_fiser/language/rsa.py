@@ -280,6 +280,16 @@ class Pragmatics:
     def tables(self) -> RSATables:
         return rsa_tables(self.prior, self.utterances.truth, self.utterances.costs, self.alpha, self.depth)
 
+    def literal_at(self, columns) -> np.ndarray:
+        """L_0(m | said) over the kept meanings, as ``tables.listener_at(columns, pragmatic=False)``, without
+        running the recursion when the tables are not needed otherwise (the literal listener needs only the
+        prior and the truth table, built here as `rsa_tables` builds them)."""
+        if "tables" in self.__dict__:
+            return self.tables.listener_at(columns, pragmatic=False)
+        P = np.asarray(self.prior, dtype=np.float64)
+        S0 = np.asarray(self.utterances.truth, dtype=np.float64) * (P > 0)[:, None]
+        return RSATables(P, S0, 0).listener_at(columns, pragmatic=False)
+
     def speaker_distribution(self, meaning: int) -> np.ndarray:
         """S_depth(· | m) for meaning index `meaning` of the space (must have prior > 0)."""
         k = np.searchsorted(self.kept, meaning)
