@@ -103,3 +103,16 @@ def test_handover_memo_changes_no_usefulness(demo):
     assert checked >= 200
     with pytest.raises(ValueError, match="another world"):
         usefulness(demo[0][0].observation.world, demo[0][1][0].subgoals, 9, None, HandoverMemo(demo[1][0].observation.world))
+
+
+def test_ground_all_shares_equal_subgoals_and_grounds_as_each_template_alone(demo):
+    domain = logic.load_domain()
+    for ep, goals in demo[:4]:
+        world = ep.observation.world
+        alone = [g for t in domain.templates for g in logic.grounding.ground(t, world, domain)]
+        assert goals == alone
+        assert [(g.key, g.slot_values) for g in goals] == [(g.key, g.slot_values) for g in alone]
+        by_value: dict = {}
+        for g in goals:
+            for s in g.subgoals:
+                assert by_value.setdefault(s, s) is s  # one object per distinct sub-goal

@@ -198,16 +198,27 @@ def _fillings(component: _Component, candidates: list[list[str]]):
     return [tuple(itertools.chain.from_iterable(c)) for c in itertools.product(*per_group)]
 
 
-def _make_subgoal(p: Pattern, subject: str, target: str | None, ttype: str | None) -> tuple[Subgoal, str]:
-    sg = Subgoal(p.quantifier, subject, p.relation, target, ttype, p.target_closed)
-    return sg, subgoal_key(sg)
+def _make_subgoal(p: Pattern, subject: str, target: str | None, ttype: str | None,
+                  made: dict | None = None) -> tuple[Subgoal, str]:
+    """The sub-goal and its key; `made` (optional): the ones made so far, so equal sub-goals of several
+    templates are one object (cheaper to build, and to tell apart downstream)."""
+    if made is None:
+        sg = Subgoal(p.quantifier, subject, p.relation, target, ttype, p.target_closed)
+        return sg, subgoal_key(sg)
+    k = (p.quantifier, subject, p.relation, target, ttype, p.target_closed)
+    out = made.get(k)
+    if out is None:
+        sg = Subgoal(*k)
+        out = made[k] = (sg, subgoal_key(sg))
+    return out
 
 
-def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
+def ground(template: Template, world: World, domain=None, _made: dict | None = None) -> list[GroundedGoal]:
     """Every grounded goal of `template` on `world` that obeys the slot rules, each once.
 
     `domain` gives the subclass → types table (taxonomy order); without it the scene's own objects say which
-    types belong to a subclass (the two agree on HandMeThat scenes)."""
+    types belong to a subclass (the two agree on HandMeThat scenes). `_made`: sub-goals already made on this
+    world (`ground_all` shares them between templates)."""
     plan = _plan(template)
     present = world.types_present()
     if domain is not None:
@@ -245,7 +256,7 @@ def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
                 ctarget, ttype = _const_target(p)
                 subject = values[sv - offset] if sv is not None else p.subject
                 target = values[tv - offset] if tv is not None else ctarget
-                sg, key = _make_subgoal(p, subject, target, ttype)
+                sg, key = _make_subgoal(p, subject, target, ttype, _made)
                 sgs.append(sg)
                 keys.append(key)
             choices.append((tuple(sgs), keys, values))
@@ -257,7 +268,7 @@ def ground(template: Template, world: World, domain=None) -> list[GroundedGoal]:
     for k in plan.fixed:
         p = plan.patterns[k]
         ctarget, ttype = _const_target(p)
-        sg, key = _make_subgoal(p, p.subject, ctarget, ttype)
+        sg, key = _make_subgoal(p, p.subject, ctarget, ttype, _made)
         fixed_sgs.append(sg)
         fixed_keys.append(key)
     fixed = (tuple(fixed_sgs), fixed_keys, ())
@@ -295,8 +306,9 @@ def ground_all(domain, world: World, *, exclude_satisfied: bool = False) -> list
     With ``exclude_satisfied`` goals already met on `world` are left out: pass the initial world (a goal met before
     the human acted gives the human nothing to do, so it cannot be the human's goal)."""
     goals: list[GroundedGoal] = []
+    made: dict = {}  # equal sub-goals of different templates: one object
     for t in domain.templates:
-        gs = ground(t, world, domain)
+        gs = ground(t, world, domain, made)
         if exclude_satisfied:
             gs = [g for g in gs if not g.satisfied(world)]
         goals.extend(gs)
