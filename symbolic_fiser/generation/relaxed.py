@@ -176,9 +176,19 @@ class HandoverMemo:
     def __init__(self, world: World):
         self.world = world
         self._handed: dict[str, World] = {}
+        self._relevant: dict[tuple, tuple[set[str], set[str]]] = {}
         self._reads: dict[tuple, frozenset[str]] = {}
         self._parts: dict[tuple, object] = {}
         self._levels: dict[tuple, int] = {}
+
+    def relevant(self, subgoals) -> tuple[set[str], set[str]]:
+        """`generation.useful.relevant_objects` on this world, once per goal (callers only read the sets)."""
+        key = tuple(subgoals)
+        out = self._relevant.get(key)
+        if out is None:
+            from .useful import relevant_objects  # useful.py imports this module
+            out = self._relevant[key] = relevant_objects(self.world, key)
+        return out
 
     def handed_over(self, name: str) -> World:
         """The world after the robot gives `name` to the (empty-handed) human."""

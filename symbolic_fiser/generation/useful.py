@@ -61,7 +61,7 @@ def usefulness(world: World, subgoals, remaining_steps: int, order=None,
     if memo is not None and memo.world is not world:
         raise ValueError("the hand-over memo belongs to another world")
     h_now = goal_cost(world, subgoals, order=order)
-    targets, holders = relevant_objects(world, subgoals)
+    targets, holders = relevant_objects(world, subgoals) if memo is None else memo.relevant(subgoals)
     rewards: dict = {}
     for o in world:
         if o.is_location or o.container is None:

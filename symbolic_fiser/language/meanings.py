@@ -49,7 +49,8 @@ class WorldFeatures:
         # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
         n_states = max((len(o.states) for o in movables), default=0)
         self.max_states = max(n_states, MAX_STATES)
-        attrs = np.full((self.n_movable, 4 + self.max_states), -1, dtype=np.int64)
+        width = 4 + self.max_states
+        attr_rows: list[list[int]] = []  # built as lists, one array at the end (per-row numpy writes are slow)
         self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
         feat_of: list[int] = []  # (feature, object) pairs of the membership matrix
         obj_of: list[int] = []
@@ -70,11 +71,11 @@ class WorldFeatures:
             self.parent[row[2]] = row[1]
             self.parent[row[1]] = row[0]
             if j < self.n_movable:
-                st = row[4:] if o.relation is not None else row[3:]
-                attrs[j, :3] = row[:3]
                 if o.relation is not None:
-                    attrs[j, 3] = row[3]
-                attrs[j, 4:4 + len(st)] = st
+                    r = row[:]
+                else:
+                    r = row[:3] + [-1] + row[3:]
+                attr_rows.append(r + [-1] * (width - len(r)))
         kinds = [_KIND.get(k, STATE) for k, _ in ids]
         member = np.zeros((len(ids) + 1, self.n_objects), dtype=bool)
         member[feat_of, obj_of] = True
@@ -86,6 +87,7 @@ class WorldFeatures:
         member[self.pad] = True
         self.member = member
         self.packed = np.packbits(member, axis=1, bitorder="little")
+        attrs = np.array(attr_rows, dtype=np.int64).reshape(self.n_movable, width)
         self.attrs = np.where(attrs < 0, self.pad, attrs)
         self.index = {n: i for i, n in enumerate(self.names)}
         anc = np.full((self.n_features + 1, 2), self.pad, dtype=np.int64)  # (subclass, class) above a feature

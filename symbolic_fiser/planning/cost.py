@@ -145,7 +145,9 @@ class CostModel:
         return c
 
     def _for_target(self, sub: Subgoal, target: str, subjects: list[str]) -> SubgoalCost:
-        needed = tuple(x for x in subjects if x != target and not self.placed(x, sub, target))
+        objects, rel = self.world.objects, sub.relation  # `placed`, inlined: this is the hot loop
+        needed = tuple([x for x in subjects
+                        if x != target and not ((o := objects[x]).container == target and o.relation == rel)])
         loc, tclosed = self.access(target)
         extra = 0
         if sub.target_closed and (needed or self.world[target].is_open):
