@@ -61,3 +61,34 @@ def test_explain_bad_file_is_a_clear_error(tmp_path, capsys):
     bad.write_text("{not json")
     assert main(["explain", str(bad)]) == 2
     assert "bad.json" in capsys.readouterr().err
+
+
+@needs_dev
+@needs_goals
+def test_explain_shows_the_agents_own_decision(capsys):
+    from symbolic_fiser.agents.registry import get
+    from symbolic_fiser.cli import main
+    from symbolic_fiser.episode import load_episode
+    assert main(["explain", str(EPISODE), "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    decision = get("fiser").act(load_episode(EPISODE).observation)
+    assert rep["decision"]["target"] == decision.target and rep["decision"]["actions"] == decision.actions
+    assert rep["listener"]["table"] == decision.info["listener"]["table"]  # the listener fiser decided with
+    assert rep["sentence"]["qsvo"] and rep["sentence"]["top_goals"]
+    assert main(["explain", str(EPISODE)]) == 0
+    out = capsys.readouterr().out
+    assert "After the sentence" in out and "hand over: " + decision.target in out
+
+
+@needs_dev
+@needs_goals
+def test_explain_with_a_privileged_or_goalless_agent_and_a_bad_name(capsys):
+    from symbolic_fiser.cli import main
+    assert main(["explain", str(EPISODE), "--agent", "goal-oracle", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["decision"]["target"] and rep["listener"]["table"] and rep["sentence"] is None
+    assert main(["explain", str(EPISODE), "--agent", "heuristic", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    assert rep["listener"] is None and rep["decision"]["target"]
+    assert main(["explain", str(EPISODE), "--agent", "nosuch"]) == 2
+    assert "unknown agent 'nosuch'" in capsys.readouterr().err

@@ -91,12 +91,17 @@ add_section("goals", goals_section)
 add_section("useful", useful_section)
 
 
-def build(path) -> Context:
+def build(path, agent: str | None = None) -> Context:
+    """The report's context: the episode, the plan-recognition posterior, and (``extra["agent"]``) the agent whose
+    decision the task-recognition sections show."""
     from ..episode import load_episode
     from ..inference import infer_goals
 
     ep = load_episode(path)
-    return Context(ep, infer_goals(ep.observation))
+    ctx = Context(ep, infer_goals(ep.observation))
+    if agent is not None:
+        ctx.extra["agent"] = agent
+    return ctx
 
 
 def report(ctx: Context) -> dict:
@@ -132,8 +137,13 @@ def plot(ctx: Context, out: str, k: int = 5) -> None:
 def run(args) -> int:
     from ..episode import EpisodeError
 
+    from ..agents.registry import names
+
+    if args.agent not in names():
+        print(f"error: unknown agent {args.agent!r}; known agents: {', '.join(names())}", file=sys.stderr)
+        return 2
     try:
-        ctx = build(args.episode)
+        ctx = build(args.episode, args.agent)
     except EpisodeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -158,5 +168,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("explain", help="step-by-step plan recognition for one episode")
     p.add_argument("episode", help="an episode JSON file")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.add_argument("--agent", default="fiser",
+                   help="whose decision the listener / sentence / decision sections show (default fiser; a "
+                        "privileged agent such as goal-oracle is given the episode's truth, as in eval)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the top goals' posterior over the steps (matplotlib)")
     p.set_defaults(func=run)

@@ -1,32 +1,89 @@
-"""The listener's section of `symbolic-fiser explain`: the sentence as read, and per candidate object the prior,
-literal and pragmatic P(object ∈ A(m)).
+"""The task-recognition sections of `symbolic-fiser explain`, read from the agent's own decision (`--agent`,
+default `fiser`), so they show what the agent actually weighed:
+
+* ``listener``: the sentence as read, and per candidate object the prior, literal and pragmatic
+  P(object ∈ A(m)) of the agent's listener (its own context: per-goal speakers, reward tables, masks);
+* ``sentence``: the goals and the remaining sub-goal (QSVO) once the sentence is heard (the per-goal listener
+  updates P(goal) by how likely each goal's speaker was to say it);
+* ``decision``: the object handed over, why (the expected-success values of the candidates and their plan
+  lengths), and the robot's actions.
 
 `explain` renders the sections registered with `explain.add_section`; the CLI imports every module of this
-package when it starts, so registering here adds the section to every `explain` run. (No sub-command of its own.)
+package when it starts, so registering here adds the sections to every `explain` run. (No sub-command of its own.)
+An agent that leaves no such details (e.g. `heuristic`) gets the decision section only.
 """
 from __future__ import annotations
 
 from . import explain
 
+DEFAULT_AGENT = "fiser"
+
+
+def decision_of(ctx):
+    """The agent's decision on the episode, computed once per report. A privileged agent gets the truth, as in
+    `eval` (explain reads the episode file, truth included)."""
+    if "decision" not in ctx.extra:
+        from ..agents.registry import get
+
+        agent = get(ctx.extra.get("agent", DEFAULT_AGENT))
+        truth = ctx.episode.truth if getattr(agent, "privileged", False) else None
+        ctx.extra["decision"] = agent.act(ctx.episode.observation, truth)
+    return ctx.extra["decision"]
+
+
+def _utterance(u) -> str:
+    if isinstance(u, dict):
+        return "{" + ", ".join(f"{k}={v}" for k, v in u.items()) + "}" if u else "that"
+    return str(u)
+
 
 def listener_section(ctx) -> dict:
-    from ..language import listen_observation, mixture_from_posterior
-
-    res = listen_observation(ctx.episode.observation, mixture_from_posterior(ctx.posterior, min_prob=1e-6))
-    ctx.extra["listener"] = res
-    lines = [f"sentence: {ctx.episode.observation.sentence!r} → {res.utterance}"]
-    if res.sentence_error:
-        lines.append(f"UNREADABLE, read as 'that': {res.sentence_error}")
-    lines.append(f"mode: {res.mode}; {res.n_meanings} meanings with prior mass, {res.n_utterances} utterances")
+    info = decision_of(ctx).info.get("listener")
+    title = f"Listener of {ctx.extra.get('agent', DEFAULT_AGENT)}: P(object ∈ A(m) | sentence, actions)"
+    if info is None:
+        return {"title": title, "lines": ["(this agent has no listener)"], "data": None}
+    lines = [f"sentence: {ctx.episode.observation.sentence!r} → {_utterance(info['utterance'])}"]
+    if info.get("sentence_error"):
+        lines.append(f"UNREADABLE, read as 'that': {info['sentence_error']}")
+    lines.append(f"mode: {info['mode']}; {info['n_meanings']} meanings with prior mass, "
+                 f"{info['n_utterances']} utterances; decided by the {info.get('decided_by', 'pragmatic')} column")
     lines.append(f"  {'object':<24} {'prior':>7} {'literal':>8} {'pragmatic':>10}  in A(u)")
-    for row in res.table(8):
+    for row in info["table"][:8]:
         lines.append(f"  {row['object']:<24} {row['prior']:7.3f} {row['literal']:8.3f} {row['pragmatic']:10.3f}  "
                      f"{'yes' if row['in_utterance'] else 'no'}")
-    if res.meaning_posterior:
+    if info.get("meanings"):
         lines.append("most probable meanings (pragmatic):")
-        lines += [f"  {p:6.3f}  {m}" for m, p in res.meaning_posterior[:5]]
-    return {"title": "Listener: P(object ∈ A(m) | sentence, actions)", "lines": lines, "data": res.to_info(8)}
+        lines += [f"  {p:6.3f}  {m}" for m, p in info["meanings"][:5]]
+    return {"title": title, "lines": lines, "data": info}
 
 
-if "listener" not in {name for name, _ in explain.SECTIONS}:
-    explain.add_section("listener", listener_section)
+def sentence_section(ctx) -> dict:
+    task = decision_of(ctx).info.get("task")
+    title = "After the sentence: goals and remaining sub-goal"
+    if task is None:
+        return {"title": title, "lines": ["(this agent infers no goal)"], "data": None}
+    lines = [f"{g['p']:6.3f}  {g['key']}" for g in task["top_goals"]]
+    lines.append("Remaining sub-goal (QSVO) given the sentence:")
+    lines += [f"{q['p']:6.3f}  ⟨{', '.join(q['qsvo'])}⟩" for q in task["qsvo"]]
+    return {"title": title, "lines": lines, "data": task}
+
+
+def decision_section(ctx) -> dict:
+    d = decision_of(ctx)
+    why = d.info.get("decision") or {}
+    lines = [f"hand over: {d.target}" + (f"  ({why['rule']})" if why.get("rule") else "")]
+    rows = why.get("near_ties") or []
+    if rows:
+        value = "value" if any("value" in r for r in rows) else "score"
+        lines.append(f"  {'candidate':<24} {value:>8} {'plan length':>12}")
+        for r in rows:
+            lines.append(f"  {r['object']:<24} {r.get(value, 0.0):8.3f} {str(r.get('plan_length')):>12}")
+    lines.append("robot: " + ("; ".join(d.actions) if d.actions else f"(no plan: {d.info.get('reason', '?')})"))
+    return {"title": "Decision", "lines": lines,
+            "data": {"target": d.target, "actions": list(d.actions), "why": why}}
+
+
+_present = {name for name, _ in explain.SECTIONS}
+for _name, _fn in (("listener", listener_section), ("sentence", sentence_section), ("decision", decision_section)):
+    if _name not in _present:
+        explain.add_section(_name, _fn)
