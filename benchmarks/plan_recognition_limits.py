@@ -11,7 +11,9 @@ PATH: a folder of episodes (generated, or the dev set for reporting). Per level:
 * ``qsvo_fiser`` / ``qsvo_tied``: the QSVO once the sentence is heard, by `fiser` and by `tied-goal-oracle`
   (the true goal and the goals the actions cannot tell from it);
 * ``nats_class`` / ``nats_within``: mean −log P(true goal) split into −log P(the true goal's tie class) (what
-  better plan recognition could still win) and −log P(true | its tie class) (exact ties: lost to any agent).
+  better plan recognition could still win) and −log P(true | its tie class) (exact ties: lost to any agent);
+* ``fiser_expects`` / ``fiser_object``: the probability `fiser` itself gives its pick of being in A(m) within the
+  step limit (its expected-success value), against how often the pick is in A(m): the whole pipeline's calibration.
 
 Then a calibration table: the posterior's top-goal probability against how often that goal is the true one.
 This script reads the truth to score; the agents never see it.
@@ -36,7 +38,7 @@ from symbolic_fiser.inference import infer_goals  # noqa: E402
 
 BINS = ((0.0, 0.3), (0.3, 0.5), (0.5, 0.7), (0.7, 0.9), (0.9, 0.99), (0.99, 1.01))
 COLUMNS = ("qsvo_post", "top1_post", "qsvo_true_actions", "qsvo_true_sentence", "qsvo_fiser", "qsvo_tied",
-           "nats_class", "nats_within")
+           "nats_class", "nats_within", "fiser_expects", "fiser_object")
 
 
 def _top_qsvo(task: dict):
@@ -89,7 +91,11 @@ def main(argv=None) -> int:
             r["nats_class"] = -np.log(max(p_class, 1e-12))
             r["nats_within"] = -np.log(max(p_true / p_class, 1e-12)) if p_class > 0 else 0.0
             r["qsvo_tied"] = float(_top_qsvo(tied.act(ep.observation, truth).info["task"]) == true_q)
-        r["qsvo_fiser"] = float(_top_qsvo(fiser.act(ep.observation).info["task"]) == true_q)
+        d = fiser.act(ep.observation)
+        r["qsvo_fiser"] = float(_top_qsvo(d.info["task"]) == true_q)
+        ranked = (d.info.get("decision") or {}).get("near_ties") or [{}]
+        r["fiser_expects"] = float(ranked[0].get("value", ranked[0].get("score", 0.0)))
+        r["fiser_object"] = float(d.target in set(truth.meant))
         for level in (str(truth.level), "all"):
             for k, v in r.items():
                 rows[level][k].append(v)
