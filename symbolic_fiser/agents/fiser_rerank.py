@@ -1,7 +1,8 @@
 """`fiser-rerank`: `fiser` with the learned reranker (numpy inference, shipped weights) over its top candidates.
 
-The reranker overrides fiser's choice only when its own pick is more probable by more than the model's margin
-(chosen on generated validation episodes; see docs/reranker.md)."""
+The reranker overrides fiser's choice only where fiser is unsure (the gate `RerankAgent` applies by default: its
+pick must beat fiser's by more than 0.2 in probability, and the sentence must be unparsed or fiser's expected
+success of its own choice below 0.4), chosen on generated validation episodes; see docs/reranker.md "Gate"."""
 from __future__ import annotations
 
 from ..language.reranker.agent import RerankAgent, load_default

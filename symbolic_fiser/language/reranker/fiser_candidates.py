@@ -18,6 +18,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from ...agents.registry import Decision
 from ...inference import infer_goals
 from ...planning.bfs import plan_lengths
 from .data import Candidate, candidates_for, candidates_from_listener
@@ -40,7 +41,14 @@ class FiserCandidates:
         return self._useful
 
     def __call__(self, observation) -> list[Candidate]:
+        return self.propose(observation)[0]
+
+    def propose(self, observation) -> tuple[list[Candidate], Decision]:
+        """The candidates and the `fiser` decision they were read from (its info feeds `gate.confidence`)."""
         decision = self.agent.act(observation)
+        return self._candidates(observation, decision), decision
+
+    def _candidates(self, observation, decision) -> list[Candidate]:
         listener = decision.info.get("listener", {})
         rows = listener.get("table", [])
         useful = self.useful(observation)
