@@ -118,3 +118,19 @@ def test_fiser_rerank_defaults_are_the_chosen_gate():
     assert agent.DEFAULT_BELOW == (("expected_success", 0.4),) and agent.DEFAULT_PARSE_FAILED_UNSURE is True
     a = RerankAgent(lambda o: [], _model())
     assert a.gate == Gate(0.2, (("expected_success", 0.4),), True) and a.margin == 0.2
+
+
+def test_fiser_reports_the_expected_success_the_gate_reads():
+    """The gate reads fiser's Decision.info["decision"]["near_ties"] values: fail if that format changes."""
+    from pathlib import Path
+    import symbolic_fiser
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.language.reranker.fiser_candidates import FiserCandidates
+
+    path = sorted((Path(symbolic_fiser.__file__).parent / "demo" / "episodes").glob("*.json"))[0]
+    obs = load_episode(path).observation
+    cands, decision = FiserCandidates(k=5).propose(obs)
+    assert cands[0].name == decision.target
+    c = confidence(cands, decision.info)
+    assert not c.parse_failed and c.expected_success is not None and 0 < c.expected_success <= 1
+    assert c.goal_top is not None and 0 < c.goal_top <= 1
