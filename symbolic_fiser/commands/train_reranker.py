@@ -32,6 +32,8 @@ def register(subparsers) -> None:
     p.add_argument("--batch-size", type=int, default=32)
     p.add_argument("--lr", type=float, default=2e-3)
     p.add_argument("--threads", type=int, default=1, help="torch threads (fixed, for determinism; default 1)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="worker processes for turning episodes into examples (same examples with any value)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.set_defaults(func=run)
 
@@ -87,7 +89,7 @@ def run(args) -> int:
     from ..language.reranker.train import Progress
     bar = None if args.no_progress else Progress(len(files))
     examples = examples_from_episodes(files, fn, paraphrases=args.paraphrases, seed=args.seed,
-                                      keep_unlabelled=True, stats=stats,
+                                      keep_unlabelled=True, stats=stats, jobs=args.jobs,
                                       on_episode=(lambda: bar.update(1, "train-reranker: episodes -> examples"))
                                       if bar else None)
     if bar:

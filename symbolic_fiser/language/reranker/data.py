@@ -32,11 +32,22 @@ F_TYPE_HANDLED = 10  # 1 if the human picked up an object of this type, else 0
 F_TOUCHED = 11  # 1 if the human itself picked up or put this very object, else 0
 F_LISTENER_TOP = 12  # 1 for the listener's own choice (its most probable object), else 0
 F_LISTENER_RATIO = 13  # listener_prob / the largest listener_prob among the candidates (0 if that is 0)
+# v5: how sure the symbolic side is (fiser's decision rule and plan recognition); episode-level values are the
+# same for every candidate of an example (the model scores each candidate on its own, so it must see them there)
+F_EXPECTED = 14  # fiser's expected success E(o) of this object (its decision rule; 0 when not among its top ones)
+F_PICK_EXPECTED = 15  # E(fiser's own pick), episode-level (0 when fiser reported no values)
+F_EXPECTED_GAP = 16  # E(pick) - E(best other object), episode-level (E(pick) when it is the only one)
+F_EXPECTED_KNOWN = 17  # 1 if fiser's expected-success rule decided (it reported values), episode-level
+F_GOAL_TOP = 18  # largest P(g | actions) of plan recognition, episode-level
+F_GOAL_ENTROPY = 19  # entropy (nats) of plan recognition's top-5 goals + the rest as one outcome, episode-level
+F_HEARD_GOAL_TOP = 20  # largest P(g | actions, sentence) (fiser's sentence-updated goals), episode-level
 
 FEATURE_NAMES: tuple[str, ...] = (
     "listener_prob", "listener_logprob", "literal_prob", "prior_prob", "p_useful", "plan_length",
     "literal_match", "parse_failed", "word_overlap", "overlap_frac", "type_handled", "touched",
     "listener_top", "listener_ratio",
+    "expected_success", "pick_expected", "expected_gap", "expected_known", "goal_top", "goal_entropy",
+    "heard_goal_top",
 )
 N_FEATURES = len(FEATURE_NAMES)
 #: The value a stage writes for a feature it cannot compute.
@@ -44,7 +55,12 @@ FEATURE_NEUTRAL: dict[str, float] = {
     "listener_prob": 0.0, "listener_logprob": math.log(1e-6), "literal_prob": 0.0, "prior_prob": 0.0,
     "p_useful": 0.5, "plan_length": 4.0, "literal_match": 0.0, "parse_failed": 0.0, "word_overlap": 0.0,
     "overlap_frac": 0.0, "type_handled": 0.0, "touched": 0.0, "listener_top": 0.0, "listener_ratio": 0.0,
+    "expected_success": 0.0, "pick_expected": 0.0, "expected_gap": 0.0, "expected_known": 0.0, "goal_top": 0.0,
+    "goal_entropy": 0.0, "heard_goal_top": 0.0,
 }
+#: The features of an older weights file are a prefix of FEATURE_NAMES (v1-v4: the first 14).
+EPISODE_FEATURES = ("pick_expected", "expected_gap", "expected_known", "goal_top", "goal_entropy",
+                    "heard_goal_top")
 assert tuple(FEATURE_NEUTRAL) == FEATURE_NAMES
 
 # -- words of the benchmark's surface language ---------------------------------------------------------------------
@@ -200,11 +216,13 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
                           p_useful: float | None = None, plan_length: float | None = None,
                           literal_match: float | None = None, parse_failed: bool = False,
                           listener_top: float | None = None, listener_ratio: float | None = None,
+                          expected_success: float | None = None, context: Mapping[str, float] | None = None,
                           _handled: tuple[set[str], set[str]] | None = None,
                           _sentence_words: list[str] | None = None) -> Candidate:
     """Build a Candidate for object `name` of the observation's world. Pass the symbolic stages' numbers you have;
     the rest take `FEATURE_NEUTRAL` values (plan length: `estimate_plan_length`). The generic features (word
-    overlap, type handled, touched) are computed here from the observation alone."""
+    overlap, type handled, touched) are computed here from the observation alone. `context`: episode-level
+    features (names in `EPISODE_FEATURES`, e.g. from `decision_features`), the same for every candidate."""
     world = observation.world
     desc = describe_object(world, name)
     cw = _sentence_words if _sentence_words is not None else content_words(observation.sentence)
@@ -229,6 +247,12 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
         f[F_LISTENER_TOP] = listener_top
     if listener_ratio is not None:
         f[F_LISTENER_RATIO] = listener_ratio
+    if expected_success is not None:
+        f[F_EXPECTED] = expected_success
+    for key, v in (context or {}).items():
+        if key not in EPISODE_FEATURES:
+            raise ValueError(f"candidate {name!r}: {key!r} is not an episode-level feature {EPISODE_FEATURES}")
+        f[FEATURE_NAMES.index(key)] = float(v)
     f[F_WORD_OVERLAP] = overlap
     f[F_OVERLAP_FRAC] = overlap / len(set(cw)) if cw else 0.0
     f[F_TYPE_HANDLED] = float(world[name].type in types)
@@ -237,24 +261,26 @@ def candidate_from_object(observation, name: str, *, listener_prob: float | None
 
 
 def candidates_for(observation, names: Iterable[str], *, parse_failed: bool = False,
-                   **per_name: Mapping[str, float] | None) -> list[Candidate]:
+                   context: Mapping[str, float] | None = None, **per_name: Mapping[str, float] | None) -> list[Candidate]:
     """Candidates for several objects; keyword arguments map a feature argument of `candidate_from_object`
-    (listener_prob, literal_prob, prior_prob, p_useful, plan_length, literal_match, listener_top, listener_ratio)
-    to a dict name → value
-    (a name missing from a dict gets the neutral value)."""
+    (listener_prob, literal_prob, prior_prob, p_useful, plan_length, literal_match, listener_top, listener_ratio,
+    expected_success) to a dict name → value (a name missing from a dict gets the neutral value); `context` holds
+    the episode-level features, the same for every candidate."""
     hd = handled(observation)
     cw = content_words(observation.sentence)
     out = []
     for n in names:
         kw = {k: float(v[n]) for k, v in per_name.items() if v is not None and n in v}
-        out.append(candidate_from_object(observation, n, parse_failed=parse_failed, _handled=hd,
+        out.append(candidate_from_object(observation, n, parse_failed=parse_failed, context=context, _handled=hd,
                                          _sentence_words=cw, **kw))
     return out
 
 
 def candidates_from_listener(observation, result, *, p_useful: Mapping[str, float] | None = None,
                              plan_lengths: Mapping[str, float] | None = None, k: int = 8,
-                             parse_failed: bool | None = None, first: str | None = None) -> list[Candidate]:
+                             parse_failed: bool | None = None, first: str | None = None,
+                             expected: Mapping[str, float] | None = None,
+                             context: Mapping[str, float] | None = None) -> list[Candidate]:
     """The seam to the fiser agent: the listener's top-`k` objects as Candidates, with every symbolic feature.
 
     `result` is a `symbolic_fiser.language.ListenerResult` (read duck-typed: ``names``, ``pragmatic``,
@@ -264,6 +290,8 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
     choice. `parse_failed` defaults to "the listener did not find the sentence among its utterances"
     (``result.mode != 'pragmatic'``); pass True when the sentence did not parse and the agent fell back to an
     uninformative reading. `first`: the agent's own choice (e.g. fiser's nearest of the near-ties), put first.
+    `expected` (name → fiser's expected success E(o)) and `context` (episode-level features): see
+    `decision_features`, which reads both from the fiser agent's ``Decision.info``.
     """
     prag = np.asarray(result.pragmatic, dtype=float)
     lit = np.asarray(result.literal, dtype=float)
@@ -285,4 +313,40 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
         literal_match={result.names[i]: float(result.in_utterance[i]) for i in chosen},
         listener_top={n: float(j == 0) for j, n in enumerate(names)},
         listener_ratio={result.names[i]: (prag[i] / top if top > 0 else 0.0) for i in chosen},
-        p_useful=p_useful, plan_length=plan_lengths)
+        p_useful=p_useful, plan_length=plan_lengths, expected_success=expected, context=context)
+
+
+def _entropy(ps: Sequence[float]) -> float:
+    z = float(sum(p for p in ps if p > 0))
+    if z <= 0:
+        return 0.0
+    return float(-sum((p / z) * math.log(p / z) for p in ps if p > 0))
+
+
+def decision_features(info: Mapping | None, first: str | None) -> tuple[dict[str, float], dict[str, float]]:
+    """What the fiser agent's ``Decision.info`` says about its own certainty, as reranker features:
+    (name → expected success E(o) for the objects its decision rule reports, episode-level context).
+
+    E(o) comes from ``info["decision"]["near_ties"]`` (the expected-success rule's top objects, with ``value``;
+    its fall-back rule reports none: then ``expected_known`` is 0 and every value 0). `first` is fiser's pick.
+    The goal figures come from ``info["plan"]["top_goals"]`` (P(g | actions), top 5; the entropy counts the
+    rest of the mass as one more outcome) and ``info["task"]["top_goals"]`` (P(g | actions, sentence))."""
+    info = info or {}
+    ties = [r for r in (info.get("decision") or {}).get("near_ties") or [] if "value" in r]
+    expected = {str(r["object"]): float(r["value"]) for r in ties}
+    ctx = {k: FEATURE_NEUTRAL[k] for k in EPISODE_FEATURES}
+    if ties:
+        ctx["expected_known"] = 1.0
+        pick = expected.get(first, 0.0) if first is not None else 0.0
+        others = [v for n, v in expected.items() if n != first]
+        ctx["pick_expected"] = pick
+        ctx["expected_gap"] = pick - max(others) if others else pick
+    plan_ps = [float(g["p"]) for g in (info.get("plan") or {}).get("top_goals") or []]
+    if plan_ps:
+        ctx["goal_top"] = max(plan_ps)
+        rest = max(0.0, 1.0 - sum(plan_ps))
+        ctx["goal_entropy"] = _entropy(plan_ps + [rest])
+    heard = [float(g["p"]) for g in (info.get("task") or {}).get("top_goals") or []]
+    if heard:
+        ctx["heard_goal_top"] = max(heard)
+    return expected, ctx

@@ -61,43 +61,77 @@ def literal_candidates(observation: Observation, max_candidates: int = 10) -> li
     return candidates_for(observation, names, literal_match=literal, plan_length=plan_lengths(world, names))
 
 
+def _episode_examples(path: Path, candidate_fn: CandidateFn, paraphrases: int, seed: int,
+                      keep_unlabelled: bool) -> tuple[list[RerankExample], dict[str, int]]:
+    from .paraphrase import paraphrase
+
+    counts = {"episodes": 1, "examples": 0, "unlabelled": 0, "no_candidates": 0}
+    out: list[RerankExample] = []
+    ep = load_episode(path)
+    meant = set(ep.truth.meant)
+    obs = ep.observation
+    variants = [obs]
+    for k in range(paraphrases):
+        rng = random.Random(f"{seed}:{path.name}:{k}")
+        variants.append(dataclasses.replace(obs, sentence=paraphrase(obs.sentence, rng)))
+    for o in variants:
+        cands = candidate_fn(o)
+        if not cands:
+            counts["no_candidates"] += 1
+            continue
+        pos = tuple(i for i, c in enumerate(cands) if c.name in meant)
+        if not pos:
+            counts["unlabelled"] += 1
+            if not keep_unlabelled:
+                continue
+        out.append(RerankExample(o.sentence, list(cands), pos[0] if pos else None, pos, episode=path.name,
+                                 level=ep.truth.level))
+        counts["examples"] += 1
+    return out, counts
+
+
+_worker: dict = {}
+
+
+def _worker_init(candidate_fn, paraphrases, seed, keep_unlabelled):
+    _worker.update(args=(candidate_fn, paraphrases, seed, keep_unlabelled))
+
+
+def _worker_one(path):
+    return _episode_examples(path, *_worker["args"])
+
+
 def examples_from_episodes(paths: Iterable[str | os.PathLike], candidate_fn: CandidateFn = literal_candidates, *,
                            paraphrases: int = 0, seed: int = 0, keep_unlabelled: bool = False,
-                           stats: dict | None = None, on_episode: Callable[[], None] | None = None
-                           ) -> list[RerankExample]:
+                           stats: dict | None = None, on_episode: Callable[[], None] | None = None,
+                           jobs: int = 1) -> list[RerankExample]:
     """One example per episode (plus `paraphrases` more with paraphrased sentences, the candidates recomputed
     from the paraphrased observation). Label: the first candidate in A(m); positives: all candidates in A(m).
     Episodes where no candidate is in A(m) are dropped unless `keep_unlabelled` (then label None). `stats`, if
     given, receives counts: episodes, examples, unlabelled, no_candidates. `on_episode` is called after each
-    episode (a progress bar's update)."""
-    from .paraphrase import paraphrase
-
+    episode (a progress bar's update). `jobs` > 1: that many forked worker processes, each with its own copy
+    of `candidate_fn`; the examples come back in file order, the same as with one job."""
     counts = {"episodes": 0, "examples": 0, "unlabelled": 0, "no_candidates": 0}
     out: list[RerankExample] = []
-    for path in episode_files(paths):
-        ep = load_episode(path)
-        counts["episodes"] += 1
-        meant = set(ep.truth.meant)
-        obs = ep.observation
-        variants = [obs]
-        for k in range(paraphrases):
-            rng = random.Random(f"{seed}:{path.name}:{k}")
-            variants.append(dataclasses.replace(obs, sentence=paraphrase(obs.sentence, rng)))
-        for o in variants:
-            cands = candidate_fn(o)
-            if not cands:
-                counts["no_candidates"] += 1
-                continue
-            pos = tuple(i for i, c in enumerate(cands) if c.name in meant)
-            if not pos:
-                counts["unlabelled"] += 1
-                if not keep_unlabelled:
-                    continue
-            out.append(RerankExample(o.sentence, list(cands), pos[0] if pos else None, pos, episode=path.name,
-                                     level=ep.truth.level))
-            counts["examples"] += 1
+    files = episode_files(paths)
+
+    def take(result):
+        exs, c = result
+        out.extend(exs)
+        for key, v in c.items():
+            counts[key] += v
         if on_episode is not None:
             on_episode()
+
+    if jobs > 1 and len(files) > 1:
+        import multiprocessing as mp
+        with mp.get_context("fork").Pool(jobs, initializer=_worker_init,
+                                         initargs=(candidate_fn, paraphrases, seed, keep_unlabelled)) as pool:
+            for result in pool.imap(_worker_one, files, chunksize=8):
+                take(result)
+    else:
+        for path in files:
+            take(_episode_examples(path, candidate_fn, paraphrases, seed, keep_unlabelled))
     if stats is not None:
         stats.update(counts)
     return out

@@ -5,7 +5,8 @@ plan recognition, listener context, pragmatic listener, its choice) and reads wh
 the listener's table in ``Decision.info["listener"]`` (per object: prior, literal, pragmatic probability, in
 A(u); ``mode``; ``sentence_error`` when the sentence could not be read). The candidates are fiser's target first,
 then the table's next objects, at most `k`, with every feature (`data.candidates_from_listener`; P(useful) from
-plan recognition, plan lengths from the planner). Going through the agent's public output keeps this in step
+plan recognition, plan lengths from the planner; fiser's own expected success per object and its certainty,
+`data.decision_features`, from ``Decision.info``). Going through the agent's public output keeps this in step
 with whatever `fiser` decides, whatever its internals. When the listener has no referent at all, the most
 probably useful objects are the candidates.
 
@@ -21,7 +22,7 @@ import numpy as np
 from ...agents.registry import Decision
 from ...inference import infer_goals
 from ...planning.bfs import plan_lengths
-from .data import Candidate, candidates_for, candidates_from_listener
+from .data import Candidate, candidates_for, candidates_from_listener, decision_features
 
 
 class FiserCandidates:
@@ -53,10 +54,12 @@ class FiserCandidates:
         rows = listener.get("table", [])
         useful = self.useful(observation)
         world = observation.world
+        expected, context = decision_features(decision.info, decision.target)
         if not rows:  # no referent: plan recognition's useful objects
             ranked = sorted(useful, key=lambda n: (-useful[n], n))[:self.k]
             return candidates_for(observation, ranked, parse_failed=True, p_useful=useful,
-                                  plan_length=plan_lengths(world, ranked))
+                                  plan_length=plan_lengths(world, ranked), context=context,
+                                  expected_success=expected)
         if decision.target is not None and all(r["object"] != decision.target for r in rows):
             rows = [{"object": decision.target, "prior": 0.0, "literal": 0.0, "pragmatic": 0.0,
                      "in_utterance": False}] + list(rows)  # fiser's pick outside the table: still first
@@ -72,4 +75,5 @@ class FiserCandidates:
         probe = candidates_from_listener(observation, result, k=self.k, first=first)
         names = [c.name for c in probe]
         return candidates_from_listener(observation, result, p_useful=useful, plan_lengths=plan_lengths(world, names),
-                                        k=self.k, parse_failed=failed, first=first)
+                                        k=self.k, parse_failed=failed, first=first, expected=expected,
+                                        context=context)

@@ -210,23 +210,46 @@ class WeightsError(ValueError):
         super().__init__(f"{path}: {message}")
 
 
-def save_weights(path: str | Path, params: Mapping[str, np.ndarray], vocab: Sequence[str], config: Mapping) -> Path:
+def save_weights(path: str | Path, params: Mapping[str, np.ndarray], vocab: Sequence[str], config: Mapping,
+                 feature_names: Sequence[str] | None = None) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     arrays = {f"p/{k}": np.asarray(v, np.float32) for k, v in params.items()}
     arrays["vocab"] = np.array(list(vocab), dtype=str)
     arrays["config"] = np.array(json.dumps(dict(config), sort_keys=True))
-    arrays["feature_names"] = np.array(list(FEATURE_NAMES), dtype=str)
+    names = list(feature_names) if feature_names is not None else list(FEATURE_NAMES[:int(config["n_features"])])
+    if len(names) != int(config["n_features"]):
+        raise ValueError(f"{len(names)} feature names for n_features {config['n_features']}")
+    arrays["feature_names"] = np.array(names, dtype=str)
     with open(path, "wb") as fh:  # a file object: np.savez would append .npz to a bare name
         np.savez_compressed(fh, **arrays)
     return path
 
 
-class NumpyReranker:
-    """The trained reranker, numpy only. `score(example)` → one score per candidate (higher = more likely)."""
+def feature_columns(names: Sequence[str]) -> list[int]:
+    """Where a model's features (by name, in its order) are in this code's `FEATURE_NAMES`."""
+    unknown = [n for n in names if n not in FEATURE_NAMES]
+    if unknown:
+        raise ValueError(f"features {unknown} are not among this code's {FEATURE_NAMES}")
+    return [FEATURE_NAMES.index(n) for n in names]
 
-    def __init__(self, params: Mapping[str, np.ndarray], vocab: Sequence[str], config: Mapping):
+
+class NumpyReranker:
+    """The trained reranker, numpy only. `score(example)` → one score per candidate (higher = more likely).
+
+    A model reads the features it was trained with (`feature_names`, stored in the weights file), picked by name
+    from the candidates' full feature vector: a file trained with fewer features (v4: the first 14) still works.
+    """
+
+    def __init__(self, params: Mapping[str, np.ndarray], vocab: Sequence[str], config: Mapping,
+                 feature_names: Sequence[str] | None = None):
         self.config = {**DEFAULT_CONFIG, **dict(config)}
+        nf = int(self.config["n_features"])
+        self.feature_names = tuple(feature_names) if feature_names is not None else FEATURE_NAMES[:nf]
+        if len(self.feature_names) != nf:
+            raise ValueError(f"config n_features {nf} but {len(self.feature_names)} feature names")
+        self.columns = feature_columns(self.feature_names)
+        self._all = self.columns == list(range(N_FEATURES))
         self.tokenizer = Tokenizer(vocab, n_buckets=self.config["n_buckets"],
                                    ngram_sizes=self.config["ngram_sizes"], max_ngrams=self.config["max_ngrams"])
         shapes = param_shapes(self.config, len(self.tokenizer))
@@ -250,13 +273,11 @@ class NumpyReranker:
                 if key not in data.files:
                     raise WeightsError(path, f"no {key!r} entry: not a reranker weights file")
             names = tuple(str(x) for x in data["feature_names"])
-            if names != FEATURE_NAMES:
-                raise WeightsError(path, f"trained with features {names}, this code has {FEATURE_NAMES}")
             config = json.loads(str(data["config"]))
             vocab = [str(x) for x in data["vocab"]]
             params = {k[2:]: data[k] for k in data.files if k.startswith("p/")}
         try:
-            return cls(params, vocab, config)
+            return cls(params, vocab, config, names)
         except ValueError as e:
             raise WeightsError(path, str(e)) from None
 
@@ -265,7 +286,10 @@ class NumpyReranker:
         return count_parameters(self.config, len(self.tokenizer))
 
     def score_batch(self, examples: Sequence[RerankExample]) -> np.ndarray:
-        return forward(self.params, encode(examples, self.tokenizer, self.config), self.config)
+        batch = encode(examples, self.tokenizer, self.config)
+        if not self._all:
+            batch.features = batch.features[..., self.columns]
+        return forward(self.params, batch, self.config)
 
     def score(self, example: RerankExample) -> np.ndarray:
         return self.score_batch([example])[0, :len(example.candidates)].astype(np.float64)

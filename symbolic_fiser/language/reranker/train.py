@@ -21,7 +21,7 @@ import numpy as np
 
 from .data import FEATURE_NAMES, RerankExample
 from .evaluate import baseline_scorers, evaluate, top1_accuracy
-from .model import DEFAULT_CONFIG, NumpyReranker, count_parameters, encode, prepare, save_weights
+from .model import DEFAULT_CONFIG, NumpyReranker, count_parameters, encode, feature_columns, prepare, save_weights
 from .tokenizer import Tokenizer
 
 TORCH_HINT = "training the reranker needs torch: pip install torch==2.13.0 (exactly that version)"
@@ -68,9 +68,10 @@ class TrainResult:
     metrics: dict
     history: list[dict] = field(default_factory=list)
     card: dict = field(default_factory=dict)
+    feature_names: tuple[str, ...] = FEATURE_NAMES
 
     def reranker(self) -> NumpyReranker:
-        return NumpyReranker(self.params, self.vocab, self.config)
+        return NumpyReranker(self.params, self.vocab, self.config, self.feature_names)
 
 
 def card_path(out: str | Path) -> Path:
@@ -94,11 +95,13 @@ def _split(examples: Sequence[RerankExample], val_fraction: float, seed: int) ->
 def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, out: str | Path | None = None, *,
           config: Mapping | None = None, lr: float = 2e-3, batch_size: int = 32, dropout: float = 0.1,
           weight_decay: float = 0.01, val_fraction: float = 0.1, threads: int = 1, progress: bool = True,
-          card: Mapping | None = None, vocab_words: Iterable[str] = (), stream=None) -> TrainResult:
+          card: Mapping | None = None, vocab_words: Iterable[str] = (), stream=None,
+          feature_names: Sequence[str] | None = None) -> TrainResult:
     """Train a reranker on labelled examples (those without positives are ignored); deterministic for `seed`.
     With `out`, writes the weights (.npz) and the model card next to it; `card` adds fields to the card (data,
     command...). The vocabulary: `BASE_WORDS`, `vocab_words` (e.g. `tokenizer.domain_words()`) and every word of
-    the candidates' descriptions."""
+    the candidates' descriptions. `feature_names`: the features the model reads (default: all of
+    `FEATURE_NAMES`); the config's ``n_features`` follows."""
     torch = _import_torch()
     from .torch_model import TorchReranker, set_of_positives_loss
 
@@ -106,14 +109,16 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     labelled = [e for e in examples if e.positives]
     if not labelled:
         raise ValueError("no labelled examples to train on (every example has label None)")
-    cfg = {**DEFAULT_CONFIG, **dict(config or {})}
+    names = tuple(feature_names) if feature_names is not None else FEATURE_NAMES
+    cols = feature_columns(names)
+    cfg = {**DEFAULT_CONFIG, **dict(config or {}), "n_features": len(names)}
     tr_idx, va_idx = _split(labelled, val_fraction, seed)
     train_ex = [labelled[i] for i in tr_idx]
     val_ex = [labelled[i] for i in va_idx]
     desc_words = {w.lower() for e in labelled for c in e.candidates for w in c.description_tokens}
     tok = Tokenizer.build(desc_words | {w.lower() for w in vocab_words},
                           n_buckets=cfg["n_buckets"], ngram_sizes=cfg["ngram_sizes"], max_ngrams=cfg["max_ngrams"])
-    feats = np.concatenate([e.feature_matrix() for e in train_ex]).astype(np.float64)
+    feats = np.concatenate([e.feature_matrix() for e in train_ex]).astype(np.float64)[:, cols]
     mean = feats.mean(0)
     std = feats.std(0)
     std = np.where(std < 1e-6, 1.0, std)
@@ -148,7 +153,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
             losses = []
             for s in range(0, len(order), batch_size):
                 idx = order[s:s + batch_size]
-                batch = encode([train_ex[i] for i in idx], tok, cfg, [prepared[i] for i in idx])
+                batch = _select(encode([train_ex[i] for i in idx], tok, cfg, [prepared[i] for i in idx]), cols)
                 for g in opt.param_groups:
                     g["lr"] = lr_at(step)
                 loss = set_of_positives_loss(model(batch), batch)
@@ -162,17 +167,17 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
                     bar.update(1, f"train-reranker epoch {epoch + 1}/{epochs} loss {np.mean(losses[-50:]):.4f}")
             rec = {"epoch": epoch + 1, "train_loss": float(np.mean(losses)) if losses else float("nan")}
             if val_ex:
-                rec["val_loss"], rec["val_top1"] = _evaluate_torch(model, val_ex, tok, cfg, batch_size)
+                rec["val_loss"], rec["val_top1"] = _evaluate_torch(model, val_ex, tok, cfg, batch_size, cols=cols)
             history.append(rec)
         if bar:
             bar.close()
-        train_loss, train_top1 = _evaluate_torch(model, train_ex, tok, cfg, 128, prepared)
+        train_loss, train_top1 = _evaluate_torch(model, train_ex, tok, cfg, 128, prepared, cols=cols)
         params = model.export()
     finally:
         torch.set_num_threads(old_threads)
         torch.use_deterministic_algorithms(old_det)
 
-    result = TrainResult(params, list(tok.vocab), cfg, {}, history)
+    result = TrainResult(params, list(tok.vocab), cfg, {}, history, feature_names=names)
     rr = result.reranker()
     metrics: dict = {"n_train": len(train_ex), "n_val": len(val_ex),
                      "train_top1": train_top1, "train_loss_eval": train_loss}
@@ -186,7 +191,7 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
     result.card = {
         "model": "symbolic-fiser language reranker (cross-encoder Transformer, numpy inference)",
         "parameters": count_parameters(cfg, len(tok)), "vocab_size": len(tok), "config": cfg,
-        "features": list(FEATURE_NAMES), "seed": seed, "epochs": int(epochs),
+        "features": list(names), "seed": seed, "epochs": int(epochs),
         "optimiser": {"name": "AdamW", "lr": lr, "weight_decay": weight_decay, "batch_size": batch_size,
                       "dropout": dropout, "schedule": "linear warm-up 5 %, cosine decay", "clip": 1.0},
         "torch_version": torch.__version__, "threads": int(threads),
@@ -194,12 +199,18 @@ def train(examples: Sequence[RerankExample], epochs: int = 10, seed: int = 0, ou
         **dict(card or {}),
     }
     if out is not None:
-        out = save_weights(out, params, tok.vocab, cfg)
+        out = save_weights(out, params, tok.vocab, cfg, names)
         card_path(out).write_text(json.dumps(result.card, indent=2, sort_keys=False) + "\n")
     return result
 
 
-def _evaluate_torch(model, examples, tok, cfg, batch_size, prepared=None) -> tuple[float, float]:
+def _select(batch, cols):
+    if cols != list(range(batch.features.shape[-1])):
+        batch.features = batch.features[..., cols]
+    return batch
+
+
+def _evaluate_torch(model, examples, tok, cfg, batch_size, prepared=None, cols=None) -> tuple[float, float]:
     import torch
     from .torch_model import set_of_positives_loss
 
@@ -209,6 +220,8 @@ def _evaluate_torch(model, examples, tok, cfg, batch_size, prepared=None) -> tup
         for s in range(0, len(examples), batch_size):
             chunk = examples[s:s + batch_size]
             batch = encode(chunk, tok, cfg, prepared[s:s + batch_size] if prepared is not None else None)
+            if cols is not None:
+                batch = _select(batch, cols)
             scores = model(batch)
             total += float(set_of_positives_loss(scores, batch)) * len(chunk)
             best = scores.argmax(dim=1).numpy()
