@@ -215,7 +215,8 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
         v = prag.prior * prag.tables.speaker_columns(cols)  # P(m | g) S^g(u | m)
         if first is not None and serving[g] is not None:
             ok = serving[g]
-            v = v * np.array([snames[first[m]] in ok for m in prag.kept], dtype=np.float64)
+            serves = np.array([n in ok for n in snames], dtype=np.float64)  # per object: 1.0 if it serves g
+            v = v * serves[first[prag.kept]]
         joint[prag.kept] += w[g] * v
         evidence[live[g]] = w[g] * v.sum()
     total = joint.sum()
