@@ -40,7 +40,7 @@ def _lines(path) -> dict[str, dict]:
     return out
 
 
-def compare_predictions(a: dict, b: dict, show: int = 10) -> list[str]:
+def compare_predictions(a: dict, b: dict) -> list[str]:
     diffs = []
     for ep in sorted(set(a) | set(b)):
         if ep not in a or ep not in b:
