@@ -231,3 +231,17 @@ def test_output_does_not_depend_on_the_hash_seed(tmp_path):
                         "--seed", "8", "--out", str(out), "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
         outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
     assert outs[0] == outs[1] and len(outs[0]) == 3
+
+
+def test_fixed_order_is_one_order_for_the_whole_run():
+    from symbolic_fiser.generation.relaxed import fixed_location_order
+    w = books_world()
+    subs = read_benchmark_goal("(and (forall (?x - phyobj) (or (not (type-book ?x)) (ontop ?x shelf))))")
+    a, b = fixed_location_order(w, subs, 1), fixed_location_order(w, subs, 1)
+    assert a == b and sorted(a.values()) == list(range(len(a)))
+    keys = [fixed_location_order(w, subs, k) for k in range(1, 9)]
+    assert len(a) == 5  # bed, cabinet, floor, shelf, table
+    assert len({tuple(sorted(o, key=o.get)) for o in keys}) > 1  # another key, another order
+    fixed = [dumps(e) for e in generate(None, 3, 5, order_key=1)]
+    assert fixed == [dumps(e) for e in generate(None, 3, 5, order_key=1, jobs=2)]
+    assert fixed != [dumps(e) for e in generate(None, 3, 5)]

@@ -27,6 +27,9 @@ def register(subparsers) -> None:
                    help="afterwards print the fidelity table against this folder of episodes")
     p.add_argument("--plain-heuristic", action="store_true",
                    help="the human plans with the plain relaxed cost, without the benchmark's heuristic quirks")
+    p.add_argument("--fixed-order", type=int, metavar="KEY", default=None,
+                   help="one location order for the heuristic quirks over the whole run (keyed by KEY), as one "
+                        "process of the benchmark's generator has; default: a random order per episode")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -54,7 +57,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     try:
         episodes = generate(args.domain, args.n, args.seed, args.goals, args.levels, args.jobs, progress,
-                            quirks=not args.plain_heuristic)
+                            quirks=not args.plain_heuristic, order_key=args.fixed_order)
     except (ValueError, RuntimeError) as e:
         print(f"\ngenerate: {e}", file=sys.stderr)
         return 1

@@ -21,7 +21,7 @@ from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
-from .relaxed import location_order
+from .relaxed import fixed_location_order, location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
 from .text import expert_demo, task_description
@@ -39,11 +39,15 @@ class Generator:
     domain: Domain
     goals: tuple[int, ...]
     quirks: bool = True  # model the benchmark's heuristic quirks (relaxed.py); False: plain relaxed cost
+    order_key: int | None = None  # the quirks' location order: None = drawn per episode; a key = one per run
 
     @staticmethod
-    def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True) -> "Generator":
+    def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True,
+             order_key: int | None = None) -> "Generator":
         gen = _load(str(domain_dir) if domain_dir is not None else None, tuple(goals) if goals else None)
-        return gen if quirks else Generator(gen.placement, gen.domain, gen.goals, quirks=False)
+        if quirks and order_key is None:
+            return gen
+        return Generator(gen.placement, gen.domain, gen.goals, quirks=quirks, order_key=order_key)
 
     def slot(self, index: int) -> tuple[int, int]:
         """(goal id, task index) of episode `index`: goals cycle, as in the benchmark's own generator."""
@@ -96,7 +100,12 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
         goal = fill_goal(goal_id, w0, rng, gen.domain)
     except GoalNotFillable:
         return None
-    order = location_order(w0, goal.subgoals, rng) if gen.quirks else None
+    if not gen.quirks:
+        order = None
+    elif gen.order_key is not None:
+        order = fixed_location_order(w0, goal.subgoals, gen.order_key)
+    else:
+        order = location_order(w0, goal.subgoals, rng)
     try:
         plan, _ = plan_goal(w0, goal.subgoals, rng, order)
     except NoPlan:

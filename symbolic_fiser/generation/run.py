@@ -17,8 +17,8 @@ from .pipeline import Generator, file_name, generate_episode
 _WORKER: dict = {}
 
 
-def _init(domain_dir, goals, seed, quirks=True):
-    _WORKER["gen"] = Generator.load(domain_dir, goals, quirks)
+def _init(domain_dir, goals, seed, quirks=True, order_key=None):
+    _WORKER["gen"] = Generator.load(domain_dir, goals, quirks, order_key)
     _WORKER["seed"] = seed
 
 
@@ -40,9 +40,10 @@ def _indices(start: int, batch: int) -> Iterator[list[int]]:
 def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
              levels: Iterable[int] | None = None, jobs: int = 1,
              progress: Callable[[int, int], None] | None = None, max_index: int | None = None,
-             quirks: bool = True) -> list[dict]:
+             quirks: bool = True, order_key: int | None = None) -> list[dict]:
     """`n` episodes (of the given levels, if any), in index order. `quirks=False`: the plain relaxed cost instead
-    of the benchmark's heuristic quirks (relaxed.py)."""
+    of the benchmark's heuristic quirks (relaxed.py). `order_key`: the quirks' location order fixed for the whole
+    run (as in one process of the benchmark's generator) instead of drawn per episode."""
     goals = tuple(goals) if goals else None
     levels = set(levels) if levels else None
     domain = str(domain_dir) if domain_dir is not None else None
@@ -53,9 +54,9 @@ def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
     pool = None
     if jobs > 1:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        pool = ctx.Pool(jobs, initializer=_init, initargs=(domain, goals, seed, quirks))
+        pool = ctx.Pool(jobs, initializer=_init, initargs=(domain, goals, seed, quirks, order_key))
     else:
-        _init(domain, goals, seed, quirks)
+        _init(domain, goals, seed, quirks, order_key)
     try:
         start = 0
         while len(kept) < n and start < limit:
