@@ -198,6 +198,7 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
         ext = np.asarray(space.extension, dtype=bool)
         first = ext.argmax(axis=1)  # a meaning's first object, in world order (the generator's A(m)[0])
         snames = list(space.names)
+        sindex = space.features.index  # name -> position in space.names
     w = np.array([float(wt) for wt, _ in used])
     P = meaning_priors(space, [r for _, r in used])
     order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
@@ -214,8 +215,8 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
             continue  # this goal's speaker never says it
         v = prag.prior * prag.tables.speaker_columns(cols)  # P(m | g) S^g(u | m)
         if first is not None and serving[g] is not None:
-            ok = serving[g]
-            serves = np.array([n in ok for n in snames], dtype=np.float64)  # per object: 1.0 if it serves g
+            serves = np.zeros(len(snames))  # per object: 1.0 if it serves g
+            serves[[sindex[n] for n in serving[g] if n in sindex]] = 1.0
             v = v * serves[first[prag.kept]]
         joint[prag.kept] += w[g] * v
         evidence[live[g]] = w[g] * v.sum()

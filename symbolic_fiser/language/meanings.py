@@ -45,37 +45,31 @@ class WorldFeatures:
         self.names: tuple[str, ...] = tuple(o.name for o in movables)
         self.n_movable = len(movables)
         self.n_objects = len(movables) + len(locations)
-        ids: dict[tuple[str, object], int] = {}
-        # per movable object: [class, subclass, type, position, state1..state4] feature ids (-1 = none)
+        # per object its (key, value) constraints: class, subclass, type, [position], states
+        keys_per = []
+        for o in movables + locations:
+            ks = [("class", o.cls), ("subclass", o.subclass), ("type", o.type)]
+            if o.relation is not None:
+                ks.append((o.relation, o.container))
+            ks += o.states.items()
+            keys_per.append(ks)
+        flat = [k for ks in keys_per for k in ks]
+        ids: dict[tuple[str, object], int] = {k: i for i, k in enumerate(dict.fromkeys(flat))}  # first-use order
+        # (feature, object) pairs of the membership matrix
+        feat_of = np.fromiter(map(ids.__getitem__, flat), dtype=np.int64, count=len(flat))
+        lens = np.fromiter(map(len, keys_per), dtype=np.int64, count=len(keys_per))
+        obj_of = np.repeat(np.arange(len(keys_per)), lens)
+        starts = np.cumsum(lens) - lens
+        cls_f, sub_f, type_f = feat_of[starts], feat_of[starts + 1], feat_of[starts + 2]
+        self.parent: dict[int, int] = dict(zip(type_f.tolist(), sub_f.tolist()))  # type -> subclass,
+        self.parent.update(zip(sub_f.tolist(), cls_f.tolist()))  # subclass -> class
+        # per movable object: [class, subclass, type, position, state1..state4] feature ids (PAD = none)
         n_states = max((len(o.states) for o in movables), default=0)
         self.max_states = max(n_states, MAX_STATES)
         width = 4 + self.max_states
-        attr_rows: list[list[int]] = []  # built as lists, one array at the end (per-row numpy writes are slow)
-        self.parent: dict[int, int] = {}  # type -> subclass, subclass -> class
-        feat_of: list[int] = []  # (feature, object) pairs of the membership matrix
-        obj_of: list[int] = []
-        get = ids.get
-        for j, o in enumerate(movables + locations):
-            keys = [("class", o.cls), ("subclass", o.subclass), ("type", o.type)]
-            if o.relation is not None:
-                keys.append((o.relation, o.container))
-            keys += o.states.items()
-            row = []
-            for k in keys:
-                i = get(k)
-                if i is None:
-                    i = ids[k] = len(ids)
-                row.append(i)
-            feat_of += row
-            obj_of += [j] * len(row)
-            self.parent[row[2]] = row[1]
-            self.parent[row[1]] = row[0]
-            if j < self.n_movable:
-                if o.relation is not None:
-                    r = row[:]
-                else:
-                    r = row[:3] + [-1] + row[3:]
-                attr_rows.append(r + [-1] * (width - len(r)))
+        has_pos = np.array([o.relation is not None for o in movables + locations] or [False])
+        slot = np.arange(len(flat)) - starts[obj_of]
+        slot = slot + ((slot >= 3) & ~has_pos[obj_of])  # no position: states start one column later
         kinds = [_KIND.get(k, STATE) for k, _ in ids]
         member = np.zeros((len(ids) + 1, self.n_objects), dtype=bool)
         member[feat_of, obj_of] = True
@@ -87,15 +81,18 @@ class WorldFeatures:
         member[self.pad] = True
         self.member = member
         self.packed = np.packbits(member, axis=1, bitorder="little")
-        attrs = np.array(attr_rows, dtype=np.int64).reshape(self.n_movable, width)
-        self.attrs = np.where(attrs < 0, self.pad, attrs)
+        attrs = np.full((self.n_movable, width), self.pad, dtype=np.int64)
+        mov = obj_of < self.n_movable
+        attrs[obj_of[mov], slot[mov]] = feat_of[mov]
+        self.attrs = attrs
         self.index = {n: i for i, n in enumerate(self.names)}
         anc = np.full((self.n_features + 1, 2), self.pad, dtype=np.int64)  # (subclass, class) above a feature
-        for f, p in self.parent.items():
-            if self.kind[f] == TYPE:
-                anc[f] = (p, self.parent[p])
-            elif self.kind[f] == SUBCLASS:
-                anc[f, 1] = p
+        parent = self.parent
+        types = [f for f in parent if kinds[f] == TYPE]
+        subclasses = [f for f in parent if kinds[f] == SUBCLASS]
+        anc[types, 0] = [parent[f] for f in types]
+        anc[types, 1] = [parent[parent[f]] for f in types]
+        anc[subclasses, 1] = [parent[f] for f in subclasses]
         self.ancestors = anc
 
     def extension_packed(self, rows: np.ndarray) -> np.ndarray:
