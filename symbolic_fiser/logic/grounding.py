@@ -19,6 +19,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 from functools import lru_cache
+from operator import itemgetter
 from typing import Iterable
 
 from ..world import World
@@ -245,20 +246,30 @@ def ground(template: Template, world: World, domain=None, _made: dict | None = N
     # per component: every filling with the sub-goals it makes (built once per filling)
     parts = []
     offset = 0
+    made = _made if _made is not None else {}
     for comp in plan.components:
         nvars = sum(len(g.variables) for g in comp.groups)
+        # per sub-goal of the component: where its subject and target come from (a slot value or a constant)
+        specs = []
+        for k in comp.patterns:
+            p = plan.patterns[k]
+            sv, tv = plan.subj_var[k], plan.tgt_var[k]
+            ctarget, ttype = _const_target(p)
+            specs.append((p, None if sv is None else sv - offset, None if tv is None else tv - offset,
+                          p.subject, ctarget, ttype, p.quantifier, p.relation, p.target_closed))
         choices = []
         for values in _fillings(comp, candidates):
             sgs, keys = [], []
-            for k in comp.patterns:
-                p = plan.patterns[k]
-                sv, tv = plan.subj_var[k], plan.tgt_var[k]
-                ctarget, ttype = _const_target(p)
-                subject = values[sv - offset] if sv is not None else p.subject
-                target = values[tv - offset] if tv is not None else ctarget
-                sg, key = _make_subgoal(p, subject, target, ttype, _made)
-                sgs.append(sg)
-                keys.append(key)
+            for p, si, ti, subject, target, ttype, q, rel, closed in specs:
+                if si is not None:
+                    subject = values[si]
+                if ti is not None:
+                    target = values[ti]
+                made_sg = made.get((q, subject, rel, target, ttype, closed))  # `_make_subgoal`'s memo
+                if made_sg is None:
+                    made_sg = _make_subgoal(p, subject, target, ttype, made)
+                sgs.append(made_sg[0])
+                keys.append(made_sg[1])
             choices.append((tuple(sgs), keys, values))
         if not choices:
             return []
@@ -271,32 +282,43 @@ def ground(template: Template, world: World, domain=None, _made: dict | None = N
         sg, key = _make_subgoal(p, p.subject, ctarget, ttype, _made)
         fixed_sgs.append(sg)
         fixed_keys.append(key)
-    fixed = (tuple(fixed_sgs), fixed_keys, ())
     prefix = f"{template.id}: "
     out: dict[str, GroundedGoal] = {}
     tid, tname, labels, order = template.id, template.name, plan.labels, plan.order
+    reorder = None if order is None else (itemgetter(*order) if len(order) > 1 else None)
+    fixed_sgs = tuple(fixed_sgs)
     if not parts:
-        combos = [(fixed,)]
-    elif len(parts) == 1:
-        combos = ((c, fixed) for c in parts[0])
+        parts = [[(fixed_sgs, fixed_keys, ())]]
+    elif fixed_sgs:  # the slot-free sub-goals go with every choice of the last component: join them once
+        parts[-1] = [(s_ + fixed_sgs, k_ + fixed_keys, v_) for s_, k_, v_ in parts[-1]]
+    # one goal per combination of component choices: its sub-goals, their keys and the slot values, in
+    # component order (then put back in template order); the key is made first, to skip repeats cheaply
+    if len(parts) == 1:
+        combos = ((c,) for c in parts[0])
     else:
-        combos = (c + (fixed,) for c in itertools.product(*parts))
+        combos = itertools.product(*parts)
     for combo in combos:
-        if len(combo) == 2:
+        if len(combo) == 1:
+            sgs, keys, values = combo[0]
+            keys = sorted(keys)
+        elif len(combo) == 2:
             (s1, k1, v1), (s2, k2, v2) = combo
-            sgs, keys, values = s1 + s2, k1 + k2, v1 + v2
+            keys = k1 + k2
+            keys.sort()
+            sgs, values = s1 + s2, v1 + v2
         else:
             sgs, keys, values = (), [], ()
             for s_, k_, v_ in combo:
                 sgs += s_
                 keys += k_
                 values += v_
-        keys.sort()
+            keys.sort()
         key = prefix + " & ".join(keys)
-        if key not in out:
-            if order is not None:
-                sgs = tuple(sgs[i] for i in order)
-            out[key] = GroundedGoal(tid, tname, sgs, key, labels, values)
+        if key in out:
+            continue
+        if reorder is not None:
+            sgs = reorder(sgs)
+        out[key] = GroundedGoal(tid, tname, sgs, key, labels, values)
     return list(out.values())
 
 
