@@ -24,7 +24,7 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from ..world import World
-from .meanings import MeaningSpace, WorldFeatures, meaning_priors, mixture_prior
+from .meanings import MeaningSpace, WorldFeatures, mixture_from_pairs, prior_pairs, priors_from_pairs
 from .parser import SentenceError, parse_sentence
 from .rsa import ALPHA, DEPTH, Pragmatics
 from .semantics import literal_objects
@@ -147,7 +147,12 @@ def listen(utterance: Utterance | str, world: World,
     used = [mixture[i] for i in live]
     generators = set().union(*(r.keys() for _, r in used)) if used else set()
     space = MeaningSpace(world, generators=generators, features=fx)
-    prior_m = mixture_prior(space, used) if len(space) else np.zeros(0)
+    # P(m | g) of the goals, sparse: made once, for the mixture prior and the per-goal speakers
+    pairs = prior_pairs(space, [r for _, r in used]) if len(space) and used else None
+    if pairs is not None:
+        prior_m = mixture_from_pairs([w for w, _ in used], pairs, len(space))
+    else:
+        prior_m = np.zeros(len(space))
     if min_prior > 0 and prior_m.sum() > 0:
         prior_m = np.where(prior_m >= min_prior, prior_m, 0.0)
         prior_m /= prior_m.sum()
@@ -177,7 +182,7 @@ def listen(utterance: Utterance | str, world: World,
     else:
         serve = None if serving is None else [serving[i] for i in live]
         pr, goal_posterior = _per_goal(space, used, live, len(mixture), utterance, alpha, depth, max_goals,
-                                       serve)
+                                       serve, pairs)
     if pr.sum() <= 0:
         pr = lit
     ext = space.extension.T.astype(np.float64)  # N × M
@@ -190,9 +195,10 @@ def listen(utterance: Utterance | str, world: World,
 
 
 def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,
-              max_goals: int, serving=None):
+              max_goals: int, serving=None, pairs=None):
     """Σ_g w_g P(m | g) S^g(u | m) over the heaviest goals, normalised; and P(g | obs, u). `serving` (aligned
-    with `used`): per goal the objects a meaning's first object must be among (None: no mask)."""
+    with `used`): per goal the objects a meaning's first object must be among (None: no mask). `pairs`: the
+    goals' `prior_pairs` if already made."""
     first = None
     if serving is not None and len(space):
         ext = np.asarray(space.extension, dtype=bool)
@@ -200,7 +206,9 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
         snames = list(space.names)
         sindex = space.features.index  # name -> position in space.names
     w = np.array([float(wt) for wt, _ in used])
-    P = meaning_priors(space, [r for _, r in used])
+    if pairs is None:
+        pairs = prior_pairs(space, [r for _, r in used])
+    P = priors_from_pairs(pairs, len(used), len(space))
     order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
     joint = np.zeros(len(space))
     evidence = np.zeros(n_goals)

@@ -251,8 +251,14 @@ def prior_pairs(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]]
 def meaning_priors(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]],
                    beta: float = BETA, key_cost: float = KEY_COST, threshold: float = THRESHOLD) -> np.ndarray:
     """P(m | g) for several goals at once: (G × M). A goal with no possible meaning gets a row of zeros."""
-    out = np.zeros((len(rewards_list), len(space)))
-    gi, mi, p = prior_pairs(space, rewards_list, beta, key_cost, threshold)
+    return priors_from_pairs(prior_pairs(space, rewards_list, beta, key_cost, threshold), len(rewards_list),
+                             len(space))
+
+
+def priors_from_pairs(pairs, n_goals: int, n_meanings: int) -> np.ndarray:
+    """`prior_pairs`' (goal, meaning, p) as the dense (G × M) table of `meaning_priors`."""
+    out = np.zeros((n_goals, n_meanings))
+    gi, mi, p = pairs
     out[gi, mi] = p
     return out
 
@@ -269,11 +275,17 @@ def mixture_prior(space: MeaningSpace, mixture: Sequence[tuple[float, Mapping[st
     """Σ_g w_g · P(m | g), normalised over the goals that have a possible meaning. Shape (M,)."""
     if not mixture:
         return np.zeros(len(space))
-    w = np.array([float(wt) for wt, _ in mixture])
-    gi, mi, p = prior_pairs(space, [r for _, r in mixture], **kw)
+    return mixture_from_pairs([wt for wt, _ in mixture], prior_pairs(space, [r for _, r in mixture], **kw),
+                              len(space))
+
+
+def mixture_from_pairs(weights: Sequence[float], pairs, n_meanings: int) -> np.ndarray:
+    """`mixture_prior` from the goals' weights and their `prior_pairs`."""
+    w = np.array([float(wt) for wt in weights])
+    gi, mi, p = pairs
     has = np.zeros(len(w), dtype=bool)
     has[gi] = True
     w = np.where(has, w, 0.0)
     if w.sum() <= 0:
-        return np.zeros(len(space))
-    return np.bincount(mi, weights=(w / w.sum())[gi] * p, minlength=len(space))
+        return np.zeros(n_meanings)
+    return np.bincount(mi, weights=(w / w.sum())[gi] * p, minlength=n_meanings)

@@ -161,12 +161,15 @@ class CostModel:
         if not needed:
             return 0
         opens = set(tclosed)
-        total = 0
+        away = 0
+        cached = self._fetch.get  # `fetch`, its cache hit inlined: this runs per (sub-goal, target, object)
         for x in needed:
-            f = self.fetch(x)
-            opens |= f.closed
-            total += 2 + 2 * int(f.location != target_loc)  # from the target and back, pick, put
-        return total + len(opens)
+            f = cached(x) or self.fetch(x)
+            if f.closed:
+                opens |= f.closed
+            if f.location != target_loc:
+                away += 1
+        return 2 * len(needed) + 2 * away + len(opens)  # from the target and back, pick, put; opens
 
     def of_type(self, type_: str) -> list[str]:
         return self._by_type.get(type_, [])
