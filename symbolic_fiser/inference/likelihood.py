@@ -281,13 +281,22 @@ def _cutoff_prob(traj: Trajectory, remaining: int, cfg: ModelConfig, blocked: bo
     [⌊(L−4)/2⌋, L−5] and the human stops at the first allowed position ≥ s, so n is hit by the s in
     (previous allowed position, n]. `blocked`: the previous empty-handed position (just before the trailing walk)
     was not allowed, because that walk starts a new ∀ sub-goal."""
+    return _cutoff_probs(traj, [remaining], cfg, blocked)[remaining]
+
+
+def _cutoff_probs(traj: Trajectory, remaining, cfg: ModelConfig, blocked: bool = False) -> dict[int, float]:
+    """`_cutoff_prob` for each of the values `remaining` (ints), as {value: P}."""
     n = traj.n
     empty = [m for m in range(n) if traj.hand_empty[m]]
     if blocked and empty and empty[-1] == n - 1:
         empty = empty[:-1]
     prev = max(empty, default=-1)
-    total = 0.0
     weights = dict(cfg.cutoff_kernel)
+    return {r: _cutoff_at(n, prev, r, weights, cfg) for r in remaining}
+
+
+def _cutoff_at(n: int, prev: int, remaining: int, weights: dict, cfg: ModelConfig) -> float:
+    total = 0.0
     for d, wgt in weights.items():
         L = n + max(0, remaining + d)
         lo = int((L - 4) / 2)
@@ -504,11 +513,13 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if cfg.cutoff:
         plan = np.array([c.plan if not c.satisfied else 0 for c in states.costs(n)] or [0])
         remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
-        free = {r: _cutoff_prob(traj, int(r), cfg) for r in np.unique(remaining)}
-        p_cut = np.array([free[r] for r in remaining])
+        uniq, which = np.unique(remaining, return_inverse=True)  # a few distinct plan lengths
+        values = [int(r) for r in uniq]
+        free = _cutoff_probs(traj, values, cfg)
+        p_cut = np.array([free[r] for r in values])[which.reshape(-1)]
         if k < n - 1:
-            blocked = {r: _cutoff_prob(traj, int(r), cfg, blocked=True) for r in np.unique(remaining)}
-            p_b = np.array([blocked[r] for r in remaining])
+            blocked = _cutoff_probs(traj, values, cfg, blocked=True)
+            p_b = np.array([blocked[r] for r in values])[which.reshape(-1)]
             n_forall = (unsat_f & ~idx.gather(idx.exists, False)).sum(axis=1)
             p_all = n_forall / np.maximum(1, unsat_f.sum(axis=1))
             p_cut = np.where(completed, p_all * p_b + (1 - p_all) * p_cut, p_cut)
