@@ -158,7 +158,8 @@ def listen(utterance: Utterance | str, world: World,
         prior_m /= prior_m.sum()
     prior_o = space.extension.T.astype(np.float64) @ prior_m if len(space) else np.zeros(n)
 
-    prag = Pragmatics(space, prior_m, alpha, depth)
+    known: dict = {}  # utterance sets by kept meanings: shared with the per-goal speakers that keep the same
+    prag = Pragmatics(space, prior_m, alpha, depth, known)
     us = prag.utterances
     found = _readings_found(utterance, us)
     if not found:
@@ -182,7 +183,7 @@ def listen(utterance: Utterance | str, world: World,
     else:
         serve = None if serving is None else [serving[i] for i in live]
         pr, goal_posterior = _per_goal(space, used, live, len(mixture), utterance, alpha, depth, max_goals,
-                                       serve, pairs)
+                                       serve, pairs, known)
     if pr.sum() <= 0:
         pr = lit
     ext = space.extension.T.astype(np.float64)  # N × M
@@ -195,10 +196,10 @@ def listen(utterance: Utterance | str, world: World,
 
 
 def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,
-              max_goals: int, serving=None, pairs=None):
+              max_goals: int, serving=None, pairs=None, known=None):
     """Σ_g w_g P(m | g) S^g(u | m) over the heaviest goals, normalised; and P(g | obs, u). `serving` (aligned
     with `used`): per goal the objects a meaning's first object must be among (None: no mask). `pairs`: the
-    goals' `prior_pairs` if already made."""
+    goals' `prior_pairs` if already made; `known`: utterance sets already made (see `Pragmatics`)."""
     first = None
     if serving is not None and len(space):
         ext = np.asarray(space.extension, dtype=bool)
@@ -216,7 +217,7 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
     for g in order:
         key = P[g].tobytes()
         if key not in contexts:
-            contexts[key] = Pragmatics(space, P[g], alpha, depth)
+            contexts[key] = Pragmatics(space, P[g], alpha, depth, known)
         prag = contexts[key]
         cols = _readings_found(utterance, prag.utterances)
         if not cols:

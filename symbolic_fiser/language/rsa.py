@@ -266,7 +266,11 @@ class UtteranceSet:
 class Pragmatics:
     """The RSA context of one prior over a meaning space: kept meanings, their utterances, the tables."""
 
-    def __init__(self, space: MeaningSpace, prior: np.ndarray, alpha: float = ALPHA, depth: int = DEPTH):
+    def __init__(self, space: MeaningSpace, prior: np.ndarray, alpha: float = ALPHA, depth: int = DEPTH,
+                 known: "dict[bytes, UtteranceSet] | None" = None):
+        """`known`: utterance sets already made over `space`, by their meanings' bytes (an utterance set
+        depends on the space and the kept meanings only, not on the prior's values); the one made here is
+        added to it."""
         self.space = space
         self.alpha = alpha
         self.depth = depth
@@ -274,7 +278,13 @@ class Pragmatics:
         self.kept = np.flatnonzero(prior > 0)
         p = prior[self.kept]
         self.prior = p / p.sum() if p.sum() > 0 else p
-        self.utterances = UtteranceSet(space, self.kept)
+        key = self.kept.tobytes()
+        us = known.get(key) if known is not None else None
+        if us is None:
+            us = UtteranceSet(space, self.kept)
+            if known is not None:
+                known[key] = us
+        self.utterances = us
 
     @cached_property
     def tables(self) -> RSATables:
