@@ -142,7 +142,7 @@ class World:
         w._objects = self._objects  # shared: never mutated
         w.human_at = self.human_at if at is ... else at
         w.human_holding = self.human_holding if holding is ... else holding
-        for key in ("_by_type", "_children", "locations", "movables"):  # they depend on the objects only
+        for key in ("_by_type", "_by_subclass", "_children", "locations", "movables"):  # the objects' only
             if key in self.__dict__:
                 w.__dict__[key] = self.__dict__[key]
         return w
@@ -200,8 +200,17 @@ class World:
     def of_type(self, type_: str) -> list[str]:
         return list(self._by_type.get(type_, ()))
 
+    @cached_property
+    def _by_subclass(self) -> dict[str, list[str]]:
+        out: dict[str, list[str]] = {}
+        for o in self:
+            if not o.is_location:
+                out.setdefault(o.subclass, []).append(o.name)
+        return out
+
     def of_subclass(self, subclass: str) -> list[str]:
-        return [o.name for o in self if o.subclass == subclass and not o.is_location]
+        """Non-location objects of a subclass, in world order."""
+        return list(self._by_subclass.get(subclass, ()))
 
     def of_class(self, cls: str) -> list[str]:
         return [o.name for o in self if o.cls == cls]
