@@ -328,9 +328,11 @@ class GoalIndex:
         objs = np.fromiter(map(id, flat), dtype=np.int64, count=len(flat))
         _, first, inverse = np.unique(objs, return_index=True, return_inverse=True)
         ids: dict = {}
-        sid_of_obj = np.empty(len(first), dtype=np.int64)
-        for u in np.argsort(first, kind="stable"):
-            sid_of_obj[u] = ids.setdefault(flat[first[u]], len(ids))
+        sid_list = [0] * len(first)
+        first_l = first.tolist()  # plain ints: indexing a list with numpy scalars is slow
+        for u in np.argsort(first, kind="stable").tolist():
+            sid_list[u] = ids.setdefault(flat[first_l[u]], len(ids))
+        sid_of_obj = np.array(sid_list, dtype=np.int64)
         self.subgoals = list(ids)
         k = max(int(lens.max(initial=1)), 1)
         self.G = np.full((len(goals), k), -1, dtype=np.int64)
