@@ -72,6 +72,27 @@ class GroundedGoal:
         return " and ".join(format_subgoal(s) for s in self.subgoals)
 
 
+# Fast construction, as `world.make_obj`: the frozen dataclass __init__ goes through object.__setattr__ once per
+# field; a scene grounds ~700 goals, so `ground` sets the slots directly (same object, about half the cost).
+_new_goal = object.__new__
+_goal_setters = tuple(GroundedGoal.__dict__[f].__set__
+                      for f in ("template_id", "name", "subgoals", "key", "slot_labels", "slot_values"))
+
+
+def _make_goal(template_id: int, name: str, subgoals: tuple, key: str, slot_labels: tuple,
+               slot_values: tuple) -> GroundedGoal:
+    """``GroundedGoal(...)`` without the frozen-dataclass overhead."""
+    g = _new_goal(GroundedGoal)
+    s_tid, s_name, s_subgoals, s_key, s_labels, s_values = _goal_setters
+    s_tid(g, template_id)
+    s_name(g, name)
+    s_subgoals(g, subgoals)
+    s_key(g, key)
+    s_labels(g, slot_labels)
+    s_values(g, slot_values)
+    return g
+
+
 # -- per-template plan (cached: templates are immutable) -----------------------------------------------------
 #
 # A template's slots are its variables: ("S", subclass, k) for a subclass slot, ("O", type, letter) for an object
@@ -318,7 +339,7 @@ def ground(template: Template, world: World, domain=None, _made: dict | None = N
             continue
         if reorder is not None:
             sgs = reorder(sgs)
-        out[key] = GroundedGoal(tid, tname, sgs, key, labels, values)
+        out[key] = _make_goal(tid, tname, sgs, key, labels, values)
     return list(out.values())
 
 
