@@ -92,3 +92,18 @@ def test_explain_with_a_privileged_or_goalless_agent_and_a_bad_name(capsys):
     assert rep["listener"] is None and rep["decision"]["target"]
     assert main(["explain", str(EPISODE), "--agent", "nosuch"]) == 2
     assert "unknown agent 'nosuch'" in capsys.readouterr().err
+
+
+@needs_dev
+@needs_goals
+def test_explain_shows_the_rerankers_gate_and_the_symbolic_side(capsys):
+    pytest.importorskip("symbolic_fiser.language.reranker")
+    from symbolic_fiser.cli import main
+    assert main(["explain", str(EPISODE), "--agent", "fiser-rerank", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    rr = rep["decision"]["reranker"]
+    assert rr["reason"] and rr["table"]
+    assert rep["listener"]["table"], "fiser's listener table travels with the reranker's decision"
+    assert rep["sentence"]["qsvo"]
+    assert main(["explain", str(EPISODE), "--agent", "fiser-rerank"]) == 0
+    assert "the symbolic choice" in capsys.readouterr().out

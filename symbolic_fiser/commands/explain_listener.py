@@ -78,9 +78,17 @@ def decision_section(ctx) -> dict:
         lines.append(f"  {'candidate':<24} {value:>8} {'plan length':>12}")
         for r in rows:
             lines.append(f"  {r['object']:<24} {r.get(value, 0.0):8.3f} {str(r.get('plan_length')):>12}")
+    rr = d.info.get("reranker")
+    if rr:
+        sym = d.info.get("symbolic_decision") or {}
+        lines.append(f"reranker: {'overrode' if rr.get('changed') else 'kept'} the symbolic choice "
+                     f"{sym.get('target', '?')}: {rr.get('reason', '')}")
+        lines.append(f"  {'candidate':<24} {'p':>8} {'symbolic rank':>14}")
+        for r in rr.get("table", []):
+            lines.append(f"  {r['object']:<24} {r['p']:8.3f} {r['symbolic_rank']:>14}")
     lines.append("robot: " + ("; ".join(d.actions) if d.actions else f"(no plan: {d.info.get('reason', '?')})"))
     return {"title": "Decision", "lines": lines,
-            "data": {"target": d.target, "actions": list(d.actions), "why": why}}
+            "data": {"target": d.target, "actions": list(d.actions), "why": why, "reranker": rr}}
 
 
 _present = {name for name, _ in explain.SECTIONS}

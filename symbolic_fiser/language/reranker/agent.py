@@ -90,4 +90,7 @@ class RerankAgent:
             "symbolic": conf.to_info(),
             "table": [{"object": cands[i].name, "p": round(float(probs[i]), 4), "symbolic_rank": int(i)}
                       for i in order[:self.top_k_info]]}}
+        if sym_info:  # what the symbolic side saw and chose, for explain and the plan metrics
+            info.update({k: sym_info[k] for k in ("plan", "listener", "task") if k in sym_info})
+            info["symbolic_decision"] = dict(sym_info.get("decision") or {}, target=cands[0].name)
         return Decision(plan.actions if plan else [], target, info)
