@@ -316,7 +316,8 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
         p_useful=p_useful, plan_length=plan_lengths, expected_success=expected, context=context)
 
 
-def _entropy(ps: Sequence[float]) -> float:
+def entropy(ps: Sequence[float]) -> float:
+    """Entropy (nats) of the distribution proportional to the positive values of `ps` (0 when there are none)."""
     z = float(sum(p for p in ps if p > 0))
     if z <= 0:
         return 0.0
@@ -345,7 +346,7 @@ def decision_features(info: Mapping | None, first: str | None) -> tuple[dict[str
     if plan_ps:
         ctx["goal_top"] = max(plan_ps)
         rest = max(0.0, 1.0 - sum(plan_ps))
-        ctx["goal_entropy"] = _entropy(plan_ps + [rest])
+        ctx["goal_entropy"] = entropy(plan_ps + [rest])
     heard = [float(g["p"]) for g in (info.get("task") or {}).get("top_goals") or []]
     if heard:
         ctx["heard_goal_top"] = max(heard)

@@ -7,11 +7,10 @@ sentence). Nothing here is learned: these are the numbers the symbolic stages al
 """
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass
 from typing import Mapping, Sequence
 
-from .data import F_LISTENER_PROB, F_LISTENER_RATIO, F_PARSE_FAILED, Candidate
+from .data import F_LISTENER_PROB, F_LISTENER_RATIO, F_PARSE_FAILED, Candidate, entropy, decision_features
 
 
 @dataclass(frozen=True)
@@ -30,13 +29,6 @@ class SymbolicConfidence:
         return {k: (round(v, 4) if isinstance(v, float) else v) for k, v in asdict(self).items()}
 
 
-def _entropy(ps: Sequence[float]) -> float:
-    z = float(sum(p for p in ps if p > 0))
-    if z <= 0:
-        return 0.0
-    return float(-sum((p / z) * math.log(p / z) for p in ps if p > 0))
-
-
 def confidence(candidates: Sequence[Candidate], info: Mapping | None = None) -> SymbolicConfidence:
     """The confidence signals for `candidates[0]` (the symbolic choice); `info` is the symbolic agent's
     ``Decision.info`` (optional: the expected-success and goal signals are None without it)."""
@@ -45,19 +37,15 @@ def confidence(candidates: Sequence[Candidate], info: Mapping | None = None) -> 
     f = candidates[0].features
     exp = gap = top = ent = None
     info = info or {}
-    decision = info.get("decision") or {}
     # only fiser's expected-success rule reports values; its fall-back (`choose`) reports listener scores only
-    ties = [r for r in decision.get("near_ties") or [] if "value" in r]
     first = candidates[0].name
-    mine = [float(r["value"]) for r in ties if r.get("object") == first]
-    if mine:
-        exp = mine[0]
-        others = [float(r["value"]) for r in ties if r.get("object") != first]
-        gap = exp - max(others) if others else exp
+    expected, context = decision_features(info, first)
+    if first in expected:
+        exp, gap = expected[first], context["expected_gap"]
     gp = (info.get("listener") or {}).get("goal_posterior")
     if gp:
         top = float(max(gp))
-        ent = _entropy([float(x) for x in gp])
+        ent = entropy([float(x) for x in gp])
     return SymbolicConfidence(listener_prob=float(f[F_LISTENER_PROB]), listener_ratio=float(f[F_LISTENER_RATIO]),
                               parse_failed=bool(f[F_PARSE_FAILED] > 0.5), expected_success=exp, expected_gap=gap,
                               goal_top=top, goal_entropy=ent)
