@@ -32,7 +32,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from symbolic_fiser import logic  # noqa: E402
 from symbolic_fiser.agents.registry import get  # noqa: E402
-from symbolic_fiser.agents.fiser import tied_goals  # noqa: E402
+from symbolic_fiser.agents.fiser import tied_goals, true_goal_index  # noqa: E402
 from symbolic_fiser.episode import load_episode  # noqa: E402
 from symbolic_fiser.inference import infer_goals  # noqa: E402
 
@@ -72,9 +72,11 @@ def main(argv=None) -> int:
         best = max(mass, key=mass.get)
         r["top1_post"] = float(best == true_goal)
         calib.append((mass[best], best == true_goal))
-        idx = [i for i, g in enumerate(post.goals) if frozenset(g.subgoals) == true_goal]
-        if idx:
-            i = idx[0]
+        try:
+            i = true_goal_index(post, truth)
+        except ValueError:
+            i = None
+        if i is not None:
             point = np.zeros(len(post.goals))
             point[i] = 1.0
             on_true = post.reweighted(point)

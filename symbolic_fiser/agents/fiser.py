@@ -193,13 +193,20 @@ class ListenerAgent:
         return self._domain
 
     def context(self, observation, truth) -> tuple[list, dict, Any]:
-        """The listener's context: [(weight, rewards)], the info it adds, and the posterior (or None)."""
+        """The listener's context: [(weight, rewards)], the info it adds, (posterior, goals kept, owner of each
+        component) or None, and per component the objects serving its goal (None: no mask)."""
         post = infer_goals(observation, self.domain, **self.plan_config)
-        keep = context_goals(post)
+        keep, info = self.select_goals(post, truth)
         mixture, owner = context_components(post, keep)
-        serve = {k: serving_objects(post.model, post.goals[i]) for k, i in enumerate(keep)}
-        serving = [serve[k] for k in owner] if self.mask_serving else None
-        return mixture, {"plan": plan_digest(post)}, (post, keep, owner), serving
+        serving = None
+        if self.mask_serving:
+            serve = [serving_objects(post.model, post.goals[i]) for i in keep]
+            serving = [serve[k] for k in owner]
+        return mixture, info, (post, keep, owner), serving
+
+    def select_goals(self, posterior, truth) -> tuple[list[int], dict]:
+        """The goals (indices into the posterior) the listener's context keeps, and the info they add."""
+        return context_goals(posterior), {"plan": plan_digest(posterior)}
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
@@ -270,6 +277,19 @@ class GoalOracleAgent(ListenerAgent):
 TIE_NATS = 1e-6
 
 
+def true_goal_index(posterior, truth) -> int:
+    """Index of the episode's true goal (`truth.goal`) among the posterior's grounded goals (privileged use:
+    oracles and evaluation). ValueError when the truth has no goal or it is not among the groundings."""
+    if truth is None or truth.goal is None:
+        raise ValueError("the episode's true goal is needed")
+    from ..logic import read_benchmark_goal
+    true = frozenset(read_benchmark_goal(truth.goal))
+    for i, g in enumerate(posterior.goals):
+        if frozenset(g.subgoals) == true:
+            return i
+    raise ValueError("the true goal is not among the grounded goals")
+
+
 def tied_goals(posterior, index: int, tol: float = TIE_NATS) -> list[int]:
     """Indices of the goals the actions cannot tell apart from goal `index`: the same log prior plus
     log-likelihood under the plan-recognition model (most often the same template with another filling of a
@@ -291,17 +311,7 @@ class TiedGoalOracleAgent(ListenerAgent):
     name = "tied-goal-oracle"
     privileged = True
 
-    def context(self, observation, truth):
-        if truth is None or truth.goal is None:
-            raise ValueError("the tied-goal-oracle agent needs the episode's true goal")
-        from ..logic import read_benchmark_goal
-        post = infer_goals(observation, self.domain, **self.plan_config)
-        true = frozenset(read_benchmark_goal(truth.goal))
-        found = [i for i, g in enumerate(post.goals) if frozenset(g.subgoals) == true]
-        if not found:
-            raise ValueError("the true goal is not among the grounded goals")
-        keep = tied_goals(post, found[0])
-        keep = [found[0]] + [i for i in keep if i != found[0]]
-        mixture, owner = context_components(post, keep)
-        serve = {k: serving_objects(post.model, post.goals[i]) for k, i in enumerate(keep)}
-        return mixture, {"tied_goals": len(keep)}, (post, keep, owner), [serve[k] for k in owner]
+    def select_goals(self, posterior, truth):
+        true = true_goal_index(posterior, truth)
+        keep = [true] + [i for i in tied_goals(posterior, true) if i != true]
+        return keep, {"tied_goals": len(keep)}
