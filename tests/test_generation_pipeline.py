@@ -234,12 +234,12 @@ def test_output_does_not_depend_on_the_hash_seed(tmp_path):
 
 
 def test_fixed_order_is_one_order_for_the_whole_run():
-    from symbolic_fiser.generation.relaxed import fixed_location_order
+    from symbolic_fiser.generation.relaxed import location_order
     w = books_world()
     subs = read_benchmark_goal("(and (forall (?x - phyobj) (or (not (type-book ?x)) (ontop ?x shelf))))")
-    a, b = fixed_location_order(w, subs, 1), fixed_location_order(w, subs, 1)
+    a, b = location_order(w, subs, key=1), location_order(w, subs, key=1)
     assert a == b and sorted(a.values()) == list(range(len(a)))
-    keys = [fixed_location_order(w, subs, k) for k in range(1, 9)]
+    keys = [location_order(w, subs, key=k) for k in range(1, 9)]
     assert len(a) == 5  # bed, cabinet, floor, shelf, table
     assert len({tuple(sorted(o, key=o.get)) for o in keys}) > 1  # another key, another order
     fixed = [dumps(e) for e in generate(None, 3, 5, order_key=1)]

@@ -21,7 +21,7 @@ from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
-from .relaxed import fixed_location_order, location_order
+from .relaxed import location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
 from .text import expert_demo, task_description
@@ -100,12 +100,7 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
         goal = fill_goal(goal_id, w0, rng, gen.domain)
     except GoalNotFillable:
         return None
-    if not gen.quirks:
-        order = None
-    elif gen.order_key is not None:
-        order = fixed_location_order(w0, goal.subgoals, gen.order_key)
-    else:
-        order = location_order(w0, goal.subgoals, rng)
+    order = location_order(w0, goal.subgoals, rng, key=gen.order_key) if gen.quirks else None
     try:
         plan, _ = plan_goal(w0, goal.subgoals, rng, order)
     except NoPlan:

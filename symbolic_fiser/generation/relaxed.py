@@ -370,27 +370,22 @@ def relevant_locations(world: World, subgoals) -> list[str]:
     return sorted(out)
 
 
-def fixed_location_order(world: World, subgoals, key: int) -> dict[str, int]:
-    """`location_order` with the order fixed for a whole run by `key`: each name ranked by a keyed hash, as a
-    set of strings iterates in one process of the benchmark's generator (its string hashing is seeded once per
-    process), so every episode of the run shares the same relative order of any two names."""
-    import hashlib
+def location_order(world: World, subgoals, rng=None, key: int | None = None) -> dict[str, int]:
+    """An order of the goal's relevant locations and of its existential target candidates (the benchmark's
+    operator and grounding orders are a set's order): name -> rank. Random from `rng`; or, with `key`, fixed for
+    a whole run: each name ranked by a hash keyed by `key`, as a set of strings iterates in one process of the
+    benchmark's generator (its string hashing is seeded once per process), so every episode of the run shares
+    the same relative order of any two names."""
+    if key is not None:
+        import hashlib
 
-    def rank(names):
-        h = {n: hashlib.blake2b(f"{key}:{n}".encode(), digest_size=8).digest() for n in names}
-        return {n: r for r, n in enumerate(sorted(names, key=h.__getitem__))}
+        def rank(names):
+            h = {n: hashlib.blake2b(f"{key}:{n}".encode(), digest_size=8).digest() for n in names}
+            return {n: r for r, n in enumerate(sorted(names, key=h.__getitem__))}
+    else:
+        def rank(names):
+            return {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}
 
     out = rank(relevant_locations(world, subgoals))
     out.update(rank(sorted({t for sg in subgoals if sg.target is None for t in sg.candidate_targets(world)})))
-    return out
-
-
-def location_order(world: World, subgoals, rng) -> dict[str, int]:
-    """A random order of the goal's relevant locations and of its existential target candidates (the
-    benchmark's operator and grounding orders are a set's order): name -> rank."""
-    locs = relevant_locations(world, subgoals)
-    out = {locs[i]: r for r, i in enumerate(rng.permutation(len(locs)))}
-    cands = sorted({t for sg in subgoals if sg.target is None for t in sg.candidate_targets(world)})
-    for r, i in enumerate(rng.permutation(len(cands))):
-        out[cands[i]] = r
     return out
