@@ -22,6 +22,8 @@ class Context:
 
 
 Section = Callable[[Context], dict]
+#: The agent whose decision the task-recognition sections show when none is named (`--agent`).
+DEFAULT_AGENT = "fiser"
 SECTIONS: list[tuple[str, Section]] = []
 
 
@@ -135,9 +137,8 @@ def plot(ctx: Context, out: str, k: int = 5) -> None:
 
 
 def run(args) -> int:
-    from ..episode import EpisodeError
-
     from ..agents.registry import names
+    from ..episode import EpisodeError
 
     if args.agent not in names():
         print(f"error: unknown agent {args.agent!r}; known agents: {', '.join(names())}", file=sys.stderr)
@@ -168,7 +169,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("explain", help="step-by-step plan recognition for one episode")
     p.add_argument("episode", help="an episode JSON file")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
-    p.add_argument("--agent", default="fiser",
+    p.add_argument("--agent", default=DEFAULT_AGENT,
                    help="whose decision the listener / sentence / decision sections show (default fiser; a "
                         "privileged agent such as goal-oracle is given the episode's truth, as in eval)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the top goals' posterior over the steps (matplotlib)")

@@ -15,8 +15,7 @@ An agent that leaves no such details (e.g. `heuristic`) gets the decision sectio
 from __future__ import annotations
 
 from . import explain
-
-DEFAULT_AGENT = "fiser"
+from .explain import DEFAULT_AGENT
 
 
 def decision_of(ctx):
@@ -31,18 +30,12 @@ def decision_of(ctx):
     return ctx.extra["decision"]
 
 
-def _utterance(u) -> str:
-    if isinstance(u, dict):
-        return "{" + ", ".join(f"{k}={v}" for k, v in u.items()) + "}" if u else "that"
-    return str(u)
-
-
 def listener_section(ctx) -> dict:
     info = decision_of(ctx).info.get("listener")
     title = f"Listener of {ctx.extra.get('agent', DEFAULT_AGENT)}: P(object ∈ A(m) | sentence, actions)"
     if info is None:
         return {"title": title, "lines": ["(this agent has no listener)"], "data": None}
-    lines = [f"sentence: {ctx.episode.observation.sentence!r} → {_utterance(info['utterance'])}"]
+    lines = [f"sentence: {ctx.episode.observation.sentence!r} → {info['reading']}"]
     if info.get("sentence_error"):
         lines.append(f"UNREADABLE, read as 'that': {info['sentence_error']}")
     lines.append(f"mode: {info['mode']}; {info['n_meanings']} meanings with prior mass, "

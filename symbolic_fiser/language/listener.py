@@ -91,6 +91,7 @@ class ListenerResult:
         """JSON-serialisable summary, for `Decision.info`."""
         return {"utterance": self.utterance.to_dict() if self.utterance.level is not None
                 or self.utterance.category is None else str(self.utterance),
+                "reading": str(self.utterance),  # as printed: "that", "{ontop=tray#0}", ("clean" kept as such)
                 "mode": self.mode, "utterance_index": self.utterance_index,
                 "n_meanings": self.n_meanings, "n_utterances": self.n_utterances,
                 "sentence_error": self.sentence_error,
