@@ -6,7 +6,6 @@ from symbolic_fiser.actions.human import HumanAction
 from symbolic_fiser.agents.fiser import choose
 from symbolic_fiser.agents.registry import entry, get
 from symbolic_fiser.episode import Observation
-from symbolic_fiser.evaluation.loop import simulate
 
 from scenes import tiny_world
 

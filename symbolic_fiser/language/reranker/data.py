@@ -9,7 +9,7 @@ the caller has; it computes the generic features (word overlap with the sentence
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
