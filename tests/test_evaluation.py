@@ -38,7 +38,9 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     assert "<json>" in s["failures"][0]["error"]
     lines = [json.loads(l) for l in out.read_text().splitlines()]
     assert [l["episode"] for l in lines] == sorted(p.name for p in folder.glob("*.json"))
-    assert all(set(l) == {"episode", "actions", "target"} for l in lines)
+    assert all(set(l) == {"episode", "actions", "target", "level", "metrics"} for l in lines)
+    broken = [l for l in lines if l["episode"] == "zz-broken.json"][0]
+    assert broken["level"] is None and broken["metrics"] == {}
     table = capsys.readouterr().out
     assert "success_at_demo" in table and "  all" in table
 

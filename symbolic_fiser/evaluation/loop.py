@@ -60,7 +60,10 @@ class EpisodeRecord:
     decision_info: dict = field(default_factory=dict)
 
     def prediction(self) -> dict:
-        return {"episode": self.episode, "actions": self.actions, "target": self.target}
+        """The agent's output for this episode, with the scores eval gave it (`level` and `metrics` come from the
+        ground truth: they are for `compare` and analysis, never an agent's input)."""
+        return {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
+                "metrics": self.metrics}
 
 
 def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
