@@ -51,10 +51,13 @@ def main(argv=None) -> int:
     ap.add_argument("path")
     ap.add_argument("--limit", type=int)
     ap.add_argument("--json")
+    ap.add_argument("--order-evidence", action="store_true",
+                    help="the agents with ModelConfig.order_evidence on (reward tables' orders weighted by the actions)")
     args = ap.parse_args(argv)
     files = sorted(Path(args.path).glob("*.json"))[: args.limit]
     domain = logic.load_domain()
-    fiser, tied, oracle = get("fiser"), get("tied-goal-oracle"), get("goal-oracle")
+    opts = {"order_evidence": True} if args.order_evidence else {}
+    fiser, tied, oracle = get("fiser", **opts), get("tied-goal-oracle", **opts), get("goal-oracle", **opts)
     rows = defaultdict(lambda: defaultdict(list))
     calib = []
     for f in files:

@@ -17,12 +17,16 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from typing import Any, Sequence
 
 import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..inference.likelihood import Trajectory
+from ..inference.order_evidence import order_loglik
+from ..inference.posterior import _config
 from ..inference.rewards import ORDER_SAMPLES, generator_rewards
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
@@ -117,8 +121,9 @@ def context_components(posterior, keep: Sequence[int]) -> tuple[list, list[int]]
     mixture, owner = [], []
     for k, i in enumerate(keep):
         wg = float(posterior.probs[i]) / total
-        samples = ORDER_SAMPLES if wg >= FEW_ORDERS_BELOW else 2  # light goals: fewer location orders
-        for wc, rewards in posterior.reward_mixture(posterior.goals[i], samples).components:
+        heavy = wg >= FEW_ORDERS_BELOW
+        samples = ORDER_SAMPLES if heavy else 2  # light goals: fewer location orders (and no order evidence)
+        for wc, rewards in posterior.reward_mixture(posterior.goals[i], samples, evidence=heavy).components:
             mixture.append((wg * wc, {x: float(v) for x, v in rewards.items()}))
             owner.append(k)
     return mixture, owner
@@ -234,6 +239,15 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
+@register("fiser-order", description="fiser with ModelConfig.order_evidence on: the reward tables' location "
+          "orders weighted by how well each explains the human's actions")
+class FiserOrderAgent(ListenerAgent):
+    name = "fiser-order"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"order_evidence": True, **plan_config})
+
+
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
 class FiserMixtureAgent(ListenerAgent):
     name = "fiser-mixture"
@@ -267,10 +281,25 @@ class GoalOracleAgent(ListenerAgent):
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         remaining = CostModel(observation.world).plan_cost(goal)
-        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining)
+        cfg = _config(self.plan_config)
+        ev = None
+        if cfg.order_evidence:  # weight the orders by the human's actions, as fiser does
+            traj = Trajectory(observation)
+            ev = partial(order_loglik, traj, goal.subgoals, beta=cfg.order_beta)
+        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining,
+                                evidence=ev)
         serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
+
+
+@register("goal-oracle-order", privileged=True,
+          description="goal-oracle with ModelConfig.order_evidence on (the true goal's orders weighted by the actions)")
+class GoalOracleOrderAgent(GoalOracleAgent):
+    name = "goal-oracle-order"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"order_evidence": True, **plan_config})
 
 
 #: Two goals are "tied" when their prior + log-likelihood of the actions differ by less than this (nats).

@@ -49,6 +49,10 @@ class ModelConfig:
     choice: str = "ff"
     choice_beta: float = 2.0  # rationality of the "ff" choice (per unit of f)
     g_weight: float = 0.7  # the human's A* weight on the cost so far (spec section 5 step 3)
+    # weight the reward tables' sampled location orders by how well each explains the human's actions
+    # (`inference.order_evidence`), for the goals the agent gives enough weight; False: equal weights
+    order_evidence: bool = False
+    order_beta: float = 2.0  # rationality of the human's step choice under an order (per unit of relaxed cost)
 
 
 class Trajectory:

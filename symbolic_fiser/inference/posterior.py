@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field, fields, replace
+from functools import partial
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -10,6 +11,7 @@ import numpy as np
 from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
+from .order_evidence import order_loglik
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
@@ -36,6 +38,7 @@ class GoalPosterior:
     config: ModelConfig
     model: CostModel = field(repr=False)  # cost facts of the current world
     initial_world: Any = field(default=None, repr=False)  # the world before the human acted
+    trajectory: Any = field(default=None, repr=False)  # the `Trajectory` of the actions (for order evidence)
     _cache: dict = field(default_factory=dict, repr=False)
 
     def _handover(self, goal) -> dict[str, int]:
@@ -75,11 +78,14 @@ class GoalPosterior:
         useful for `goal` (its hand-over does not raise that cost). Objects not listed are not useful."""
         return {k: float(v) for k, v in self._handover(goal).items()}
 
-    def reward_mixture(self, goal, samples: int = ORDER_SAMPLES):
+    def reward_mixture(self, goal, samples: int = ORDER_SAMPLES, evidence: bool = True):
         """The generator's own rewards for `goal` (`inference.rewards.generator_rewards`): a mixture over the
         unknown location order of its relaxed-cost quirks, [(weight, {name: reward})]. Falls back to
-        `rewards(goal)` when the posterior has no initial world."""
-        key = ("m", id(goal), samples)
+        `rewards(goal)` when the posterior has no initial world. With `config.order_evidence` (and `evidence`,
+        which lets a caller skip the cost for light goals) the orders are weighted by how well each explains
+        the human's actions (`inference.order_evidence`); otherwise equally."""
+        evidence = bool(evidence and self.config.order_evidence and self.trajectory is not None)
+        key = ("m", id(goal), samples, evidence)
         if key not in self._cache:
             if self.initial_world is None:
                 self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
@@ -87,8 +93,12 @@ class GoalPosterior:
                 memo = self._cache.get("handover-memo")
                 if memo is None:  # hand-over worlds and sub-goal parts, shared by the goals of this world
                     memo = self._cache["handover-memo"] = HandoverMemo(self.model.world)
+                ev = None
+                if evidence:
+                    ev = partial(order_loglik, self.trajectory, goal.subgoals, beta=self.config.order_beta)
                 self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
-                                                     self.model.plan_cost(goal), samples=samples, memo=memo)
+                                                     self.model.plan_cost(goal), samples=samples, memo=memo,
+                                                     evidence=ev)
         return self._cache[key]
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
@@ -229,7 +239,7 @@ def infer_goals(observation, domain=None, goals: Sequence | None = None,
     logpost = history[-1].log_probs
     probs = np.exp(logpost) if len(goals) else np.zeros(0)
     return GoalPosterior(goals, probs, log_prior, contrib.sum(axis=0), history, cfg, traj.models[-1],
-                         initial_world=traj.states[0])
+                         initial_world=traj.states[0], trajectory=traj)
 
 
 def _normalise(logp: np.ndarray) -> np.ndarray:

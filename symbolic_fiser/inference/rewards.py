@@ -9,6 +9,11 @@ reward tables. An order that answers every question the relaxed cost asked of an
 (`generation.relaxed.TracedOrder`) gives that order's table without being scored again.
 A goal whose targets are all locations has one table (the order plays no part).
 
+`evidence` (optional, `ModelConfig.order_evidence`): a function order → log P(human's actions | goal, order)
+(`inference.order_evidence.order_loglik`); the sampled orders are then weighted ∝ exp(evidence) instead of
+equally, since the quirks shape the human's plan too. Orders that answer every question asked of an earlier one
+(by the rewards and by the evidence) the same way share its table and its evidence.
+
 `RewardMixture`: ``components`` = [(weight, {name: reward})], weights summing to 1.
 """
 from __future__ import annotations
@@ -50,15 +55,18 @@ def order_sensitive(world: World, subgoals) -> bool:
 
 def generator_rewards(world: World, initial_world: World, subgoals, remaining: int,
                       samples: int = ORDER_SAMPLES, seed: int = 0,
-                      memo: HandoverMemo | None = None) -> RewardMixture:
+                      memo: HandoverMemo | None = None, evidence=None) -> RewardMixture:
     """The generator's useful objects and rewards for `subgoals` on `world` (the robot's current world).
     `initial_world`: the world before the human acted (the generator draws its order over that world's relevant
     locations); `remaining`: an estimate of the human's remaining plan length (scores the holders of relevant
     objects, which are almost never useful). `memo`: a `HandoverMemo` of `world` to share hand-over work
-    between the goals of one world (the tables are the same without it)."""
+    between the goals of one world (the tables are the same without it). `evidence`: order → log-likelihood of
+    the human's actions under it (None: equal weights)."""
     subgoals = tuple(subgoals)
     if not order_sensitive(world, subgoals):
         return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}, memo).useful_rewards()),))
+    if evidence is not None:
+        return _weighted_rewards(world, initial_world, subgoals, remaining, samples, seed, memo, evidence)
     rng = np.random.default_rng(seed)
     tables: dict[tuple, list] = {}
     scored: list[tuple[TracedOrder, dict]] = []  # orders scored so far, with what they asked and gave
@@ -77,3 +85,30 @@ def generator_rewards(world: World, initial_world: World, subgoals, remaining: i
         else:
             tables[key] = [1.0 / samples, r]
     return RewardMixture(tuple((w, r) for w, r in tables.values()))
+
+
+def _weighted_rewards(world, initial_world, subgoals, remaining, samples, seed, memo, evidence) -> RewardMixture:
+    """`generator_rewards` with the orders weighted by `evidence(order)` (the same orders drawn)."""
+    rng = np.random.default_rng(seed)
+    scored: list[tuple[TracedOrder, dict, float]] = []
+    drawn: list[tuple[dict, float]] = []
+    for _ in range(samples):
+        order = location_order(initial_world, subgoals, rng)
+        hit = next((s for s in scored if s[0].agrees(order)), None)
+        if hit is None:
+            traced = TracedOrder(order)
+            r = usefulness(world, subgoals, remaining, traced, memo).useful_rewards()
+            hit = (traced, r, float(evidence(traced)))
+            scored.append(hit)
+        drawn.append((hit[1], hit[2]))
+    ll = np.array([v for _, v in drawn])
+    w = np.exp(ll - ll.max())
+    w /= w.sum()
+    tables: dict[tuple, list] = {}
+    for (r, _), wk in zip(drawn, w.tolist()):
+        key = tuple(sorted(r.items()))
+        if key in tables:
+            tables[key][0] += wk
+        else:
+            tables[key] = [wk, r]
+    return RewardMixture(tuple((wk, r) for wk, r in tables.values()))

@@ -1,0 +1,103 @@
+"""Order evidence: the location order of the generator's relaxed-cost quirks weighted by the human's actions.
+
+A tiny hand-made case: the goal is "all books inside some box", with one box on the table and one on the shelf,
+both tied for the relaxed plan's "first branch" (so the order decides which box the human's heuristic aims at).
+The human carries a book to the table's box: the order that ranks that box first explains it better."""
+from __future__ import annotations
+
+from itertools import permutations
+
+from symbolic_fiser.generation.relaxed import TracedOrder, location_order
+from symbolic_fiser.generation.useful import usefulness
+from symbolic_fiser.inference import infer_goals
+from symbolic_fiser.inference.likelihood import Trajectory
+from symbolic_fiser.inference.order_evidence import order_loglik
+from symbolic_fiser.inference.rewards import generator_rewards
+from symbolic_fiser.logic.subgoal import Subgoal
+from symbolic_fiser.world import Obj
+
+from inference_helpers import act, goal, loc, move, observe, pick, scene, thing
+
+SOME_BOX = Subgoal("forall", "book", "inside", None, "box")
+
+
+def _box(name, where):
+    return Obj(name, "RECEPTACLE", "misc", "box", ("has-inside",), relation="ontop", container=where, states={})
+
+
+def _world():
+    return scene(loc("floor"), loc("table"), loc("shelf"), _box("box#0", "table"), _box("box#1", "shelf"),
+                 thing("book#0", "floor"), thing("book#1", "floor"), thing("book#2", "floor"))
+
+
+def _observation(box: str, where: str):
+    actions = [pick("book#0", "floor"), move("floor", where),
+               act("human-put-inside-receptacle-at-location", "book#0", box, where)]
+    return observe(_world().with_human(at="floor"), actions)
+
+
+def _order(first_box: str) -> dict:
+    other = "box#1" if first_box == "box#0" else "box#0"
+    return {"floor": 0, "shelf": 1, "table": 2, first_box: 3, other: 4}
+
+
+def test_the_order_that_aims_at_the_used_box_explains_the_actions_better():
+    for box, where, other in (("box#0", "table", "box#1"), ("box#1", "shelf", "box#0")):
+        traj = Trajectory(_observation(box, where))
+        right = order_loglik(traj, (SOME_BOX,), _order(box))
+        wrong = order_loglik(traj, (SOME_BOX,), _order(other))
+        assert right > wrong + 1.0, (box, right, wrong)
+
+
+def test_a_traced_order_and_an_agreeing_order_get_the_same_evidence():
+    traj = Trajectory(_observation("box#0", "table"))
+    ranks = _order("box#0")
+    traced = TracedOrder(ranks)
+    value = order_loglik(traj, (SOME_BOX,), traced)
+    assert value == order_loglik(traj, (SOME_BOX,), ranks)
+    same = {n: r + 10 for n, r in ranks.items()}  # the same relative order
+    assert traced.agrees(same) and order_loglik(traj, (SOME_BOX,), same) == value
+    assert not traced.agrees(_order("box#1"))  # the evidence asked which box comes first
+
+
+def _all_orders():
+    for locs in permutations(("floor", "shelf", "table")):
+        for boxes in (("box#0", "box#1"), ("box#1", "box#0")):
+            yield boxes[0], {n: r for r, n in enumerate(locs + boxes)}
+
+
+def test_evidence_moves_the_reward_mixture_towards_the_explaining_order():
+    obs = _observation("box#0", "table")
+    traj = Trajectory(obs)
+    world, w0 = obs.world, traj.states[0]
+    assert set(location_order(w0, (SOME_BOX,), key=0)) == set(_order("box#0"))  # the names the orders rank
+    rem = 4
+    tables = {"box#0": [], "box#1": []}
+    for first, order in _all_orders():
+        tables[first].append(usefulness(world, (SOME_BOX,), rem, order).useful_rewards())
+    # the box ranked first decides the tables: the two groups share none, so the weights matter
+    assert not any(t in tables["box#1"] for t in tables["box#0"])
+
+    def weight_of(mix, first):
+        return sum(w for w, r in mix.components if r in tables[first])
+
+    plain = generator_rewards(world, w0, (SOME_BOX,), rem, samples=8)
+    weighted = generator_rewards(world, w0, (SOME_BOX,), rem, samples=8,
+                                 evidence=lambda order: order_loglik(traj, (SOME_BOX,), order))
+    assert abs(sum(w for w, _ in weighted.components) - 1) < 1e-9
+    assert abs(weight_of(plain, "box#0") + weight_of(plain, "box#1") - 1) < 1e-9
+    assert 0.2 < weight_of(plain, "box#0") < 0.8
+    assert weight_of(weighted, "box#0") > max(0.9, weight_of(plain, "box#0") + 0.2)
+
+
+def test_the_option_reaches_the_posteriors_reward_mixture_and_is_off_by_default():
+    obs = _observation("box#0", "table")
+    g = goal(1, SOME_BOX)
+    off = infer_goals(obs, goals=[g])
+    on = infer_goals(obs, goals=[g], order_evidence=True)
+    assert off.config.order_evidence is False
+    m_off, m_on = off.reward_mixture(g), on.reward_mixture(g)
+    plain = generator_rewards(off.model.world, off.initial_world, g.subgoals, off.model.plan_cost(g))
+    assert m_off == plain
+    assert m_on != m_off
+    assert on.reward_mixture(g, evidence=False) == m_off  # a caller may skip the evidence (light goals)
