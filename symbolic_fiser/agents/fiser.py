@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from functools import partial
 from typing import Any, Sequence
 
 import numpy as np
@@ -25,7 +24,7 @@ import numpy as np
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
 from ..inference.likelihood import Trajectory
-from ..inference.order_evidence import order_loglik
+from ..inference.order_evidence import OrderEvidence
 from ..inference.posterior import _config
 from ..inference.rewards import ORDER_SAMPLES, generator_rewards
 from ..language import listen_observation
@@ -285,7 +284,7 @@ class GoalOracleAgent(ListenerAgent):
         ev = None
         if cfg.order_evidence:  # weight the orders by the human's actions, as fiser does
             traj = Trajectory(observation)
-            ev = partial(order_loglik, traj, goal.subgoals, beta=cfg.order_beta)
+            ev = OrderEvidence(traj, goal.subgoals, beta=cfg.order_beta)
         mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining,
                                 evidence=ev)
         serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None

@@ -22,7 +22,8 @@ import math
 
 import numpy as np
 
-from ..generation.human_planner import NoPlan, _Problem
+from ..generation.human_planner import NoPlan, _Problem, _SearchView
+from ..generation.relaxed import relaxed_cost
 
 
 def _segments(traj) -> list[tuple[int, int, str | None]]:
@@ -45,53 +46,82 @@ def _same(a, b) -> bool:
     return a.verb == b.verb and a.target == b.target and a.container == b.container
 
 
-def _chunk_loglik(world, sg, order, actions, beta: float) -> tuple[int, float] | None:
-    """(steps scored, Σ over them of log P(observed step | the planner's successors, h under `order`)): the
-    steps up to the first one that is not a successor; None when the sub-goal's search cannot be set up."""
+def _walk(world, sg, actions):
+    """The chunk's steps as the sub-goal's planner sees them: (problem, [(child states, index of the observed
+    one)]) up to the first step that is not one of its successors (these do not depend on the order); None when
+    the sub-goal's search cannot be set up on this world."""
     try:
-        problem = _Problem(world, sg, order)
+        problem = _Problem(world, sg)
     except NoPlan:
         return None
     state = problem.start()
-    total = 0.0
-    steps = 0
+    steps = []
     for a in actions:
         children = list(problem.successors(state))
-        chosen = None
-        hs = np.empty(len(children))
-        for k, (act, child) in enumerate(children):
-            hs[k] = problem.h(child)
-            if chosen is None and _same(problem.to_action(state, act), a):
-                chosen = k
+        chosen = next((k for k, (act, _) in enumerate(children) if _same(problem.to_action(state, act), a)), None)
         if chosen is None:  # not one of the planner's steps for this sub-goal: stop scoring the chunk here
             break
-        z = -beta * (hs - hs.min())
-        total += float(z[chosen] - math.log(np.exp(z).sum()))
-        steps += 1
+        steps.append((tuple(child for _, child in children), chosen))
         state = children[chosen][1]
-    return steps, total
+    return problem, steps
+
+
+class OrderEvidence:
+    """order → log P(the human's actions | the goal `subgoals`, that location order), up to a term that is the
+    same for every order (see the module docstring). `traj`: an `inference.likelihood.Trajectory`; the order:
+    name → rank, or a `generation.relaxed.TracedOrder` (the questions asked are recorded). The steps and the
+    planner's successors are found once (at the first call); each order costs the relaxed costs of the
+    successors."""
+
+    def __init__(self, traj, subgoals, beta: float = 2.0):
+        self.traj = traj
+        self.subgoals = tuple(subgoals)
+        self.beta = beta
+        self._chunks: list[list] | None = None
+
+    @property
+    def chunks(self) -> list[list]:
+        """Per chunk: [(problem, steps)] of the sub-goals that explain it best (see `_walk`)."""
+        if self._chunks is None:
+            self._chunks = self._find_chunks()
+        return self._chunks
+
+    def _find_chunks(self) -> list[list]:
+        traj, subgoals = self.traj, self.subgoals
+        chunks = []
+        for s0, s1, picked in _segments(traj):
+            world = traj.states[s0]
+            if world.human_holding is not None:
+                continue
+            unsat = [sg for sg in subgoals if not sg.satisfied(world)]
+            if picked is not None:
+                ptype = world[picked].type
+                fits = [sg for sg in unsat if sg.subject_type == ptype or picked in sg.candidate_targets(world)]
+            else:
+                fits = unsat
+            walks = [w for w in (_walk(world, sg, traj.actions[s0:s1 + 1]) for sg in fits) if w and w[1]]
+            if walks:  # the sub-goals that explain the most steps of the chunk (the same under every order)
+                most = max(len(steps) for _, steps in walks)
+                chunks.append([w for w in walks if len(w[1]) == most])
+        return chunks
+
+    def __call__(self, order) -> float:
+        total = 0.0
+        for walks in self.chunks:
+            parts = []
+            for problem, steps in walks:
+                ll = 0.0
+                for children, chosen in steps:
+                    hs = np.array([relaxed_cost(_SearchView(problem, c), problem.world, (problem.sg,), order)
+                                   for c in children], dtype=float)
+                    z = -self.beta * (hs - hs.min())
+                    ll += float(z[chosen] - math.log(np.exp(z).sum()))
+                parts.append(ll)
+            m = max(parts)
+            total += m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
+        return total
 
 
 def order_loglik(traj, subgoals, order, beta: float = 2.0) -> float:
-    """log P(the human's actions | the goal `subgoals`, the location order `order`) up to a term that is the
-    same for every order (see the module docstring). `traj`: an `inference.likelihood.Trajectory`; `order`:
-    name → rank, or a `generation.relaxed.TracedOrder` (the questions asked are recorded)."""
-    total = 0.0
-    for s0, s1, picked in _segments(traj):
-        world = traj.states[s0]
-        if world.human_holding is not None:
-            continue
-        unsat = [sg for sg in subgoals if not sg.satisfied(world)]
-        if picked is not None:
-            ptype = world[picked].type
-            fits = [sg for sg in unsat if sg.subject_type == ptype or picked in sg.candidate_targets(world)]
-        else:
-            fits = unsat
-        scored = [v for v in (_chunk_loglik(world, sg, order, traj.actions[s0:s1 + 1], beta) for sg in fits)
-                  if v is not None and v[0] > 0]
-        if scored:  # the sub-goals that explain the most steps of the chunk (the same under every order)
-            most = max(k for k, _ in scored)
-            parts = [v for k, v in scored if k == most]
-            m = max(parts)
-            total += m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
-    return total
+    """`OrderEvidence(traj, subgoals, beta)(order)`, for one order."""
+    return OrderEvidence(traj, subgoals, beta)(order)

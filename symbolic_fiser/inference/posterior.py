@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass, field, fields, replace
-from functools import partial
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -11,7 +10,7 @@ import numpy as np
 from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
-from .order_evidence import order_loglik
+from .order_evidence import OrderEvidence
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
@@ -95,7 +94,7 @@ class GoalPosterior:
                     memo = self._cache["handover-memo"] = HandoverMemo(self.model.world)
                 ev = None
                 if evidence:
-                    ev = partial(order_loglik, self.trajectory, goal.subgoals, beta=self.config.order_beta)
+                    ev = OrderEvidence(self.trajectory, goal.subgoals, beta=self.config.order_beta)
                 self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
                                                      self.model.plan_cost(goal), samples=samples, memo=memo,
                                                      evidence=ev)

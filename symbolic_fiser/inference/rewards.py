@@ -88,25 +88,35 @@ def generator_rewards(world: World, initial_world: World, subgoals, remaining: i
 
 
 def _weighted_rewards(world, initial_world, subgoals, remaining, samples, seed, memo, evidence) -> RewardMixture:
-    """`generator_rewards` with the orders weighted by `evidence(order)` (the same orders drawn)."""
+    """`generator_rewards` with the orders weighted by `evidence(order)` (the same orders drawn). The evidence
+    is computed only when the orders give more than one table, once per distinct answer to its own questions."""
     rng = np.random.default_rng(seed)
-    scored: list[tuple[TracedOrder, dict, float]] = []
-    drawn: list[tuple[dict, float]] = []
-    for _ in range(samples):
-        order = location_order(initial_world, subgoals, rng)
-        hit = next((s for s in scored if s[0].agrees(order)), None)
-        if hit is None:
+    orders = [location_order(initial_world, subgoals, rng) for _ in range(samples)]
+    scored: list[tuple[TracedOrder, dict]] = []
+    drawn: list[dict] = []
+    for order in orders:
+        r = next((table for traced, table in scored if traced.agrees(order)), None)
+        if r is None:
             traced = TracedOrder(order)
             r = usefulness(world, subgoals, remaining, traced, memo).useful_rewards()
-            hit = (traced, r, float(evidence(traced)))
-            scored.append(hit)
-        drawn.append((hit[1], hit[2]))
-    ll = np.array([v for _, v in drawn])
+            scored.append((traced, r))
+        drawn.append(r)
+    keys = [tuple(sorted(r.items())) for r in drawn]
+    if len(set(keys)) == 1:  # every order gives the same table: the weights do not matter
+        return RewardMixture(((1.0, drawn[0]),))
+    asked: list[tuple[TracedOrder, float]] = []
+    ll = np.empty(samples)
+    for k, order in enumerate(orders):
+        v = next((value for traced, value in asked if traced.agrees(order)), None)
+        if v is None:
+            traced = TracedOrder(order)
+            v = float(evidence(traced))
+            asked.append((traced, v))
+        ll[k] = v
     w = np.exp(ll - ll.max())
     w /= w.sum()
     tables: dict[tuple, list] = {}
-    for (r, _), wk in zip(drawn, w.tolist()):
-        key = tuple(sorted(r.items()))
+    for key, r, wk in zip(keys, drawn, w.tolist()):
         if key in tables:
             tables[key][0] += wk
         else:
