@@ -51,12 +51,12 @@ def main(argv=None) -> int:
     ap.add_argument("path")
     ap.add_argument("--limit", type=int)
     ap.add_argument("--json")
-    ap.add_argument("--order-evidence", action="store_true",
-                    help="the agents with ModelConfig.order_evidence on (reward tables' orders weighted by the actions)")
+    ap.add_argument("--equal-orders", action="store_true",
+                    help="the agents with ModelConfig.order_evidence off (reward tables' orders weighted equally)")
     args = ap.parse_args(argv)
     files = sorted(Path(args.path).glob("*.json"))[: args.limit]
     domain = logic.load_domain()
-    opts = {"order_evidence": True} if args.order_evidence else {}
+    opts = {"order_evidence": False} if args.equal_orders else {}
     fiser, tied, oracle = get("fiser", **opts), get("tied-goal-oracle", **opts), get("goal-oracle", **opts)
     rows = defaultdict(lambda: defaultdict(list))
     calib = []

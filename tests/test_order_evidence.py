@@ -12,7 +12,7 @@ from symbolic_fiser.generation.useful import usefulness
 from symbolic_fiser.inference import infer_goals
 from symbolic_fiser.inference.likelihood import Trajectory
 from symbolic_fiser.inference.order_evidence import order_loglik
-from symbolic_fiser.inference.rewards import generator_rewards
+from symbolic_fiser.inference.rewards import generator_rewards, order_sensitive
 from symbolic_fiser.logic.subgoal import Subgoal
 from symbolic_fiser.world import Obj
 
@@ -90,14 +90,41 @@ def test_evidence_moves_the_reward_mixture_towards_the_explaining_order():
     assert weight_of(weighted, "box#0") > max(0.9, weight_of(plain, "box#0") + 0.2)
 
 
-def test_the_option_reaches_the_posteriors_reward_mixture_and_is_off_by_default():
+def test_the_option_reaches_the_posteriors_reward_mixture_and_is_on_by_default():
     obs = _observation("box#0", "table")
     g = goal(1, SOME_BOX)
-    off = infer_goals(obs, goals=[g])
-    on = infer_goals(obs, goals=[g], order_evidence=True)
-    assert off.config.order_evidence is False
+    off = infer_goals(obs, goals=[g], order_evidence=False)
+    on = infer_goals(obs, goals=[g])
+    assert on.config.order_evidence is True
     m_off, m_on = off.reward_mixture(g), on.reward_mixture(g)
     plain = generator_rewards(off.model.world, off.initial_world, g.subgoals, off.model.plan_cost(g))
     assert m_off == plain
     assert m_on != m_off
     assert on.reward_mixture(g, evidence=False) == m_off  # a caller may skip the evidence (light goals)
+
+
+def test_the_ablation_agents_turn_the_option_off():
+    from symbolic_fiser.agents.registry import get
+
+    assert get("fiser-equal-orders").plan_config["order_evidence"] is False
+    assert get("goal-oracle-equal-orders").plan_config["order_evidence"] is False
+    assert get("fiser", order_evidence=False).plan_config == {"order_evidence": False}
+
+
+def test_orders_that_all_give_one_table_need_no_evidence():
+    # one box, on the floor with the books, the human there too: no tie for the order to break
+    w = scene(loc("floor"), loc("table"), _box("box#0", "floor"), thing("book#0", "floor"), thing("book#1", "floor"))
+    obs = observe(w.with_human(at="floor"), [pick("book#0", "floor"),
+                                             act("human-put-inside-receptacle-at-location", "book#0", "box#0",
+                                                 "floor")])
+    traj = Trajectory(obs)
+    assert order_sensitive(obs.world, (SOME_BOX,))
+    calls = []
+
+    def evidence(order):
+        calls.append(order)
+        return 0.0
+
+    mix = generator_rewards(obs.world, traj.states[0], (SOME_BOX,), 2, evidence=evidence)
+    assert mix == generator_rewards(obs.world, traj.states[0], (SOME_BOX,), 2)
+    assert len(mix.components) == 1 and mix.components[0][0] == 1.0 and not calls

@@ -238,13 +238,13 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
-@register("fiser-order", description="fiser with ModelConfig.order_evidence on: the reward tables' location "
-          "orders weighted by how well each explains the human's actions")
-class FiserOrderAgent(ListenerAgent):
-    name = "fiser-order"
+@register("fiser-equal-orders", description="ablation: fiser with ModelConfig.order_evidence off (the reward "
+          "tables' location orders weighted equally, not by the human's actions)")
+class FiserEqualOrdersAgent(ListenerAgent):
+    name = "fiser-equal-orders"
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
-        super().__init__(near_tie, domain, **{"order_evidence": True, **plan_config})
+        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
 
 
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
@@ -292,13 +292,14 @@ class GoalOracleAgent(ListenerAgent):
                 None if serve is None else [serve] * len(mix.components))
 
 
-@register("goal-oracle-order", privileged=True,
-          description="goal-oracle with ModelConfig.order_evidence on (the true goal's orders weighted by the actions)")
-class GoalOracleOrderAgent(GoalOracleAgent):
-    name = "goal-oracle-order"
+@register("goal-oracle-equal-orders", privileged=True,
+          description="ablation: goal-oracle with ModelConfig.order_evidence off (the true goal's orders weighted "
+          "equally)")
+class GoalOracleEqualOrdersAgent(GoalOracleAgent):
+    name = "goal-oracle-equal-orders"
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
-        super().__init__(near_tie, domain, **{"order_evidence": True, **plan_config})
+        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
 
 
 #: Two goals are "tied" when their prior + log-likelihood of the actions differ by less than this (nats).

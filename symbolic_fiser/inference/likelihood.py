@@ -50,8 +50,9 @@ class ModelConfig:
     choice_beta: float = 2.0  # rationality of the "ff" choice (per unit of f)
     g_weight: float = 0.7  # the human's A* weight on the cost so far (spec section 5 step 3)
     # weight the reward tables' sampled location orders by how well each explains the human's actions
-    # (`inference.order_evidence`), for the goals the agent gives enough weight; False: equal weights
-    order_evidence: bool = False
+    # (`inference.order_evidence`), for the goals the agent gives enough weight; False: equal weights (the
+    # default since the pre-committed comparison in docs/plan-recognition.md, "Order evidence")
+    order_evidence: bool = True
     order_beta: float = 2.0  # rationality of the human's step choice under an order (per unit of relaxed cost)
 
 
