@@ -14,6 +14,7 @@ def test_sign_test_exact_values():
     assert sign_test(0, 5) == sign_test(5, 0)
     assert sign_test(1, 6) == pytest.approx(2 * (1 + 7) / 128)
     assert sign_test(10, 0) < 0.01 < sign_test(4, 0)
+    assert sign_test(600, 600) == 1.0 and sign_test(1000, 1200) < 1e-4  # thousands of pairs: no overflow
 
 
 def test_compare_counts_discordant_pairs_per_level():

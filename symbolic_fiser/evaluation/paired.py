@@ -34,7 +34,7 @@ def sign_test(k: int, m: int) -> float:
     if n == 0:
         return 1.0
     lo = min(k, m)
-    tail = sum(math.comb(n, i) for i in range(lo + 1)) / 2.0 ** n
+    tail = sum(math.comb(n, i) for i in range(lo + 1)) / (1 << n)  # exact integers: no overflow for large n
     return min(1.0, 2.0 * tail)
 
 
