@@ -25,7 +25,7 @@ from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
 from ..inference.likelihood import Trajectory
 from ..inference.order_evidence import OrderEvidence
-from ..inference.posterior import _config
+from ..inference.posterior import model_config
 from ..inference.rewards import ORDER_SAMPLES, generator_rewards
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
@@ -280,7 +280,7 @@ class GoalOracleAgent(ListenerAgent):
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         remaining = CostModel(observation.world).plan_cost(goal)
-        cfg = _config(self.plan_config)
+        cfg = model_config(self.plan_config)
         ev = None
         if cfg.order_evidence:  # weight the orders by the human's actions, as fiser does
             traj = Trajectory(observation)

@@ -199,7 +199,9 @@ def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
     return np.array([per_template[t] for t in tids])
 
 
-def _config(config: dict) -> ModelConfig:
+def model_config(config: dict) -> ModelConfig:
+    """The `ModelConfig` of keyword options (as `infer_goals` takes them); an unknown option is a TypeError
+    naming it and the known ones."""
     names = {f.name for f in fields(ModelConfig)}
     unknown = set(config) - names
     if unknown:
@@ -215,7 +217,7 @@ def infer_goals(observation, domain=None, goals: Sequence | None = None,
     domain's templates (``logic.ground_all``). `callback(step, goals)` is called after each human action, in the
     manner of InversePlanning.jl's callbacks. Options (`**config`): the fields of `ModelConfig`.
     """
-    cfg = _config(config)
+    cfg = model_config(config)
     if goals is None:
         from .. import logic  # the goal language; imported lazily so the inference core does not need it
 
