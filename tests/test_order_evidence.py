@@ -128,3 +128,24 @@ def test_orders_that_all_give_one_table_need_no_evidence():
     mix = generator_rewards(obs.world, traj.states[0], (SOME_BOX,), 2, evidence=evidence)
     assert mix == generator_rewards(obs.world, traj.states[0], (SOME_BOX,), 2)
     assert len(mix.components) == 1 and mix.components[0][0] == 1.0 and not calls
+
+
+def test_explain_shows_the_order_evidence_of_an_order_sensitive_goal():
+    from symbolic_fiser.commands.explain import Context, orders_section
+
+    obs = _observation("box#0", "table")
+    g = goal(1, SOME_BOX)
+    sec = orders_section(Context(episode=None, posterior=infer_goals(obs, goals=[g])))
+    (row,) = sec["data"]["goals"]
+    assert len(row["equal_weights"]) == len(row["evidence_weights"]) >= 2
+    moved = sum(abs(a - b) for a, b in zip(row["equal_weights"], row["evidence_weights"]))
+    assert moved > 0.3  # the actions move the mixture (towards box#0's tables: the test above)
+    assert row["useful_moved"] and all(abs(m["equal"] - m["evidence"]) >= 0.01 for m in row["useful_moved"])
+    assert "tables, weights" in sec["lines"][0] and "→" in sec["lines"][0]
+    off = orders_section(Context(episode=None, posterior=infer_goals(obs, goals=[g], order_evidence=False)))
+    assert off["data"]["order_evidence"] is False
+    one = scene(loc("floor"), loc("table"), loc("shelf"), thing("book#0", "floor"))  # a location target: one table
+    g2 = goal(2, Subgoal("forall", "book", "ontop", "table", "table"))
+    none = orders_section(Context(None, infer_goals(observe(one.with_human(at="floor"), [pick("book#0", "floor")]),
+                                                    goals=[g2])))
+    assert none["data"]["goals"] == [] and "No top goal" in none["lines"][0]

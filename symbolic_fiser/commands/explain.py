@@ -88,9 +88,39 @@ def useful_section(ctx: Context) -> dict:
     return {"title": "Useful objects, P(useful) >= 0.01", "lines": lines, "data": {"useful": useful}}
 
 
+def orders_section(ctx: Context, k: int = 3, show: int = 6) -> dict:
+    """For the top goals whose reward tables depend on the unknown location order: the tables' weights, equal and
+    after the human's actions (order evidence), and the objects whose P(useful | goal) that moved."""
+    post = ctx.posterior
+    lines, rows = [], []
+    for g, p in post.top(k):
+        equal, heard = post.reward_mixture(g, evidence=False), post.reward_mixture(g, evidence=True)
+        if len(equal.components) <= 1:
+            continue
+        eq_w = [w for w, _ in equal.components]
+        ev_w = [w for w, _ in heard.components] if len(heard.components) == len(equal.components) else None
+        before, after = equal.mean_useful(), heard.mean_useful()
+        moved = sorted(((x, before.get(x, 0.0), after.get(x, 0.0)) for x in set(before) | set(after)),
+                       key=lambda t: -abs(t[2] - t[1]))
+        moved = [m for m in moved if abs(m[2] - m[1]) >= 0.01][:show]
+        rows.append({"key": g.key, "p": p, "equal_weights": eq_w, "evidence_weights": ev_w,
+                     "useful_moved": [{"object": x, "equal": a, "evidence": b} for x, a, b in moved]})
+        arrow = " / ".join(f"{w:.2f}" for w in eq_w)
+        if ev_w is not None:
+            arrow += "  →  " + " / ".join(f"{w:.2f}" for w in ev_w)
+        lines.append(f"{_fmt(p)}  {g.key}: {len(eq_w)} tables, weights {arrow}")
+        for x, a, b in moved:
+            lines.append(f"          P(useful) {x:<20} {a:5.2f} → {b:5.2f}")
+    if not lines:
+        lines.append("No top goal's rewards depend on the location order (or its sampled orders agree).")
+    return {"title": "Location-order evidence (reward tables: equal weights → weighted by the human's actions)",
+            "lines": lines, "data": {"goals": rows, "order_evidence": bool(post.config.order_evidence)}}
+
+
 add_section("steps", steps_section)
 add_section("goals", goals_section)
 add_section("useful", useful_section)
+add_section("orders", orders_section)
 
 
 def build(path, agent: str | None = None) -> Context:
