@@ -101,7 +101,7 @@ def orders_section(ctx: Context, k: int = 3, show: int = 6) -> dict:
         ev_w = [w for w, _ in heard.components] if len(heard.components) == len(equal.components) else None
         before, after = equal.mean_useful(), heard.mean_useful()
         moved = sorted(((x, before.get(x, 0.0), after.get(x, 0.0)) for x in set(before) | set(after)),
-                       key=lambda t: -abs(t[2] - t[1]))
+                       key=lambda t: (-abs(t[2] - t[1]), t[0]))
         moved = [m for m in moved if abs(m[2] - m[1]) >= 0.01][:show]
         rows.append({"key": g.key, "p": p, "equal_weights": eq_w, "evidence_weights": ev_w,
                      "useful_moved": [{"object": x, "equal": a, "evidence": b} for x, a, b in moved]})
