@@ -179,6 +179,7 @@ class ListenerAgent:
     which = "pragmatic"  # which listener's scores decide
     speakers = "per-goal"  # the speaker model the listener inverts: "per-goal" or "mixture"
     mask_serving = True  # drop meanings whose first object serves no sub-goal (the generator's rejection)
+    lenient: bool | None = None  # read unparsable sentences with the fallback reader (None: LENIENT_DEFAULT)
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
         self.near_tie = near_tie
@@ -213,7 +214,7 @@ class ListenerAgent:
         mixture, info, context, serving = self.context(observation, truth)
         extra = {"serving": serving} if serving is not None and self.speakers == "per-goal" else {}
         result = listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
-                                    **extra)
+                                    lenient=self.lenient, **extra)
         scores = getattr(result, self.which)
         info["listener"] = result.to_info()
         info["listener"]["decided_by"] = self.which
@@ -232,6 +233,13 @@ class ListenerAgent:
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")
 class FiserAgent(ListenerAgent):
     name = "fiser"
+
+
+@register("fiser-lenient", description="fiser with the lenient fallback reader on (a sentence the strict "
+          "parser cannot read is read leniently, language/lenient.py)")
+class FiserLenientAgent(ListenerAgent):
+    name = "fiser-lenient"
+    lenient = True
 
 
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")

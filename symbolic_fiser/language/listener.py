@@ -53,6 +53,7 @@ class ListenerResult:
     n_utterances: int = 0
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
     sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
+    lenient: dict | None = None  # set by `listen_observation` when the fallback reader read it (see lenient.py)
     goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u) over the meaning space
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × names: o ∈ A(m)
@@ -96,7 +97,8 @@ class ListenerResult:
                 "n_meanings": self.n_meanings, "n_utterances": self.n_utterances,
                 "sentence_error": self.sentence_error,
                 "goal_posterior": None if self.goal_posterior is None else [float(x) for x in self.goal_posterior],
-                "table": self.table(k), "meanings": self.meaning_posterior[:k]}
+                "table": self.table(k), "meanings": self.meaning_posterior[:k],
+                **({"lenient": self.lenient} if self.lenient is not None else {})}
 
 
 def _readings_found(utterance: Utterance, us) -> list[int]:
@@ -246,18 +248,27 @@ def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float
 
 
 def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH,
-                       **kw) -> ListenerResult:
+                       lenient: bool | None = None, **kw) -> ListenerResult:
     """`listen` on an `Observation`'s sentence and current world. `context` is a mixture
     ``[(weight, rewards), ...]`` or a plan-recognition posterior (see `mixture_from_posterior`).
 
-    A sentence that cannot be read is not fatal here: the listener reads it as "that" (the uninformative
-    description, so the goal prior decides alone) and says so in ``sentence_error``."""
+    A sentence that the strict parser cannot read is not fatal here: ``sentence_error`` says why, and, with
+    `lenient` (None: `lenient.LENIENT_DEFAULT`), the fallback reader `read_leniently` reads what it can of it
+    (``lenient``: its reading, skipped words, corrections, dropped constraints). Without a lenient reading the
+    listener reads it as "that" (the uninformative description, so the goal prior decides alone). The
+    fallback is only ever tried after the strict parse has failed: a templated sentence reads as before."""
+    from .lenient import LENIENT_DEFAULT, read_leniently
     mixture = context if isinstance(context, (list, tuple)) else mixture_from_posterior(context)
-    error = None
+    error = reading = None
     try:
         utterance = parse_sentence(observation.sentence, observation.world)
     except SentenceError as e:
         utterance, error = Utterance(), str(e)
+        if LENIENT_DEFAULT if lenient is None else lenient:
+            reading = read_leniently(observation.sentence, observation.world)
+            if reading is not None:
+                utterance = reading.utterance
     result = listen(utterance, observation.world, mixture, alpha, depth, **kw)
     result.sentence_error = error
+    result.lenient = reading.to_info() if reading is not None else None
     return result

@@ -1,0 +1,150 @@
+"""The lenient fallback reader (language/lenient.py): exact readings of hand-made sentences on a hand-made scene,
+typos, reading less when unsure, and that a templated sentence never reaches the fallback."""
+import json
+from pathlib import Path
+
+import pytest
+
+from symbolic_fiser.episode import Observation
+from symbolic_fiser.language import Utterance, listen_observation, parse_sentence, surface_text
+from symbolic_fiser.language import lenient as lenient_mod
+from symbolic_fiser.language.lenient import read_leniently
+from tests.language_world import kitchen
+
+HAND = Path(__file__).parent / "data" / "hand_paraphrases.json"
+
+
+def U(category=None, level=None, relation=None, container=None, states=(), other=()):
+    return Utterance(category, level, relation, container, tuple(states), tuple(other))
+
+
+EXACT = [
+    ("Could you pass me the small blue box that is open?",
+     U("box", "subclass", states=[("open", True), ("color", "blue"), ("size", "small")], other=["type"])),
+    ("I need the dusty book inside the large red box (box 0), please",
+     U("book", "type", "inside", "box#0", [("dusty", True)])),
+    ("the one on top of the counter top", U(relation="ontop", container="countertop")),
+    ("Fetch the cooked carrot from the cabinet", U("carrot", "type", "inside", "cabinet", [("cooked", True)])),
+    ("Hand it over", U()),
+    ("Get me that apple", U()),  # a demonstrative reads as "that", as the benchmark's "that"
+    ("the apples on the small green tray", U("apple", "type", "ontop", "tray#0")),
+    ("the book that is not dusty", U("book", "type", states=[("dusty", False)])),
+    ("the toggled off lamp", U("lamp", "type", states=[("toggled", True)])),
+    ("the one on the table that is clean", U(relation="ontop", container="table", states=[("clean", True)])),
+    ("Would you mind getting me a tool from the cabinet?", U("TOOL", "class", "inside", "cabinet")),
+    ("In the cabinet, the cooked one please", U(relation="inside", container="cabinet", states=[("cooked", True)])),
+    ("Can you get me the sponges?", U("sponge", "type")),  # a scene type the domain file does not list
+]
+
+
+@pytest.mark.parametrize("text,want", EXACT)
+def test_exact_readings(text, want):
+    r = read_leniently(text, kitchen())
+    assert r is not None and r.utterance == want
+    assert r.utterance.other_levels == want.other_levels
+
+
+def test_typos_are_corrected_only_when_unique():
+    w = kitchen()
+    r = read_leniently("the dsuty book", w)
+    assert r.utterance == U("book", "type", states=[("dusty", True)])
+    assert r.corrected == (("dsuty", "dusty"),)
+    r = read_leniently("the one in the cabnet", w)
+    assert r.utterance == U(relation="inside", container="cabinet") and r.corrected == (("cabnet", "cabinet"),)
+    r = read_leniently("the sooked one", w)  # one edit from both "soaked" and "cooked": not read
+    assert r.utterance == U() and r.skipped == ("sooked",) and r.corrected == ()
+
+
+def test_short_words_and_other_roles_are_never_corrected():
+    w = kitchen()
+    r = read_leniently("the big box", w)  # "big" is one letter from the subclass "bag"
+    assert r.utterance == U("box", "subclass", other=["type"]) and r.skipped == ("big",)
+    r = read_leniently("the one on the range", w)  # "range" is one letter from "orange", not a container
+    assert r.utterance == U() and r.skipped == ("range",)
+
+
+def test_reads_less_when_unsure():
+    w = kitchen()
+    assert read_leniently("the dirty book", w).utterance == U("book", "type")
+    r = read_leniently("the one in the fridge", w)
+    assert r.utterance == U() and r.skipped == ("fridge",) and r.dropped
+    r = read_leniently("the fish", w)  # a domain type that is not in the scene
+    assert r.utterance == U() and "fish" in r.dropped[0]
+    assert read_leniently("the food and the tool", w).utterance == U()
+    assert read_leniently("the large blue box", w) is None  # no such box: nothing is read
+    # size/colour that fit no container of that type: the position is dropped, nothing invented
+    r = read_leniently("the book in the small red box", w)
+    assert r.utterance == U("book", "type") and r.dropped
+
+
+def test_no_fitting_object_is_no_reading():
+    assert read_leniently("the frozen knife", kitchen()) is None
+
+
+def test_templated_sentences_read_as_the_strict_parser_reads_them():
+    w = kitchen()
+    for u in [U("book", "type", "ontop", "table"), U(states=[("dusty", True)]), U("TOOL", "class", "inside",
+              "cabinet"), U("book", "type", "inside", "box#0", [("dusty", True)]), U()]:
+        text = surface_text(u, w)
+        assert parse_sentence(text, w) == u
+        assert read_leniently(text, w).utterance == u
+
+
+def _obs(sentence):
+    return Observation("t", kitchen(), (), sentence)
+
+
+MIXTURE = [(1.0, {"book#0": 1.0, "book#1": 1.0, "apple#0": 1.0})]
+
+
+def test_templated_sentence_never_reaches_the_fallback(monkeypatch):
+    calls = []
+    monkeypatch.setattr(lenient_mod, "read_leniently", lambda *a: calls.append(a))
+    res = listen_observation(_obs("Please give me the book on the table."), MIXTURE, lenient=True)
+    assert calls == [] and res.sentence_error is None and res.lenient is None
+    assert res.utterance == U("book", "type", "ontop", "table")
+    listen_observation(_obs("Could you pass me the book lying on the table?"), MIXTURE, lenient=True)
+    assert len(calls) == 1  # the spy does see the fallback when the strict parse fails
+
+
+def test_listener_uses_the_lenient_reading_only_when_asked():
+    said = "Could you pass me the book lying on the table?"
+    on = listen_observation(_obs(said), MIXTURE, lenient=True)
+    assert on.utterance == U("book", "type", "ontop", "table") and on.sentence_error
+    assert on.lenient["reading"] == str(on.utterance) and on.to_info()["lenient"] == on.lenient
+    assert on.best() == "book#1"
+    off = listen_observation(_obs(said), MIXTURE, lenient=False)
+    assert off.utterance == U() and off.lenient is None and "lenient" not in off.to_info()
+
+
+def test_never_raises_on_odd_strings():
+    w = kitchen()
+    for text in ["", "the", "(((", "the ( box", "in in in the", "give me the #3 4 5 )", "the not not", "that's",
+                 "the one in the box (box 99)", "the box (tray 0)", "on", "a " * 50, "ÄÖÜ the book"]:
+        r = read_leniently(text, w)
+        assert r is None or isinstance(r.utterance, Utterance)
+    with pytest.raises(TypeError):
+        read_leniently(None, w)
+
+
+def test_hand_set_shape():
+    doc = json.loads(HAND.read_text(encoding="utf-8"))
+    items = doc["items"]
+    assert len(items) >= 100
+    assert len({(i["episode"], i["paraphrase"]) for i in items}) == len(items)
+    for i in items:
+        assert set(i) == {"episode", "clean", "paraphrase"} and i["clean"] != i["paraphrase"]
+        parse_sentence(i["clean"])  # a clean sentence is a templated one
+
+
+def test_fuzz_token_soup_terminates_and_never_raises():
+    import random
+    rng = random.Random(5)
+    pieces = ["the", "a", "that", "one", "(", ")", "#", ",", "0", "1", "box", "tray", "in", "on", "top", "of",
+              "from", "not", "clean", "dusty", "red", "large", "small", "book", "cabinet", "cabnet", "xyzzy", "and",
+              "is", "number", "fridge", "toggled", "off", "food"]
+    w = kitchen()
+    for _ in range(600):
+        text = " ".join(rng.choice(pieces) for _ in range(rng.randrange(1, 12)))
+        r = read_leniently(text, w)
+        assert r is None or isinstance(r.utterance, Utterance)
