@@ -148,3 +148,23 @@ def test_fuzz_token_soup_terminates_and_never_raises():
         text = " ".join(rng.choice(pieces) for _ in range(rng.randrange(1, 12)))
         r = read_leniently(text, w)
         assert r is None or isinstance(r.utterance, Utterance)
+
+
+@pytest.mark.parametrize("text,want", [
+    ("the one that is not in the cabinet", U()),  # a negated position is not read (never inverted into one)
+    ("the one that is not a book", U()),
+    ("anything but the book", U()),
+    ("the other dusty one", U()),  # "other" does not invert a state: it is dropped
+    ("the book that isn't dusty", U("book", "type", states=[("dusty", False)])),
+    ("the cooked one, not frozen", U(states=[("cooked", True), ("frozen", False)])),
+    ("not the apple, the carrot", U("carrot", "type")),
+])
+def test_negation_never_becomes_a_constraint(text, want):
+    assert read_leniently(text, kitchen()).utterance == want
+
+
+def test_an_id_label_without_preposition_is_not_a_position():
+    r = read_leniently("Can you hand me the large red box (box 0)?", kitchen())
+    assert r.utterance == U() and r.dropped  # the box itself, or something in it? neither is read
+    assert read_leniently("the book in the large red box (box 0)", kitchen()).utterance == U(
+        "book", "type", "inside", "box#0")

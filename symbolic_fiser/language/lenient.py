@@ -9,18 +9,21 @@ always reads exactly as before. It is generic, not a table of paraphrases:
    first determiner (``the a an some any`` or a demonstrative ``that this it those ...``) is skipped. A
    description that starts with a demonstrative is read as "that" (no constraint), as the benchmark's "that" is.
 2. **Words, by what the domain calls things** (`logic.load_domain()`: classes, subclasses, types, locations,
-   state words; and the grammar's own words). Space-joined multiword names are joined (``tea bag`` →
-   ``tea_bag``, ``counter top`` → ``countertop``); plural and ``-ed`` forms are reduced when the stem is a
-   domain word (``cups``, ``opened``); an unknown word of five letters or more is matched to the one domain or
-   function word within edit distance 1 (2 from nine letters; transpositions count 1), only when that match is
-   unique, and never to a word of another spelling length class (short words are never corrected: ``big`` is one
-   letter from ``bag``).
+   state words; the scene's own types; the grammar's words). Space-joined multiword names are joined
+   (``tea bag`` → ``tea_bag``, ``counter top`` → ``countertop``); plural and ``-ed`` forms are reduced when the
+   stem is a domain word (``cups``, ``opened``); an unknown word of five letters or more is matched to the one
+   word within edit distance 1 (2 from nine letters; a transposition counts 1) among the words of its role (an
+   object word; a container word after a preposition) and the function words, only when that match is unique.
+   Shorter words are never corrected (``big`` is one letter from ``bag``, ``raw`` from ``rag``).
 3. **Structure.** State, colour and size words anywhere in the description (any order, ``and``, ``that is X``
    relative clauses, ``not X``); one category word (two different ones: none is read); a position: ``in inside
    within into from on onto atop on top of`` + a container (location or receptacle type) with its size, colour
    and id (``(box 1)``, ``box 1``, ``box #1``, ``number 1``). The relation is the one the container holds
    things by (``from the cabinet`` = inside it). Size/colour words right after a receptacle container that fit
-   it describe the container.
+   it describe the container. An id label without a preposition ("the large red box (box 0)") could name the
+   object itself or its container: it is read as neither. Negation: ``not``/``isn't`` X inverts a true/false
+   state; a negated colour, size, category or position, and anything after ``other``/``but``/``except``
+   ..., is not read.
 4. **When unsure, read less.** An unknown word is skipped (``dirty``, ``fridge``), a position whose container is
    unknown, missing from the scene or ambiguous is dropped, a category word naming nothing in the scene is
    dropped, and a reading that fits no object in the scene is no reading (None): constraints are never invented.
@@ -55,6 +58,9 @@ STATE_WORDS: dict[str, tuple[str, bool]] = {
 }
 DETERMINERS = ("the", "a", "an", "some", "any")
 DEMONSTRATIVES = ("that", "this", "it", "those", "these", "them")
+#: "not X" / "isn't X" inverts a true-or-false state; other negating words only drop what they apply to
+INVERTING = ("not", "isn", "aren", "never", "non")
+NEGATING = INVERTING + ("no", "without", "except", "besides", "other", "than", "nor", "neither", "don", "but")
 PREPOSITIONS = ("in", "inside", "within", "into", "from", "on", "onto", "atop", "at", "off")
 #: function words of requests: never corrected, never reported as skipped
 FUNCTION_WORDS = frozenset("""
@@ -62,8 +68,8 @@ the a an some any that this it those these them one ones thing is are was be and
 in inside within into from on onto atop top off out over under there here which who what where please pls
 plz thanks thank you can could would will shall should may might must do does did i me my we us our your
 give hand bring pass get grab fetch take toss want need like have has had let lets kindly just also now
-hey hi okay ok so too very really sitting lying standing placed kept put left s d ll re ve t m don isn
-""".split())
+hey hi okay ok so too very really sitting lying standing placed kept put left s d ll re ve t m
+""".split()) | frozenset(NEGATING)
 
 
 @dataclass(frozen=True)
@@ -339,17 +345,17 @@ class _Reader:
         self.positions.append((self.world[name].child_relation, name))
         return k if used_after else j
 
-    def state(self, w: str, negate: bool) -> None:
+    def state(self, w: str, negate: str | None) -> None:
+        if negate is not None and (negate not in INVERTING or w in COLORS or w in SIZES):
+            self.dropped.append(f"{w!r} after {negate!r}")  # "the other red one", "not red": not read
+            return
         if w in COLORS or w in SIZES:
-            if negate:
-                self.dropped.append(f"'not {w}'")
-                return
             key, value = ("color" if w in COLORS else "size"), w
         else:
             key, value = STATE_WORDS[w]
-            if negate:
+            if negate is not None:
                 if key == CLEAN:
-                    self.dropped.append("'not clean'")
+                    self.dropped.append(f"'clean' after {negate!r}")
                     return
                 value = not value
         if key in self.states and self.states[key] != value:
@@ -357,35 +363,48 @@ class _Reader:
         self.states[key] = value
 
     def read(self, start: int) -> None:
-        negate = False
+        negate: str | None = None  # the negating word in force (until the next content word)
         i, n = start, len(self.words)
         while i < n:
             w = self.word(i, "object")
-            if w in PREPOSITIONS:
-                self.note_fix(i, "object")
-                j = i
-                while j < n and (self.word(j, "object") in PREPOSITIONS or self.words[j].text in ("top", "of", "the", "a")):
-                    j += 1
-                i = max(self.container_phrase(j, self.words[i].written), i + 1)  # always move on
-                negate = False
+            if w in PREPOSITIONS or (w in COLORS + SIZES or self.unknown(i, "object")) and self.label_ahead(i) \
+                    or w == "(":
+                before = len(self.positions)
+                if w in PREPOSITIONS:
+                    self.note_fix(i, "object")
+                    j = i
+                    while j < n and (self.word(j, "object") in PREPOSITIONS
+                                     or self.words[j].text in ("top", "of", "the", "a")):
+                        j += 1
+                    i = max(self.container_phrase(j, self.words[i].written), i + 1)  # always move on
+                else:  # an object named by its id label without a preposition: the thing itself or where it
+                    i = max(self.container_phrase(i, "("), i + 1)  # is? ("the large red box (box 0)")
+                    if len(self.positions) > before:
+                        del self.positions[before:]
+                        self.dropped.append("an id label without a preposition: the object or its container?")
+                if negate is not None and len(self.positions) > before:
+                    del self.positions[before:]  # "not in the cabinet": no position is read
+                    self.dropped.append(f"position after {negate!r}")
+                negate = None
                 continue
-            if (w in COLORS + SIZES or self.unknown(i, "object")) and self.label_ahead(i) or w == "(":
-                i = max(self.container_phrase(i, "("), i + 1)
-                negate = False
-                continue
-            if w == "not":
-                negate = True
+            if w in NEGATING:
+                negate = w
                 i += 1
                 continue
             if w in STATE_WORDS or w in COLORS or w in SIZES:
                 self.note_fix(i, "object")
                 self.state(w, negate)
+                negate = None
             elif w in self.vocab.categories:
                 self.note_fix(i, "object")
-                self.categories.append(self.vocab.categories[w])
+                if negate is not None:
+                    self.dropped.append(f"category {w!r} after {negate!r}")
+                else:
+                    self.categories.append(self.vocab.categories[w])
+                negate = None
             elif self.unknown(i, "object"):
                 self.skipped.append(self.words[i].written)
-            negate = False
+                negate = None
             i += 1
 
     def utterance(self) -> Utterance:
@@ -433,8 +452,8 @@ def read_leniently(text: str, world: World) -> LenientReading | None:
         return LenientReading(Utterance())
     if start is None:
         start = 0
-    elif start > 0 and reader.word(start - 1, "object") in PREPOSITIONS:
-        start -= 1  # "in the cabinet, the clean one"
+    elif start > 0 and reader.word(start - 1, "object") in PREPOSITIONS + NEGATING:
+        start -= 1  # "in the cabinet, the clean one"; "anything but the book"
     reader.read(start)
     utt = reader.utterance()
     if not literal_objects(utt, world):
