@@ -168,3 +168,16 @@ def test_an_id_label_without_preposition_is_not_a_position():
     assert r.utterance == U() and r.dropped  # the box itself, or something in it? neither is read
     assert read_leniently("the book in the large red box (box 0)", kitchen()).utterance == U(
         "book", "type", "inside", "box#0")
+
+
+def test_cli_parse_lenient(capsys):
+    from symbolic_fiser.cli import main
+    ep = str(Path(__file__).parent.parent / "symbolic_fiser" / "demo" / "generated" / "task-bring_me-2-0-3.json")
+    said = "Could you pass me the frozen one inside the refridgerator?"
+    assert main(["parse", said, "--episode", ep]) == 2  # the grammar alone cannot read it
+    capsys.readouterr()
+    assert main(["parse", said, "--episode", ep, "--lenient"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["utterance"] == "{inside=refrigerator, frozen=True}" and "strict_error" in out
+    assert out["lenient"]["corrected"] == [["refridgerator", "refrigerator"]] and out["objects"]
+    assert main(["parse", said, "--lenient"]) == 2  # needs a scene

@@ -11,6 +11,9 @@ def register(subparsers) -> None:
                               "check it against that episode's current world and list A(u).")
     p.add_argument("sentence", nargs="?", help="the sentence (default: the episode's own)")
     p.add_argument("--episode", help="an episode file: its current world resolves category words and containers")
+    p.add_argument("--lenient", action="store_true",
+                   help="with --episode: if the grammar cannot read the sentence, read what the lenient fallback "
+                   "reader can (language/lenient.py) and say what it skipped, corrected and dropped")
     p.set_defaults(func=run)
 
 
@@ -30,13 +33,25 @@ def run(args) -> int:
     if sentence is None:
         print("error: give a sentence or --episode", file=sys.stderr)
         return 2
+    if args.lenient and world is None:
+        print("error: --lenient needs --episode (the reader checks words against the scene)", file=sys.stderr)
+        return 2
+    extra = {}
     try:
         u = parse_sentence(sentence, world)
     except SentenceError as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
+        if not args.lenient:
+            print(f"error: {e}", file=sys.stderr)
+            return 2
+        from ..language.lenient import read_leniently
+        reading = read_leniently(sentence, world)
+        if reading is None:
+            print(f"error: {e}\nthe lenient reader found no object that fits what it could read", file=sys.stderr)
+            return 2
+        u, extra = reading.utterance, {"strict_error": str(e), "lenient": reading.to_info()}
     out = {"sentence": sentence, "utterance": str(u), "cost": u.cost,
-           "readings": [r.to_dict() if r.level is not None or r.category is None else str(r) for r in u.readings()]}
+           "readings": [r.to_dict() if r.level is not None or r.category is None else str(r) for r in u.readings()],
+           **extra}
     if world is not None:
         out["objects"] = literal_objects(u, world)
     print(json.dumps(out, indent=2))
