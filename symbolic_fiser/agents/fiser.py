@@ -23,6 +23,9 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..inference.likelihood import Trajectory
+from ..inference.order_evidence import OrderEvidence
+from ..inference.posterior import _config
 from ..inference.rewards import ORDER_SAMPLES, generator_rewards
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
@@ -117,8 +120,9 @@ def context_components(posterior, keep: Sequence[int]) -> tuple[list, list[int]]
     mixture, owner = [], []
     for k, i in enumerate(keep):
         wg = float(posterior.probs[i]) / total
-        samples = ORDER_SAMPLES if wg >= FEW_ORDERS_BELOW else 2  # light goals: fewer location orders
-        for wc, rewards in posterior.reward_mixture(posterior.goals[i], samples).components:
+        heavy = wg >= FEW_ORDERS_BELOW
+        samples = ORDER_SAMPLES if heavy else 2  # light goals: fewer location orders (and no order evidence)
+        for wc, rewards in posterior.reward_mixture(posterior.goals[i], samples, evidence=heavy).components:
             mixture.append((wg * wc, {x: float(v) for x, v in rewards.items()}))
             owner.append(k)
     return mixture, owner
@@ -242,6 +246,15 @@ class FiserLenientAgent(ListenerAgent):
     lenient = True
 
 
+@register("fiser-equal-orders", description="ablation: fiser with ModelConfig.order_evidence off (the reward "
+          "tables' location orders weighted equally, not by the human's actions)")
+class FiserEqualOrdersAgent(ListenerAgent):
+    name = "fiser-equal-orders"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
+
+
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
 class FiserMixtureAgent(ListenerAgent):
     name = "fiser-mixture"
@@ -275,10 +288,26 @@ class GoalOracleAgent(ListenerAgent):
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         remaining = CostModel(observation.world).plan_cost(goal)
-        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining)
+        cfg = _config(self.plan_config)
+        ev = None
+        if cfg.order_evidence:  # weight the orders by the human's actions, as fiser does
+            traj = Trajectory(observation)
+            ev = OrderEvidence(traj, goal.subgoals, beta=cfg.order_beta)
+        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining,
+                                evidence=ev)
         serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
+
+
+@register("goal-oracle-equal-orders", privileged=True,
+          description="ablation: goal-oracle with ModelConfig.order_evidence off (the true goal's orders weighted "
+          "equally)")
+class GoalOracleEqualOrdersAgent(GoalOracleAgent):
+    name = "goal-oracle-equal-orders"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
 
 
 #: Two goals are "tied" when their prior + log-likelihood of the actions differ by less than this (nats).
