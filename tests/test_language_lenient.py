@@ -181,3 +181,36 @@ def test_cli_parse_lenient(capsys):
     assert out["utterance"] == "{inside=refrigerator, frozen=True}" and "strict_error" in out
     assert out["lenient"]["corrected"] == [["refridgerator", "refrigerator"]] and out["objects"]
     assert main(["parse", said, "--lenient"]) == 2  # needs a scene
+
+
+def test_a_leniently_read_sentence_is_not_a_sentence_failure():
+    """fail_sentence is for sentences no reader read; one the fallback read is judged like any other."""
+    from types import SimpleNamespace
+
+    from symbolic_fiser.agents.registry import Decision
+    from symbolic_fiser.evaluation.task_metrics import task_recognition
+
+    episode = SimpleNamespace(truth=SimpleNamespace(meant=("book#0",), goal=None))
+    missed = SimpleNamespace(success_at_demo=False)
+    unread = Decision([], "apple#0", {"sentence_error": "cannot read", "listener": {}})
+    read = Decision([], "apple#0", {"sentence_error": "cannot read", "listener": {"lenient": {"reading": "x"}}})
+    assert task_recognition(episode, unread, missed)["fail_sentence"] == 1.0
+    causes = task_recognition(episode, read, missed)
+    assert causes["fail_sentence"] == 0.0 and causes["fail_object"] == 1.0
+
+
+def test_explain_says_what_the_lenient_reader_read():
+    from types import SimpleNamespace
+
+    from symbolic_fiser.agents.registry import Decision
+    from symbolic_fiser.commands.explain_listener import listener_section
+
+    said = "Could you pass me the shiny book on the tabble?"
+    res = listen_observation(_obs(said), MIXTURE, lenient=True)
+    info = {"listener": res.to_info(), "sentence_error": res.sentence_error}
+    ctx = SimpleNamespace(episode=SimpleNamespace(observation=_obs(said)),
+                          extra={"agent": "fiser-lenient", "decision": Decision([], res.best(), info)})
+    lines = listener_section(ctx)["lines"]
+    assert any("the lenient reader read" in l for l in lines)
+    assert not any("UNREADABLE" in l for l in lines)
+    assert "  skipped: shiny" in lines and "  corrected: tabble → table" in lines

@@ -36,7 +36,14 @@ def listener_section(ctx) -> dict:
     if info is None:
         return {"title": title, "lines": ["(this agent has no listener)"], "data": None}
     lines = [f"sentence: {ctx.episode.observation.sentence!r} → {info['reading']}"]
-    if info.get("sentence_error"):
+    if info.get("sentence_error") and info.get("lenient"):
+        le = info["lenient"]
+        lines.append(f"the grammar could not read it ({info['sentence_error']}); the lenient reader read "
+                     f"{le['reading']}")
+        for what in ("skipped", "corrected", "dropped"):
+            if le.get(what):
+                lines.append(f"  {what}: {', '.join(' → '.join(c) if isinstance(c, list) else c for c in le[what])}")
+    elif info.get("sentence_error"):
         lines.append(f"UNREADABLE, read as 'that': {info['sentence_error']}")
     lines.append(f"mode: {info['mode']}; {info['n_meanings']} meanings with prior mass, "
                  f"{info['n_utterances']} utterances; decided by the {info.get('decided_by', 'pragmatic')} column")

@@ -3,7 +3,8 @@
 * object_accuracy: the chosen object is in A(m) (`_objects_in_meaning`), whatever the plan did.
 * the failure breakdown, for episodes that did not succeed within the demo length, one cause each (shares of all
   episodes of a level, so they add up to 1 − success_at_demo):
-  - fail_sentence: the sentence could not be read (the agent fell back to an uninformative reading);
+  - fail_sentence: the sentence could not be read (the agent fell back to an uninformative reading; a sentence
+    the lenient fallback reader read counts as read);
   - fail_goal: the object is wrong and plan recognition's top goal was not the true goal;
   - fail_object: the object is wrong although the top goal was right (the listener's part);
   - fail_plan: the object is right but the plan did not deliver it within the demo length.
@@ -37,8 +38,9 @@ def task_recognition(episode, decision, outcome) -> dict[str, float | None]:
     out: dict[str, float | None] = {"object_accuracy": float(right)}
     causes = dict.fromkeys(FAILURES, 0.0)
     if not outcome.success_at_demo:
-        if (decision.info or {}).get("sentence_error"):
-            causes["fail_sentence"] = 1.0
+        info = decision.info or {}
+        if info.get("sentence_error") and not (info.get("listener") or {}).get("lenient"):
+            causes["fail_sentence"] = 1.0  # unread (a sentence the lenient fallback read is judged as read)
         elif right:
             causes["fail_plan"] = 1.0
         else:
