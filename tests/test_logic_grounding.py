@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from conftest import ROOT, needs_dev
+from conftest import ROOT, SHARED, needs_dev
 from symbolic_fiser.logic import (GoalSyntaxError, Subgoal, format_subgoal, goal_key, ground, ground_all,
                                   load_domain, parse_formula, read_benchmark_goal, read_benchmark_subgoal)
 from symbolic_fiser.logic.shapes import pattern_of
@@ -335,7 +335,7 @@ def test_cli_check_records_bad_files_and_other_domain(tmp_path):
     assert r.returncode == 1 and "templates.goals:2:24: unknown predicate 'insde'" in r.stderr
 
 
-REFERENCE = ROOT.parent / "shared" / "reference" / "handmethat"
+REFERENCE = SHARED / "reference" / "handmethat"
 
 
 @pytest.mark.skipif(not (REFERENCE / "hierarchy.json").is_file(), reason="reference data not present")
