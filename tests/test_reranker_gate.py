@@ -134,3 +134,12 @@ def test_fiser_reports_the_expected_success_the_gate_reads():
     c = confidence(cands, decision.info)
     assert not c.parse_failed and c.expected_success is not None and 0 < c.expected_success <= 1
     assert c.goal_top is not None and 0 < c.goal_top <= 1
+
+
+def test_fiser_rerank_lenient_reranks_fiser_lenients_candidates():
+    from symbolic_fiser.agents.registry import get
+
+    plain, lenient = get("fiser-rerank"), get("fiser-rerank-lenient")
+    assert lenient.name == "fiser-rerank-lenient"
+    assert lenient.candidate_fn.agent.name == "fiser-lenient" and lenient.candidate_fn.agent.lenient is True
+    assert plain.candidate_fn.agent.name == "fiser" and not plain.candidate_fn.agent.lenient

@@ -13,3 +13,10 @@ from .registry import register
 @register("fiser-rerank", description="fiser with the learned Transformer reranker over its top candidates")
 def fiser_rerank():
     return RerankAgent(FiserCandidates(), load_default(), name="fiser-rerank")
+
+
+@register("fiser-rerank-lenient", description="variant: fiser-rerank over fiser-lenient's candidates (the symbolic "
+          "fallback reader on; the reranker was trained without it)")
+def fiser_rerank_lenient():
+    from .registry import get
+    return RerankAgent(FiserCandidates(agent=get("fiser-lenient")), load_default(), name="fiser-rerank-lenient")
