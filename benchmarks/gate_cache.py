@@ -1,6 +1,7 @@
 """Cache, per episode, what a reranker gate needs, so gates can be swept without re-running fiser.
 
     python3 benchmarks/gate_cache.py GENERATED_DIR --out cache.jsonl [--paraphrase 1] [--jobs 2] [--weights FILE]
+        [--candidates MODULE:FUNC]
 
 For each episode, for the clean sentence and (always) the paraphrased one (`evaluation.loop.paraphrased`, the
 exact sentences `eval --paraphrase SEED` gives the agents), one JSON line: the candidates (`FiserCandidates`,
@@ -23,6 +24,7 @@ from symbolic_fiser.evaluation.loop import collect_paths, paraphrased, simulate 
 from symbolic_fiser.evaluation.progress import Progress  # noqa: E402
 from symbolic_fiser.language.reranker.agent import load_default  # noqa: E402
 from symbolic_fiser.language.reranker.data import FEATURE_NAMES, RerankExample  # noqa: E402
+from symbolic_fiser.commands.train_reranker import load_candidate_fn  # noqa: E402
 from symbolic_fiser.language.reranker.fiser_candidates import FiserCandidates  # noqa: E402
 from symbolic_fiser.language.reranker.gate import confidence  # noqa: E402
 from symbolic_fiser.planning.bfs import plan_handover  # noqa: E402
@@ -30,8 +32,9 @@ from symbolic_fiser.planning.bfs import plan_handover  # noqa: E402
 _state: dict = {}
 
 
-def _init(weights, seed):
-    _state.update(fc=FiserCandidates(), rr=load_default(weights), seed=seed)
+def _init(weights, seed, candidates=None):
+    fc = load_candidate_fn(candidates) if candidates else FiserCandidates()
+    _state.update(fc=fc, rr=load_default(weights), seed=seed)
 
 
 def _one(path: Path) -> list[dict]:
@@ -69,6 +72,8 @@ def main() -> int:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--weights")
     ap.add_argument("--limit", type=int)
+    ap.add_argument("--candidates", metavar="MODULE:FUNC", help="the candidate function (default: FiserCandidates, "
+                    "fiser's candidates), as `train-reranker --candidates`")
     a = ap.parse_args()
     shared = (Path(__file__).resolve().parent.parent.parent / "shared").resolve()
     files = collect_paths(a.paths)[:a.limit]
@@ -78,13 +83,13 @@ def main() -> int:
     bar = Progress(len(files), label="gate-cache")
     with open(a.out, "w") as fh:
         if a.jobs > 1:
-            with mp.get_context("fork").Pool(a.jobs, initializer=_init, initargs=(a.weights, a.paraphrase)) as pool:
+            with mp.get_context("fork").Pool(a.jobs, initializer=_init, initargs=(a.weights, a.paraphrase, a.candidates)) as pool:
                 for rows in pool.imap(_one, files, chunksize=4):
                     for r in rows:
                         fh.write(json.dumps(r) + "\n")
                     bar.update()
         else:
-            _init(a.weights, a.paraphrase)
+            _init(a.weights, a.paraphrase, a.candidates)
             for f in files:
                 for r in _one(f):
                     fh.write(json.dumps(r) + "\n")

@@ -143,3 +143,22 @@ def test_fiser_rerank_lenient_reranks_fiser_lenients_candidates():
     assert lenient.name == "fiser-rerank-lenient"
     assert lenient.candidate_fn.agent.name == "fiser-lenient" and lenient.candidate_fn.agent.lenient is True
     assert plain.candidate_fn.agent.name == "fiser" and not plain.candidate_fn.agent.lenient
+
+
+def test_lenient_candidates_parse_failed_flag():
+    """A sentence only the fallback reader reads: `parse_failed` is 1 for the v4-compatible candidates (the
+    grammar failed) and 0 for the candidates a reranker is trained on with the fallback (it was read)."""
+    import dataclasses
+
+    from symbolic_fiser.language.reranker.data import F_PARSE_FAILED
+    from symbolic_fiser.language.reranker.fiser_candidates import LenientFiserCandidates, V4LenientCandidates
+
+    from symbolic_fiser.demo import embedded_episodes
+    from symbolic_fiser.episode import load_episode
+
+    obs = load_episode(embedded_episodes()[0]).observation
+    said = dataclasses.replace(obs, sentence="Could you pass me that one, please?")
+    v4, v6 = V4LenientCandidates()(said), LenientFiserCandidates()(said)
+    assert [c.name for c in v4] == [c.name for c in v6] and v4
+    assert all(c.features[F_PARSE_FAILED] == 1 for c in v4)
+    assert all(c.features[F_PARSE_FAILED] == 0 for c in v6)

@@ -18,5 +18,5 @@ def fiser_rerank():
 @register("fiser-rerank-lenient", description="variant: fiser-rerank over fiser-lenient's candidates (the symbolic "
           "fallback reader on; the reranker was trained without it)")
 def fiser_rerank_lenient():
-    from .registry import get
-    return RerankAgent(FiserCandidates(agent=get("fiser-lenient")), load_default(), name="fiser-rerank-lenient")
+    from ..language.reranker.fiser_candidates import V4LenientCandidates
+    return RerankAgent(V4LenientCandidates(), load_default(), name="fiser-rerank-lenient")

@@ -26,6 +26,10 @@ from .data import Candidate, candidates_for, candidates_from_listener, decision_
 
 
 class FiserCandidates:
+    #: does a sentence the lenient fallback reader read count as parsed (`parse_failed` 0)? False: only the
+    #: grammar's reading counts, as the shipped v4 weights were trained
+    lenient_counts_as_parsed = False
+
     def __init__(self, k: int = 8, agent=None):
         from ...agents.registry import get
         self.k = k
@@ -70,10 +74,32 @@ class FiserCandidates:
             prior=np.array([r["prior"] for r in rows], dtype=float),
             in_utterance=np.array([bool(r["in_utterance"]) for r in rows]),
             mode=listener.get("mode", "pragmatic"))
-        failed = bool(decision.info.get("sentence_error")) or result.mode != "pragmatic"
+        unread = bool(decision.info.get("sentence_error"))
+        if unread and self.lenient_counts_as_parsed and listener.get("lenient"):
+            unread = False
+        failed = unread or result.mode != "pragmatic"
         first = decision.target
         probe = candidates_from_listener(observation, result, k=self.k, first=first)
         names = [c.name for c in probe]
         return candidates_from_listener(observation, result, p_useful=useful, plan_lengths=plan_lengths(world, names),
                                         k=self.k, parse_failed=failed, first=first, expected=expected,
                                         context=context)
+
+
+class LenientFiserCandidates(FiserCandidates):
+    """`fiser-lenient`'s candidates, a sentence read by the lenient fallback counting as parsed (for training a
+    reranker on the fallback's readings: `train-reranker --candidates
+    symbolic_fiser.language.reranker.fiser_candidates:LenientFiserCandidates`)."""
+
+    lenient_counts_as_parsed = True
+
+    def __init__(self, k: int = 8, agent=None):
+        from ...agents.registry import get
+        super().__init__(k, agent if agent is not None else get("fiser-lenient"))
+
+
+class V4LenientCandidates(LenientFiserCandidates):
+    """`fiser-lenient`'s candidates with `parse_failed` meaning "the grammar failed", as the v4 weights were
+    trained (what `fiser-rerank-lenient` reranks)."""
+
+    lenient_counts_as_parsed = False
