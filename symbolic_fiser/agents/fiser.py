@@ -23,10 +23,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
-from ..inference.likelihood import Trajectory
-from ..inference.order_evidence import OrderEvidence
-from ..inference.posterior import model_config
-from ..inference.rewards import ORDER_SAMPLES, generator_rewards
+from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
 from ..planning.cost import CostModel
@@ -287,15 +284,11 @@ class GoalOracleAgent(ListenerAgent):
             raise ValueError("the goal-oracle agent needs the episode's true goal")
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
-        remaining = CostModel(observation.world).plan_cost(goal)
-        cfg = model_config(self.plan_config)
-        ev = None
-        if cfg.order_evidence:  # weight the orders by the human's actions, as fiser does
-            traj = Trajectory(observation)
-            ev = OrderEvidence(traj, goal.subgoals, beta=cfg.order_beta)
-        mix = generator_rewards(observation.world, observation.initial_world, goal.subgoals, remaining,
-                                evidence=ev)
-        serve = serving_objects(CostModel(observation.world), goal) if self.mask_serving else None
+        # the true goal's reward tables as fiser builds a goal's (the orders weighted by the human's actions
+        # when the config says so): a posterior over that one goal
+        post = infer_goals(observation, goals=[goal], **self.plan_config)
+        mix = post.reward_mixture(goal)
+        serve = serving_objects(post.model, goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
 
