@@ -65,60 +65,45 @@ def generator_rewards(world: World, initial_world: World, subgoals, remaining: i
     subgoals = tuple(subgoals)
     if not order_sensitive(world, subgoals):
         return RewardMixture(((1.0, usefulness(world, subgoals, remaining, {}, memo).useful_rewards()),))
-    if evidence is not None:
-        return _weighted_rewards(world, initial_world, subgoals, remaining, samples, seed, memo, evidence)
-    rng = np.random.default_rng(seed)
-    tables: dict[tuple, list] = {}
-    scored: list[tuple[TracedOrder, dict]] = []  # orders scored so far, with what they asked and gave
-    for _ in range(samples):
-        order = location_order(initial_world, subgoals, rng)
-        # the score depends on the order only through the questions the relaxed cost asks of it: an order that
-        # answers all of them as an earlier one did gives the same table (exactly), so it is not scored again
-        r = next((table for traced, table in scored if traced.agrees(order)), None)
-        if r is None:
-            traced = TracedOrder(order)
-            r = usefulness(world, subgoals, remaining, traced, memo).useful_rewards()
-            scored.append((traced, r))
-        key = tuple(sorted(r.items()))
-        if key in tables:
-            tables[key][0] += 1.0 / samples
-        else:
-            tables[key] = [1.0 / samples, r]
-    return RewardMixture(tuple((w, r) for w, r in tables.values()))
-
-
-def _weighted_rewards(world, initial_world, subgoals, remaining, samples, seed, memo, evidence) -> RewardMixture:
-    """`generator_rewards` with the orders weighted by `evidence(order)` (the same orders drawn). The evidence
-    is computed only when the orders give more than one table, once per distinct answer to its own questions."""
     rng = np.random.default_rng(seed)
     orders = [location_order(initial_world, subgoals, rng) for _ in range(samples)]
-    scored: list[tuple[TracedOrder, dict]] = []
-    drawn: list[dict] = []
-    for order in orders:
-        r = next((table for traced, table in scored if traced.agrees(order)), None)
-        if r is None:
-            traced = TracedOrder(order)
-            r = usefulness(world, subgoals, remaining, traced, memo).useful_rewards()
-            scored.append((traced, r))
-        drawn.append(r)
+    # the score depends on the order only through the questions the relaxed cost asks of it: an order that
+    # answers all of them as an earlier one did gives the same table (exactly), so it is not scored again
+    drawn = _per_order(orders, lambda traced: usefulness(world, subgoals, remaining, traced, memo).useful_rewards())
     keys = [tuple(sorted(r.items())) for r in drawn]
+    if evidence is None:
+        return _merge(keys, drawn, [1.0 / samples] * samples)
     if len(set(keys)) == 1:  # every order gives the same table: the weights do not matter
         return RewardMixture(((1.0, drawn[0]),))
-    asked: list[tuple[TracedOrder, float]] = []
-    ll = np.empty(samples)
-    for k, order in enumerate(orders):
-        v = next((value for traced, value in asked if traced.agrees(order)), None)
-        if v is None:
-            traced = TracedOrder(order)
-            v = float(evidence(traced))
-            asked.append((traced, v))
-        ll[k] = v
+    # the evidence, like the tables, is computed once per distinct answer to its own questions
+    ll = np.array(_per_order(orders, lambda traced: float(evidence(traced))))
     w = np.exp(ll - ll.max())
     w /= w.sum()
-    tables: dict[tuple, list] = {}
-    for key, r, wk in zip(keys, drawn, w.tolist()):
-        if key in tables:
-            tables[key][0] += wk
+    return _merge(keys, drawn, w.tolist())
+
+
+def _per_order(orders, fn) -> list:
+    """fn(order) for each order, traced (`TracedOrder`): an order that agrees with an earlier one on every
+    question `fn` asked of it gets that order's value without calling `fn` again."""
+    seen: list[tuple[TracedOrder, object]] = []
+    out = []
+    for order in orders:
+        v = next((value for traced, value in seen if traced.agrees(order)), None)
+        if v is None:
+            traced = TracedOrder(order)
+            v = fn(traced)
+            seen.append((traced, v))
+        out.append(v)
+    return out
+
+
+def _merge(keys, tables, weights) -> RewardMixture:
+    """One component per distinct table, its weight the sum of the weights of the orders that gave it (in the
+    order the tables were first drawn)."""
+    merged: dict[tuple, list] = {}
+    for key, r, wk in zip(keys, tables, weights):
+        if key in merged:
+            merged[key][0] += wk
         else:
-            tables[key] = [wk, r]
-    return RewardMixture(tuple((wk, r) for wk, r in tables.values()))
+            merged[key] = [wk, r]
+    return RewardMixture(tuple((wk, r) for wk, r in merged.values()))
