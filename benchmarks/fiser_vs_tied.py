@@ -10,7 +10,6 @@ and the mean tie-class size. Generated episodes only for any choice (never choos
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
@@ -20,11 +19,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from symbolic_fiser.agents.fiser import tied_goals, true_goal_index  # noqa: E402
 from symbolic_fiser.episode import load_episode  # noqa: E402
+from symbolic_fiser.evaluation.paired import read_predictions  # noqa: E402
 from symbolic_fiser.inference import infer_goals  # noqa: E402
-
-
-def _read(path):
-    return {row["episode"]: row for row in map(json.loads, open(path)) if row.get("level") is not None}
 
 
 def main(argv=None) -> int:
@@ -35,9 +31,8 @@ def main(argv=None) -> int:
     ap.add_argument("--level", type=int, default=3)
     ap.add_argument("--limit", type=int, default=200)
     a = ap.parse_args(argv)
-    f, t = _read(a.fiser), _read(a.tied)
-    eps = sorted(e for e in set(f) & set(t) if f[e]["level"] == a.level
-                 and not f[e]["metrics"]["success_at_demo"] and t[e]["metrics"]["success_at_demo"])
+    f, t = read_predictions(a.fiser, "success_at_demo"), read_predictions(a.tied, "success_at_demo")
+    eps = sorted(e for e in set(f) & set(t) if f[e][0] == str(a.level) and not f[e][1] and t[e][1])
     print(f"level {a.level}: {len(eps)} episodes fiser fails and tied-goal-oracle solves; analysing "
           f"{min(len(eps), a.limit)}")
     mass, same, size = [], [], []

@@ -30,8 +30,7 @@ def half(row) -> int:
 
 
 def pct(acc, variant, level) -> float:
-    s, n = acc[variant][level]
-    return 100.0 * s / n
+    return 100.0 * gs.rate(acc, variant, level)
 
 
 def line(name, acc, changed) -> str:
