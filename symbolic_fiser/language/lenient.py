@@ -38,6 +38,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from ..world import CLASSES, World
+from .parser import STATE_WORDS as PARSER_STATE_WORDS
 from .semantics import literal_objects
 from .utterance import CLEAN, COLORS, SIZES, Utterance
 
@@ -47,15 +48,8 @@ from .utterance import CLEAN, COLORS, SIZES, Utterance
 #: a different (wider, never narrower) A(u). See docs/language.md, "Lenient reading". `fiser-lenient` turns it on.
 LENIENT_DEFAULT = False
 
-STATE_WORDS: dict[str, tuple[str, bool]] = {
-    "dusty": ("dusty", True), "stained": ("stained", True), "clean": (CLEAN, True),
-    "open": ("open", True), "closed": ("open", False),
-    "cooked": ("cooked", True), "uncooked": ("cooked", False),
-    "frozen": ("frozen", True), "unfrozen": ("frozen", False),
-    "sliced": ("sliced", True), "unsliced": ("sliced", False),
-    "soaked": ("soaked", True),
-    "toggled-off": ("toggled", True), "toggled-on": ("toggled", False),  # the benchmark's (inverted) words
-}
+#: the benchmark's one-word state words (the parser's table); "not soaked" is read as "not" + "soaked"
+STATE_WORDS: dict[str, tuple[str, bool]] = {w: v for w, v in PARSER_STATE_WORDS.items() if " " not in w}
 DETERMINERS = ("the", "a", "an", "some", "any")
 DEMONSTRATIVES = ("that", "this", "it", "those", "these", "them")
 #: "not X" / "isn't X" inverts a true-or-false state; other negating words only drop what they apply to

@@ -22,16 +22,19 @@ from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, Unex
 from ..world import World
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
-_STATE_RULES = {
+#: the benchmark's state words as written → (state key, value)
+STATE_WORDS = {
     "dusty": ("dusty", True), "stained": ("stained", True), "clean": (CLEAN, True),
     "open": ("open", True), "closed": ("open", False),
     "cooked": ("cooked", True), "uncooked": ("cooked", False),
     "frozen": ("frozen", True), "unfrozen": ("frozen", False),
     "sliced": ("sliced", True), "unsliced": ("sliced", False),
-    "soaked": ("soaked", True), "not_soaked": ("soaked", False),
+    "soaked": ("soaked", True), "not soaked": ("soaked", False),
     # the benchmark writes toggled=True as "toggled-off" and toggled=False as "toggled-on" (sic)
-    "toggled_off": ("toggled", True), "toggled_on": ("toggled", False),
+    "toggled-off": ("toggled", True), "toggled-on": ("toggled", False),
 }
+#: the same, keyed by the grammar's rule names (sentence.lark)
+_STATE_RULES = {w.replace("-", "_").replace(" ", "_"): v for w, v in STATE_WORDS.items()}
 _READABLE = {"WORD": "a category word", "INT": "a number", "$END": "end of sentence", "COMMA": '","',
              "PERIOD": '"."', "LPAR": '"("', "RPAR": '")"', "HASH": '"#"'}
 
