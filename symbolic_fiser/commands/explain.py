@@ -97,17 +97,15 @@ def orders_section(ctx: Context, k: int = 3, show: int = 6) -> dict:
         equal, heard = post.reward_mixture(g, evidence=False), post.reward_mixture(g, evidence=True)
         if len(equal.components) <= 1:
             continue
-        eq_w = [w for w, _ in equal.components]
-        ev_w = [w for w, _ in heard.components] if len(heard.components) == len(equal.components) else None
+        # the same tables in the same order (generator_rewards merges the same drawn orders either way)
+        eq_w, ev_w = [w for w, _ in equal.components], [w for w, _ in heard.components]
         before, after = equal.mean_useful(), heard.mean_useful()
         moved = sorted(((x, before.get(x, 0.0), after.get(x, 0.0)) for x in set(before) | set(after)),
                        key=lambda t: (-abs(t[2] - t[1]), t[0]))
         moved = [m for m in moved if abs(m[2] - m[1]) >= 0.01][:show]
         rows.append({"key": g.key, "p": p, "equal_weights": eq_w, "evidence_weights": ev_w,
                      "useful_moved": [{"object": x, "equal": a, "evidence": b} for x, a, b in moved]})
-        arrow = " / ".join(f"{w:.2f}" for w in eq_w)
-        if ev_w is not None:
-            arrow += "  →  " + " / ".join(f"{w:.2f}" for w in ev_w)
+        arrow = " / ".join(f"{w:.2f}" for w in eq_w) + "  →  " + " / ".join(f"{w:.2f}" for w in ev_w)
         lines.append(f"{_fmt(p)}  {g.key}: {len(eq_w)} tables, weights {arrow}")
         for x, a, b in moved:
             lines.append(f"          P(useful) {x:<20} {a:5.2f} → {b:5.2f}")
