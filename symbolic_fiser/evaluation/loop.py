@@ -201,6 +201,14 @@ def summarize(records: list[EpisodeRecord], agent_name: str) -> dict:
             "failures": failures}
 
 
+def text_table(rows: list[list[str]]) -> str:
+    """Rows of cells (the first the header) as right-aligned columns, a dashed line under the header."""
+    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
 def format_table(summary: dict) -> str:
     levels = summary["levels"]
     keys = [k for k in levels["all"] if k != "n"]
@@ -209,9 +217,7 @@ def format_table(summary: dict) -> str:
     for lv in (*LEVELS, "all"):
         b = levels[lv]
         rows.append([lv, str(b["n"])] + ["-" if b[k] is None else f"{b[k]:.3f}" for k in keys])
-    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths)) for r in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines = text_table(rows).split("\n")
     ms = summary["ms_per_episode"]
     lines.append(f"agent {summary['agent']}: {summary['n']} episodes, {ms['median']:.2f} ms median, "
                  f"{ms['p95']:.2f} ms p95 per episode; {len(summary['failures'])} failure(s)")

@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-LEVELS = ("1", "2", "3", "4")
+from .loop import LEVELS, text_table
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,4 @@ def format_rows(rows: list[PairedRow], name_a: str = "A", name_b: str = "B") -> 
     for r in rows:
         pct = (lambda k: f"{100.0 * k / r.n:.1f}" if r.n else "-")
         table.append([r.level, str(r.n), pct(r.a), pct(r.b), str(r.only_a), str(r.only_b), f"{r.p_value:.3f}"])
-    widths = [max(len(row[i]) for row in table) for i in range(len(head))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in table]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+    return text_table(table)
