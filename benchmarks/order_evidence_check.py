@@ -18,6 +18,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from symbolic_fiser.agents.fiser import GoalHypothesis  # noqa: E402
 from symbolic_fiser.episode import load_episode  # noqa: E402
 from symbolic_fiser.generation.relaxed import location_order  # noqa: E402
 from symbolic_fiser.generation.useful import usefulness  # noqa: E402
@@ -44,7 +45,7 @@ def main(argv=None) -> int:
             continue
         traj = Trajectory(obs)
         w0 = traj.states[0]
-        rem = CostModel(obs.world).plan_cost(type("G", (), {"subgoals": subs})())
+        rem = CostModel(obs.world).plan_cost(GoalHypothesis(subs))
         true_table = usefulness(obs.world, subs, rem, location_order(w0, subs, key=args.key)).useful_rewards()
         plain = generator_rewards(obs.world, w0, subs, rem)
         weighted = generator_rewards(obs.world, w0, subs, rem, evidence=OrderEvidence(traj, subs))
