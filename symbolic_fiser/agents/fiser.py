@@ -27,6 +27,7 @@ from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
 from ..planning.bfs import plan_lengths, plan_handover
 from ..planning.cost import CostModel
+from ..ranking import at_least, order, snap
 from .registry import Decision, register
 
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
@@ -50,14 +51,17 @@ class GoalHypothesis:
 
 def choose(names: Sequence[str], scores: np.ndarray, world, near_tie: float = NEAR_TIE) -> tuple[str | None, dict]:
     """The object to hand over: the highest score; among objects within `near_tie` of it, the shortest
-    hand-over plan (then the higher score, then world order)."""
+    hand-over plan (then the higher score, then the object's name). Scores are compared through
+    `ranking` (tolerance `ranking.TOL`), never by their last bits."""
     scores = np.asarray(scores, dtype=np.float64)
-    if scores.size == 0 or scores.max() <= 0:
+    if scores.size == 0 or not scores.max() > 0:
         return None, {"near_ties": []}
     best = scores.max()
-    near = [i for i in np.flatnonzero(scores >= best * (1 - near_tie))]
+    near = [int(i) for i in np.flatnonzero(at_least(scores, best * (1 - near_tie)))]
     lengths = plan_lengths(world, [names[i] for i in near])
-    ranked = sorted(near, key=lambda i: (lengths.get(names[i], 10**6), -scores[i], i))
+    L = [lengths.get(names[i], 10**6) for i in near]
+    ranked = [near[k] for k in order(-np.asarray(L, dtype=np.float64), [names[i] for i in near],
+                                     -snap(scores[near]))]
     pick = names[ranked[0]]
     return pick, {"near_ties": [{"object": names[i], "score": float(scores[i]),
                                  "plan_length": lengths.get(names[i])} for i in ranked[:8]]}
@@ -73,7 +77,7 @@ def choose_expected(result, world, which: str = "pragmatic", near_tie: float = N
     if which != "pragmatic" or pr is None or result.extension is None or not np.sum(pr) > 0:
         return choose(result.names, scores, world, near_tie)
     pr = np.asarray(pr, dtype=np.float64)
-    rows = np.flatnonzero(pr >= pr.max() * min_share)
+    rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
     ext = np.asarray(result.extension[rows], dtype=bool)
     cols = np.flatnonzero(ext.any(axis=0))
     if cols.size == 0:
@@ -91,7 +95,9 @@ def choose_expected(result, world, which: str = "pragmatic", near_tie: float = N
     if not value.max() > 0:
         return choose(result.names, scores, world, near_tie)
     sc = np.asarray(scores, dtype=np.float64)[cols]
-    ranked = sorted(range(len(cols)), key=lambda k: (-round(float(value[k]), 9), L[k], -sc[k], cols[k]))
+    # highest value, then the shortest plan, then the higher listener score, then the name: values and scores
+    # compared through `ranking` (one tolerance), so the last bits of a float never decide
+    ranked = order(value, names, L, -snap(sc))
     pick = names[ranked[0]]
     return pick, {"rule": "expected-success", "near_ties": [
         {"object": names[k], "value": float(value[k]), "score": float(sc[k]),

@@ -9,9 +9,16 @@ import numpy as np
 
 from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel
+from ..ranking import at_least, order
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .order_evidence import OrderEvidence
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
+
+
+def ranked_goals(probs, goals) -> list[int]:
+    """Goal indices from the most probable down: probabilities compared through `ranking` (one tolerance),
+    exact ties broken by the goal's key (its template and sub-goals, a canonical string)."""
+    return order(probs, [g.key for g in goals])
 
 
 @dataclass
@@ -23,8 +30,8 @@ class Step:
     log_probs: np.ndarray  # normalised log posterior over goals
 
     def top(self, goals, k: int = 3) -> list[tuple[str, float]]:
-        order = np.argsort(-self.log_probs, kind="stable")[:k]
-        return [(goals[i].key, float(np.exp(self.log_probs[i]))) for i in order]
+        p = np.exp(self.log_probs)
+        return [(goals[i].key, float(p[i])) for i in ranked_goals(p, goals)[:k]]
 
 
 @dataclass
@@ -56,14 +63,14 @@ class GoalPosterior:
 
     # -- goals -----------------------------------------------------------------------------------------------
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
-        order = np.argsort(-self.probs, kind="stable")[:k]
-        return [(self.goals[i], float(self.probs[i])) for i in order]
+        return [(self.goals[i], float(self.probs[i])) for i in ranked_goals(self.probs, self.goals)[:k]]
 
     def most_probable(self, mass: float = 1 - 1e-4, limit: int | None = None) -> list[int]:
-        """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`)."""
-        order = np.argsort(-self.probs, kind="stable")
+        """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`):
+        ranked by `ranked_goals`, cut where the running sum first reaches `mass` up to `ranking.TOL`."""
+        order = np.asarray(ranked_goals(self.probs, self.goals), dtype=np.int64)
         cum = np.cumsum(self.probs[order])
-        k = int(np.searchsorted(cum, mass)) + 1
+        k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
         if limit is not None:
             k = min(k, limit)
         return [int(i) for i in order[:k]]

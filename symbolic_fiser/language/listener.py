@@ -23,6 +23,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..ranking import at_least, order, snap
 from ..world import World
 from .meanings import MeaningSpace, WorldFeatures, mixture_from_pairs, prior_pairs, priors_from_pairs
 from .parser import SentenceError, parse_sentence
@@ -73,14 +74,13 @@ class ListenerResult:
 
     def ranked(self, which: str = "pragmatic") -> list[tuple[str, float]]:
         scores = getattr(self, which)
-        order = np.argsort(-scores, kind="stable")
-        return [(self.names[i], float(scores[i])) for i in order if scores[i] > 0]
+        return [(self.names[i], float(scores[i])) for i in order(scores, self.names) if scores[i] > 0]
 
     def table(self, k: int = 10) -> list[dict]:
-        """The listener's table: the top-k candidates (by pragmatic, then literal, then prior)."""
-        order = np.lexsort((-self.prior, -self.literal, -self.pragmatic))
+        """The listener's table: the top-k candidates (by pragmatic, then literal, then prior, compared through
+        `ranking`; exact ties by name)."""
         rows = []
-        for i in order[:k]:
+        for i in order(self.pragmatic, self.names, -snap(self.literal), -snap(self.prior))[:k]:
             if self.pragmatic[i] <= 0 and self.literal[i] <= 0 and self.prior[i] <= 0:
                 break
             rows.append({"object": self.names[i], "prior": float(self.prior[i]),
@@ -157,7 +157,7 @@ def listen(utterance: Utterance | str, world: World,
     else:
         prior_m = np.zeros(len(space))
     if min_prior > 0 and prior_m.sum() > 0:
-        prior_m = np.where(prior_m >= min_prior, prior_m, 0.0)
+        prior_m = np.where(at_least(prior_m, min_prior), prior_m, 0.0)
         prior_m /= prior_m.sum()
     prior_o = space.extension.T.astype(np.float64) @ prior_m if len(space) else np.zeros(n)
 
@@ -190,7 +190,7 @@ def listen(utterance: Utterance | str, world: World,
     if pr.sum() <= 0:
         pr = lit
     ext = space.extension.T.astype(np.float64)  # N × M
-    top = np.argsort(-pr)[:10]
+    top = order(pr, np.arange(len(pr)))[:10]  # exact ties: meaning-space order
     meanings = [(str(space.description(int(j))), float(pr[j])) for j in top if pr[j] > 0]
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
@@ -213,11 +213,12 @@ def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utteranc
     if pairs is None:
         pairs = prior_pairs(space, [r for _, r in used])
     P = priors_from_pairs(pairs, len(used), len(space))
-    order = [g for g in np.argsort(-w, kind="stable") if P[g].sum() > 0][:max_goals]
+    # the heaviest components (ties up to `ranking.TOL`: the context's own order, goal by goal)
+    heaviest = [g for g in order(w, np.arange(len(w))) if P[g].sum() > 0][:max_goals]
     joint = np.zeros(len(space))
     evidence = np.zeros(n_goals)
     contexts: dict[bytes, Pragmatics] = {}  # goals with the same P(m | g) have the same speaker: build it once
-    for g in order:
+    for g in heaviest:
         key = P[g].tobytes()
         if key not in contexts:
             contexts[key] = Pragmatics(space, P[g], alpha, depth, known)

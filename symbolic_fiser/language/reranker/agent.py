@@ -13,6 +13,7 @@ import numpy as np
 
 from ...agents.registry import Decision
 from ...planning.bfs import plan_handover
+from ...ranking import order
 from .data import Candidate, RerankExample
 from .gate import Gate, confidence
 from .model import NumpyReranker
@@ -79,7 +80,7 @@ class RerankAgent:
                                                     "reason": "no candidates"}})
         ex = RerankExample(observation.sentence, list(cands), None)
         probs = self.reranker.probabilities(ex)
-        order = np.argsort(-probs, kind="stable")
+        ranked = order(probs, np.arange(len(probs)))  # ties up to ranking.TOL: the symbolic order
         conf = confidence(cands, sym_info)
         pick, reason = self.gate.choose([float(p) for p in probs], conf)
         target = cands[pick].name
@@ -89,7 +90,7 @@ class RerankAgent:
             "below": [list(b) for b in self.gate.below], "parse_failed_unsure": self.gate.parse_failed_unsure,
             "symbolic": conf.to_info(),
             "table": [{"object": cands[i].name, "p": round(float(probs[i]), 4), "symbolic_rank": int(i)}
-                      for i in order[:self.top_k_info]]}}
+                      for i in ranked[:self.top_k_info]]}}
         if sym_info:  # what the symbolic side saw and chose, for explain and the plan metrics
             info.update({k: sym_info[k] for k in ("plan", "listener", "task") if k in sym_info})
             info["symbolic_decision"] = dict(sym_info.get("decision") or {}, target=cands[0].name)

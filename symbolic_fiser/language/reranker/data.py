@@ -15,6 +15,7 @@ from typing import Iterable, Mapping, Sequence
 import numpy as np
 
 from ...world import World
+from ...ranking import order, snap
 
 # -- the fixed feature order ---------------------------------------------------------------------------------------
 #: Index constants (use these, not bare numbers).
@@ -296,8 +297,8 @@ def candidates_from_listener(observation, result, *, p_useful: Mapping[str, floa
     prag = np.asarray(result.pragmatic, dtype=float)
     lit = np.asarray(result.literal, dtype=float)
     prior = np.asarray(result.prior, dtype=float)
-    order = np.lexsort((-prior, -lit, -prag))
-    chosen = [int(i) for i in order if prag[i] > 0 or lit[i] > 0 or prior[i] > 0][:k]
+    ranked = order(prag, np.arange(len(prag)), -snap(lit), -snap(prior))  # ranking.TOL; ties: world order
+    chosen = [int(i) for i in ranked if prag[i] > 0 or lit[i] > 0 or prior[i] > 0][:k]
     if first is not None and first in result.names:
         j = list(result.names).index(first)
         chosen = [j] + [i for i in chosen if i != j][:k - 1]

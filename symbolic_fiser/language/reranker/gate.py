@@ -10,6 +10,9 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 from typing import Mapping, Sequence
 
+import numpy as np
+
+from ...ranking import at_least, order
 from .data import F_LISTENER_PROB, F_LISTENER_RATIO, F_PARSE_FAILED, Candidate, entropy, decision_features
 
 
@@ -81,7 +84,7 @@ class Gate:
             return True, "sentence not parsed"
         for name, tau in self.below:
             v = getattr(conf, name)
-            if v is not None and v >= tau:
+            if v is not None and at_least(v, tau):
                 return False, f"symbolic side confident: {name} {v:.3f} >= {tau:g}"
         if not self.below:
             return True, "no confidence gate"
@@ -91,11 +94,11 @@ class Gate:
 
     def choose(self, probs: Sequence[float], conf: SymbolicConfidence) -> tuple[int, str]:
         """(index of the candidate to hand over, reason). `probs[0]` is the symbolic choice's probability."""
-        best = max(range(len(probs)), key=lambda i: (probs[i], -i))
+        best = order(probs, np.arange(len(probs)))[0]  # ranking.TOL; ties: the symbolic order
         if best == 0:
             return 0, "reranker agrees with the symbolic choice"
         lead = float(probs[best]) - float(probs[0])
-        if not lead > self.margin:
+        if at_least(self.margin, lead):  # the lead must exceed the margin by more than ranking.TOL
             return 0, f"reranker's lead {lead:.3f} <= margin {self.margin:g}"
         ok, why = self.unsure(conf)
         if not ok:
