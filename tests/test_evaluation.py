@@ -33,14 +33,15 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     empty = {"n": 0, "success_at_demo": None, "success_at_40": None, "object_accuracy": None,
              "fail_sentence": None, "fail_goal": None, "fail_object": None, "fail_plan": None}
     assert s["levels"]["4"] == empty
-    assert set(s["ms_per_episode"]) == {"median", "p95"}
+    assert s["ms_per_episode"].keys() == {"median", "p95", "timed"} and s["ms_per_episode"]["timed"] == 3
     assert len(s["failures"]) == 1 and s["failures"][0]["episode"] == "zz-broken.json"
     assert "<json>" in s["failures"][0]["error"]
     lines = [json.loads(l) for l in out.read_text().splitlines()]
     assert [l["episode"] for l in lines] == sorted(p.name for p in folder.glob("*.json"))
-    assert all(set(l) == {"episode", "actions", "target", "level", "metrics"} for l in lines)
+    assert all(set(l) == {"agent", "episode", "actions", "target", "level", "metrics", "errors"} for l in lines)
+    assert all(l["agent"] == "oracle" for l in lines)
     broken = [l for l in lines if l["episode"] == "zz-broken.json"][0]
-    assert broken["level"] is None and broken["metrics"] == {}
+    assert broken["level"] is None and broken["metrics"] == {} and "<json>" in broken["errors"][0]
     table = capsys.readouterr().out
     assert "success_at_demo" in table and "  all" in table
 

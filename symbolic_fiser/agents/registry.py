@@ -13,6 +13,9 @@ import pkgutil
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
+#: The agent `run`, `demo` and `explain` use unless told otherwise: the product's default.
+DEFAULT_AGENT = "fiser"
+
 
 @dataclass
 class Decision:

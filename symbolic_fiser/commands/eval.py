@@ -13,7 +13,11 @@ def register(subparsers) -> None:
     p.add_argument("--agent", required=True, help="agent name (see `symbolic-fiser agents`)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
-    p.add_argument("--out", metavar="predictions.jsonl", help="write one JSON line per episode")
+    p.add_argument("--out", metavar="predictions.jsonl",
+                   help="write one JSON line per episode, each as soon as its episode is done")
+    p.add_argument("--resume", action="store_true",
+                   help="with --out F: skip the episodes already in F and append the rest (an interrupted run "
+                        "goes on where it stopped; the summary covers all of them)")
     p.add_argument("--json", metavar="summary.json", help="write the summary as JSON")
     p.add_argument("--paraphrase", type=int, metavar="SEED", default=None,
                    help="the agent hears a paraphrase of each sentence (seeded per file): robustness check")
@@ -26,23 +30,44 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     from ..agents import registry
-    from ..evaluation import format_table, run_eval, summarize, write_predictions
+    from ..evaluation import format_table, run_eval, summarize
+    from ..evaluation.loop import collect_paths
+    from ..evaluation.predictions import PredictionsError, PredictionWriter, record_from_line
 
+    if args.resume and not args.out:
+        print("error: --resume needs --out F (the predictions file to go on with)", file=sys.stderr)
+        return 2
+    writer = None
     try:
         registry.entry(args.agent)
-        records = run_eval(args.paths, args.agent, jobs=max(1, args.jobs), limit=args.limit, progress=args.progress,
-                           paraphrase_seed=args.paraphrase)
-    except (KeyError, FileNotFoundError) as e:
+        files = collect_paths(args.paths)[:args.limit] if args.limit is not None else collect_paths(args.paths)
+        if args.out:
+            writer = PredictionWriter(args.out, args.agent, args.paraphrase, resume=args.resume)
+            if writer.dropped:
+                print(f"resume: {writer.dropped}", file=sys.stderr)
+        wanted = {f.name for f in files}
+        done = {name: row for name, row in (writer.done.items() if writer else []) if name in wanted}
+        if args.resume:
+            print(f"resume: {len(done)} of {len(files)} episodes already in {args.out}; running "
+                  f"{len(files) - len(done)}", file=sys.stderr)
+        records = run_eval(files, args.agent, jobs=max(1, args.jobs), progress=args.progress,
+                           paraphrase_seed=args.paraphrase, skip=done,
+                           on_record=writer.write if writer else None)
+    except (KeyError, FileNotFoundError, PredictionsError) as e:
         print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
         return 2
+    finally:
+        if writer is not None:
+            writer.close()
+    by_name = {r.episode: r for r in records}
+    by_name.update({name: record_from_line(row) for name, row in done.items()})
+    records = [by_name[f.name] for f in files if f.name in by_name]
     summary = summarize(records, args.agent)
     print(format_table(summary))
     for f in summary["failures"][:10]:
         print(f"failure: {f['episode']}: {f['error']}", file=sys.stderr)
     if len(summary["failures"]) > 10:
         print(f"... and {len(summary['failures']) - 10} more failures (see --json)", file=sys.stderr)
-    if args.out:
-        write_predictions(records, args.out)
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(summary, fh, indent=2)

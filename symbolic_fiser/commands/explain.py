@@ -23,7 +23,7 @@ class Context:
 
 Section = Callable[[Context], dict]
 #: The agent whose decision the task-recognition sections show when none is named (`--agent`).
-DEFAULT_AGENT = "fiser"
+from ..agents.registry import DEFAULT_AGENT  # noqa: E402
 SECTIONS: list[tuple[str, Section]] = []
 
 

@@ -1,14 +1,17 @@
-"""`symbolic-fiser run EPISODE --agent NAME [--json]`: one episode, the robot's actions."""
+"""`symbolic-fiser run EPISODE [--agent NAME] [--json]`: one episode, the robot's actions."""
 from __future__ import annotations
 
 import json
 import sys
 
+from ..agents.registry import DEFAULT_AGENT
+
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("run", help="run an agent on one episode and print its actions")
     p.add_argument("episode", metavar="EPISODE", help="an episode JSON file")
-    p.add_argument("--agent", required=True, help="agent name (see `symbolic-fiser agents`)")
+    p.add_argument("--agent", default=DEFAULT_AGENT,
+                   help=f"agent name (default: {DEFAULT_AGENT}; see `symbolic-fiser agents`)")
     p.add_argument("--json", action="store_true", help="print the decision (actions, target, info) and outcome as JSON")
     p.set_defaults(func=run)
 

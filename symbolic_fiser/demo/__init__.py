@@ -7,7 +7,7 @@
 from pathlib import Path
 
 #: The agent `symbolic-fiser demo` runs by default.
-DEFAULT_AGENT = "fiser"
+from ..agents.registry import DEFAULT_AGENT  # noqa: F401  (re-exported: the demo runs the default agent)
 
 EPISODES_DIR = Path(__file__).resolve().parent / "episodes"
 DEMO_DIR = Path(__file__).resolve().parent / "generated"

@@ -8,12 +8,11 @@ processes; results come back in input order, so the output does not depend on ``
 """
 from __future__ import annotations
 
-import json
 import multiprocessing as mp
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable
+from typing import Callable, Iterable
 
 import numpy as np
 
@@ -55,7 +54,7 @@ class EpisodeRecord:
     actions: list[str]
     target: str | None
     metrics: dict[str, float | None]
-    ms: float
+    ms: float | None  # None: read back from a predictions file (`predictions.record_from_line`)
     errors: list[str]
     decision_info: dict = field(default_factory=dict)
 
@@ -63,7 +62,7 @@ class EpisodeRecord:
         """The agent's output for this episode, with the scores eval gave it (`level` and `metrics` come from the
         ground truth: they are for `compare` and analysis, never an agent's input)."""
         return {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
-                "metrics": self.metrics}
+                "metrics": self.metrics, "errors": self.errors}
 
 
 def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
@@ -150,24 +149,36 @@ def _work(path: str) -> EpisodeRecord:
 
 
 def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit: int | None = None,
-             progress: bool | None = None, paraphrase_seed: int | None = None) -> list[EpisodeRecord]:
+             progress: bool | None = None, paraphrase_seed: int | None = None, skip: Iterable[str] = (),
+             on_record: Callable[[EpisodeRecord], None] | None = None) -> list[EpisodeRecord]:
+    """Evaluate `agent_name` on the episode files of `paths` (the first `limit`), in input order, leaving out
+    those whose file name is in `skip` (already done: `eval --resume`). `on_record` is called with each record
+    as soon as it is ready, in input order (the predictions file is written that way, so a killed run keeps what
+    it finished)."""
     files = collect_paths(paths)
     if limit is not None:
         files = files[:limit]
+    skip = set(skip)
+    files = [f for f in files if f.name not in skip]
     registry.entry(agent_name)  # fail early on an unknown agent
     bar = Progress(len(files), f"eval {agent_name}", enabled=progress)
     records: list[EpisodeRecord] = []
+
+    def done(rec: EpisodeRecord) -> None:
+        records.append(rec)
+        if on_record is not None:
+            on_record(rec)
+        bar.update()
+
     if jobs <= 1 or len(files) < 2:
         agent = registry.get(agent_name)
         for f in files:
-            records.append(evaluate_episode(agent, f, paraphrase_seed))
-            bar.update()
+            done(evaluate_episode(agent, f, paraphrase_seed))
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
         with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed)) as pool:
             for rec in pool.imap(_work, [str(f) for f in files], chunksize=4):
-                records.append(rec)
-                bar.update()
+                done(rec)
     bar.close()
     return records
 
@@ -193,11 +204,12 @@ def summarize(records: list[EpisodeRecord], agent_name: str) -> dict:
 
     levels = {lv: block([r for r in scored if str(r.level) == lv]) for lv in LEVELS}
     levels["all"] = block(scored)
-    ms = np.array([r.ms for r in scored]) if scored else np.array([0.0])
+    timed = [r.ms for r in scored if r.ms is not None]  # records read back from a file have no timing
+    ms = np.array(timed) if timed else np.array([0.0])
     failures = [{"episode": r.episode, "error": e} for r in records for e in r.errors]
     return {"agent": agent_name, "n": len(scored), "levels": levels,
             "ms_per_episode": {"median": round(float(np.median(ms)), 3),
-                               "p95": round(float(np.percentile(ms, 95)), 3)},
+                               "p95": round(float(np.percentile(ms, 95)), 3), "timed": len(timed)},
             "failures": failures}
 
 
@@ -219,12 +231,17 @@ def format_table(summary: dict) -> str:
         rows.append([lv, str(b["n"])] + ["-" if b[k] is None else f"{b[k]:.3f}" for k in keys])
     lines = text_table(rows).split("\n")
     ms = summary["ms_per_episode"]
+    timed = ms.get("timed", summary["n"])
+    of = "" if timed == summary["n"] else f" (of the {timed} run now; the rest were resumed from the file)"
     lines.append(f"agent {summary['agent']}: {summary['n']} episodes, {ms['median']:.2f} ms median, "
-                 f"{ms['p95']:.2f} ms p95 per episode; {len(summary['failures'])} failure(s)")
+                 f"{ms['p95']:.2f} ms p95 per episode{of}; {len(summary['failures'])} failure(s)")
     return "\n".join(lines)
 
 
-def write_predictions(records: list[EpisodeRecord], path: str | Path) -> None:
-    with open(path, "w") as fh:
+def write_predictions(records: list[EpisodeRecord], path: str | Path, agent: str,
+                      paraphrase_seed: int | None = None) -> None:
+    """All of `records` as a predictions file (what `eval --out` writes as it goes; see predictions.py)."""
+    from .predictions import PredictionWriter
+    with PredictionWriter(path, agent, paraphrase_seed) as out:
         for r in records:
-            fh.write(json.dumps(r.prediction()) + "\n")
+            out.write(r)
