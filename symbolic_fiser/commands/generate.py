@@ -30,6 +30,9 @@ def register(subparsers) -> None:
     p.add_argument("--fixed-order", type=int, metavar="KEY", default=None,
                    help="one location order for the heuristic quirks over the whole run (keyed by KEY), as one "
                         "process of the benchmark's generator has; default: a random order per episode")
+    p.add_argument("--resume", action="store_true",
+                   help="go on with an interrupted run into the same --out: episodes already there (named by goal "
+                        "and task index, each depending only on (seed, index)) are not made again")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=run)
 
@@ -37,7 +40,7 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..generation.run import generate, write
+    from ..generation.run import generate_to
 
     if args.n < 0:
         print("--n must be >= 0", file=sys.stderr)
@@ -56,18 +59,19 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     try:
-        episodes = generate(args.domain, args.n, args.seed, args.goals, args.levels, args.jobs, progress,
-                            quirks=not args.plain_heuristic, order_key=args.fixed_order)
+        written, skipped = generate_to(args.domain, args.n, args.seed, args.out, args.goals, args.levels, args.jobs,
+                                       progress, quirks=not args.plain_heuristic, order_key=args.fixed_order,
+                                       resume=args.resume)
     except (ValueError, RuntimeError) as e:
         print(f"\ngenerate: {e}", file=sys.stderr)
         return 1
-    paths = write(episodes, args.out)
     dt = time.perf_counter() - t0
     if not args.quiet:
         if sys.stderr.isatty():
             print(file=sys.stderr)
-        print(f"wrote {len(paths)} episodes to {args.out} in {dt:.1f} s "
-              f"({dt / max(len(paths), 1):.3f} s per episode, {args.jobs} job(s))")
+        again = f" ({skipped} already there)" if skipped else ""
+        print(f"wrote {written} episodes to {args.out}{again} in {dt:.1f} s "
+              f"({dt / max(written, 1):.3f} s per episode, {args.jobs} job(s))")
     if args.compare:
         from ..generation.fidelity import compare_folders
         print(compare_folders(args.out, args.compare))

@@ -10,6 +10,7 @@ with the episode's truth (`_goal`, `_subgoal`, `_useful_objects`); evaluation ma
 from __future__ import annotations
 
 from ..logic.subgoal import Subgoal
+from ..ranking import at_least
 
 USEFUL_THRESHOLD = 0.5
 
@@ -28,7 +29,7 @@ def plan_digest(posterior, k: int = 5, meant: dict[str, float] | None = None) ->
         "top_goals": [{"key": g.key, "name": getattr(g, "name", g.key), "p": p,
                        "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in posterior.top(k)],
         "qsvo": [{"qsvo": list(q), "p": p} for q, p in list(qsvo.items())[:k]],
-        "useful": {x: p for x, p in posterior.useful_objects().items() if p >= 0.01},
+        "useful": {x: p for x, p in posterior.useful_objects().items() if at_least(p, 0.01)},
         "qsvo_from": "actions+sentence" if meant is not None else "actions",
     }
 
@@ -45,7 +46,7 @@ def metrics_from_digest(digest: dict, truth) -> dict[str, float | None]:
     tops = [frozenset(Subgoal(*row) for row in g["subgoals"]) for g in digest["top_goals"]]
     qsvo = digest["qsvo"]
     pred_q = tuple(qsvo[0]["qsvo"]) if qsvo else None
-    useful = {x for x, p in digest["useful"].items() if p >= USEFUL_THRESHOLD}
+    useful = {x for x, p in digest["useful"].items() if at_least(p, USEFUL_THRESHOLD)}
     true_useful = set(truth.useful)
     tp = len(useful & true_useful)
     return {

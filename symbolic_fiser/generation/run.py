@@ -31,24 +31,15 @@ def dumps(episode: dict) -> str:
     return json.dumps(episode)
 
 
-def _indices(start: int, batch: int) -> Iterator[list[int]]:
-    while True:
-        yield list(range(start, start + batch))
-        start += batch
-
-
-def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
-             levels: Iterable[int] | None = None, jobs: int = 1,
-             progress: Callable[[int, int], None] | None = None, max_index: int | None = None,
-             quirks: bool = True, order_key: int | None = None) -> list[dict]:
-    """`n` episodes (of the given levels, if any), in index order. `quirks=False`: the plain relaxed cost instead
-    of the benchmark's heuristic quirks (relaxed.py). `order_key`: the quirks' location order fixed for the whole
-    run (as in one process of the benchmark's generator) instead of drawn per episode."""
+def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool, order_key,
+          max_index: int | None, have: Callable[[int], bool] | None) -> Iterator[tuple[int, dict | None]]:
+    """(index, episode) for the first `n` kept episodes in index order; ``(index, None)`` for an index that
+    `have` says is already kept (on disk: `generate_to` with resume), which is not generated again."""
     goals = tuple(goals) if goals else None
     levels = set(levels) if levels else None
     domain = str(domain_dir) if domain_dir is not None else None
     limit = max_index if max_index is not None else (n if levels is None else 200 * n + 1000)
-    kept: list[dict] = []
+    kept = 0
     jobs = max(1, int(jobs))
     batch = n if levels is None else max(16, 8 * jobs)
     pool = None
@@ -59,23 +50,93 @@ def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
         _init(domain, goals, seed, quirks, order_key)
     try:
         start = 0
-        while len(kept) < n and start < limit:
+        while kept < n and start < limit:
             idx = list(range(start, min(start + batch, limit)))
             start += len(idx)
-            results = pool.imap(_one, idx, chunksize=1) if pool else map(_one, idx)
-            for _, ep in results:
-                if len(kept) < n and (levels is None or ep["level"] in levels):
-                    kept.append(ep)
-                    if progress:
-                        progress(len(kept), n)
+            todo = [i for i in idx if have is None or not have(i)]
+            results = pool.imap(_one, todo, chunksize=1) if pool else map(_one, todo)  # in order, as made
+            for i in idx:
+                if kept >= n:
+                    break
+                ep = None if have is not None and have(i) else next(results)[1]
+                if ep is None:  # already on disk, and kept when it was written
+                    kept += 1
+                    yield i, None
+                elif levels is None or ep["level"] in levels:
+                    kept += 1
+                    yield i, ep
     finally:
         if pool:
             pool.close()
             pool.join()
-    if len(kept) < n:
-        raise RuntimeError(f"only {len(kept)} of {n} episodes of levels {sorted(levels or [])} "
+    if kept < n:
+        raise RuntimeError(f"only {kept} of {n} episodes of levels {sorted(levels or [])} "
                            f"in the first {limit} indices")
+
+
+def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
+             levels: Iterable[int] | None = None, jobs: int = 1,
+             progress: Callable[[int, int], None] | None = None, max_index: int | None = None,
+             quirks: bool = True, order_key: int | None = None) -> list[dict]:
+    """`n` episodes (of the given levels, if any), in index order. `quirks=False`: the plain relaxed cost instead
+    of the benchmark's heuristic quirks (relaxed.py). `order_key`: the quirks' location order fixed for the whole
+    run (as in one process of the benchmark's generator) instead of drawn per episode."""
+    kept: list[dict] = []
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, max_index, None):
+        kept.append(ep)
+        if progress:
+            progress(len(kept), n)
     return kept
+
+
+MANIFEST = ".generate-settings"  # in the output folder (JSON; not *.json, which eval reads): the run's settings
+
+
+def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: Iterable[int] | None = None,
+                levels: Iterable[int] | None = None, jobs: int = 1,
+                progress: Callable[[int, int], None] | None = None, quirks: bool = True,
+                order_key: int | None = None, resume: bool = False) -> tuple[int, int]:
+    """Generate into folder `out`, each episode written as it is made (to a temporary name, then renamed: a
+    killed run leaves only whole files). Files are named by the episode's goal and task index (and level), and
+    episode `index` depends only on ``(seed, index)``; so with `resume`, an index whose file is already there is
+    not made again and the folder ends as an uninterrupted run's. The run's settings are kept in `MANIFEST`;
+    resuming with other settings is a ValueError. Returns (episodes written now, episodes already there)."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    settings = {"domain": Path(domain_dir).name if domain_dir is not None else None, "seed": seed,
+                "goals": sorted(goals) if goals else None, "levels": sorted(levels) if levels else None,
+                "quirks": quirks, "order_key": order_key}
+    manifest = out / MANIFEST
+    if resume and manifest.exists():
+        old = json.loads(manifest.read_text())
+        diff = sorted(k for k in settings if old.get(k) != settings[k])
+        if diff:
+            raise ValueError(f"{out}: made with other settings ({', '.join(f'{k}={old.get(k)!r}' for k in diff)}); "
+                             "resume with the same ones, or use another folder")
+    manifest.write_text(json.dumps(settings) + "\n")
+    gen = Generator.load(domain_dir, tuple(goals) if goals else None)
+    on_disk: set[tuple[int, int]] = set()
+    if resume:
+        for p in out.glob("task-*.json"):
+            parts = p.stem.split("-")
+            if len(parts) >= 3 and parts[-3].isdigit() and parts[-2].isdigit():
+                on_disk.add((int(parts[-3]), int(parts[-2])))
+        for p in out.glob("*.json.part"):  # a file a killed run was writing: made again
+            p.unlink()
+    have = (lambda i: gen.slot(i) in on_disk) if resume else None
+    written = skipped = 0
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, None, have):
+        if ep is None:
+            skipped += 1
+        else:
+            path = out / file_name(ep)
+            tmp = path.with_name(path.name + ".part")
+            tmp.write_text(dumps(ep))
+            os.replace(tmp, path)
+            written += 1
+        if progress:
+            progress(written + skipped, n)
+    return written, skipped
 
 
 def write(episodes: Iterable[dict], out: str | os.PathLike) -> list[Path]:

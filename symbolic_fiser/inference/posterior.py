@@ -21,6 +21,12 @@ def ranked_goals(probs, goals) -> list[int]:
     return order(probs, [g.key for g in goals])
 
 
+def _ranked_dict(values: dict) -> dict:
+    """`values` from the highest down, compared through `ranking`; exact ties by the key (as text)."""
+    keys = list(values)
+    return {keys[i]: values[keys[i]] for i in order([values[k] for k in keys], [str(k) for k in keys])}
+
+
 @dataclass
 class Step:
     """The belief after one human action (index −1: the prior, before any action)."""
@@ -161,7 +167,7 @@ class GoalPosterior:
         if meant is not None and not out:
             return self.qsvo()
         z = sum(out.values()) or 1.0
-        return dict(sorted(((k, v / z) for k, v in out.items()), key=lambda kv: -kv[1]))
+        return _ranked_dict({k: v / z for k, v in out.items()})
 
     def useful_objects(self) -> dict[str, float]:
         """name → P(useful): posterior mass of the goals under which handing the object over is useful."""
@@ -169,7 +175,7 @@ class GoalPosterior:
         for i in self._live():
             for x, p in self.useful_given(self.goals[i]).items():
                 out[x] += float(self.probs[i]) * p
-        return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+        return _ranked_dict(out)
 
     def useful_given(self, goal) -> dict[str, float]:
         """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
