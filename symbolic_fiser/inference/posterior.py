@@ -22,9 +22,10 @@ def ranked_goals(probs, goals) -> list[int]:
 
 
 def _ranked_dict(values: dict) -> dict:
-    """`values` from the highest down, compared through `ranking`; exact ties by the key (as text)."""
+    """`values` from the highest down, compared through `ranking`; exact ties keep the dict's own order, which
+    is canonical here (built goal by goal in `ranked_goals` order, each goal's sub-goals in their fixed order)."""
     keys = list(values)
-    return {keys[i]: values[keys[i]] for i in order([values[k] for k in keys], [str(k) for k in keys])}
+    return {keys[i]: values[keys[i]] for i in order([values[k] for k in keys], np.arange(len(keys)))}
 
 
 @dataclass
