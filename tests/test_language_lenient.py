@@ -26,7 +26,8 @@ EXACT = [
     ("the one on top of the counter top", U(relation="ontop", container="countertop")),
     ("Fetch the cooked carrot from the cabinet", U("carrot", "type", "inside", "cabinet", [("cooked", True)])),
     ("Hand it over", U()),
-    ("Get me that apple", U()),  # a demonstrative reads as "that", as the benchmark's "that"
+    ("Get me that apple", U("apple", "type")),  # what follows a demonstrative still describes it
+    ("Get me that", U()),  # a bare demonstrative is "that", as the benchmark's "that"
     ("the apples on the small green tray", U("apple", "type", "ontop", "tray#0")),
     ("the book that is not dusty", U("book", "type", states=[("dusty", False)])),
     ("the toggled off lamp", U("lamp", "type", states=[("toggled", True)])),
@@ -57,17 +58,19 @@ def test_typos_are_corrected_only_when_unique():
 
 def test_short_words_and_other_roles_are_never_corrected():
     w = kitchen()
-    r = read_leniently("the big box", w)  # "big" is one letter from the subclass "bag"
-    assert r.utterance == U("box", "subclass", other=["type"]) and r.skipped == ("big",)
+    r = read_leniently("the bgg box", w)  # "bgg" is one letter from the subclass "bag"
+    assert r.utterance == U("box", "subclass", other=["type"]) and r.skipped == ("bgg",)
     r = read_leniently("the one on the range", w)  # "range" is one letter from "orange", not a container
     assert r.utterance == U() and r.skipped == ("range",)
 
 
 def test_reads_less_when_unsure():
     w = kitchen()
-    assert read_leniently("the dirty book", w).utterance == U("book", "type")
-    r = read_leniently("the one in the fridge", w)
-    assert r.utterance == U() and r.skipped == ("fridge",) and r.dropped
+    assert read_leniently("the grubby book", w).utterance == U("book", "type")
+    r = read_leniently("the one in the fridge", w)  # the lexicon's refrigerator: none in this scene
+    assert r.utterance == U() and r.translated == (("fridge", "refrigerator"),) and r.dropped
+    r = read_leniently("the one in the zorbox", w)
+    assert r.utterance == U() and r.skipped == ("zorbox",) and r.dropped
     r = read_leniently("the fish", w)  # a domain type that is not in the scene
     assert r.utterance == U() and "fish" in r.dropped[0]
     assert read_leniently("the food and the tool", w).utterance == U()
@@ -174,12 +177,16 @@ def test_cli_parse_lenient(capsys):
     from symbolic_fiser.cli import main
     ep = str(Path(__file__).parent.parent / "symbolic_fiser" / "demo" / "generated" / "task-bring_me-2-0-3.json")
     said = "Could you pass me the frozen one inside the refridgerator?"
-    assert main(["parse", said, "--episode", ep]) == 2  # the grammar alone cannot read it
+    assert main(["parse", said, "--episode", ep, "--strict"]) == 2  # the grammar alone cannot read it
     capsys.readouterr()
-    assert main(["parse", said, "--episode", ep, "--lenient"]) == 0
+    for extra in ([], ["--lenient"]):  # the fallback is the default with a scene; --lenient kept
+        assert main(["parse", said, "--episode", ep, *extra]) == 0
+        out = json.loads(capsys.readouterr().out)
+        assert out["utterance"] == "{inside=refrigerator, frozen=True}" and "strict_error" in out
+        assert out["lenient"]["corrected"] == [["refridgerator", "refrigerator"]] and out["objects"]
+    assert main(["parse", "Could you pass me the zorblax?", "--episode", ep]) == 0  # an unknown word: "that"
     out = json.loads(capsys.readouterr().out)
-    assert out["utterance"] == "{inside=refrigerator, frozen=True}" and "strict_error" in out
-    assert out["lenient"]["corrected"] == [["refridgerator", "refrigerator"]] and out["objects"]
+    assert out["utterance"] == "that" and out["lenient"]["skipped"] == ["zorblax"]
     assert main(["parse", said, "--lenient"]) == 2  # needs a scene
 
 
@@ -213,4 +220,14 @@ def test_explain_says_what_the_lenient_reader_read():
     lines = listener_section(ctx)["lines"]
     assert any("the lenient reader read" in l for l in lines)
     assert not any("UNREADABLE" in l for l in lines)
-    assert "  skipped: shiny" in lines and "  corrected: tabble → table" in lines
+    assert "  not understood (skipped: the reading widens): shiny" in lines
+    assert "  corrected: tabble → table" in lines
+
+
+def test_unreadable_sentence_is_that_and_said_so():
+    from symbolic_fiser.language.listener import UNREAD_NOTE
+    res = listen_observation(_obs("Could you pass me the frozen knife?"), MIXTURE)  # no frozen knife: no reading
+    assert res.utterance == U() and res.sentence_error and res.lenient is None
+    assert res.to_info()["unread"] == UNREAD_NOTE
+    ok = listen_observation(_obs("Please give me the book on the table."), MIXTURE)
+    assert "unread" not in ok.to_info()

@@ -142,7 +142,8 @@ def test_fiser_rerank_lenient_reranks_fiser_lenients_candidates():
     plain, lenient = get("fiser-rerank"), get("fiser-rerank-lenient")
     assert lenient.name == "fiser-rerank-lenient"
     assert lenient.candidate_fn.agent.name == "fiser-lenient" and lenient.candidate_fn.agent.lenient is True
-    assert plain.candidate_fn.agent.name == "fiser" and not plain.candidate_fn.agent.lenient
+    # fiser-rerank keeps the grammar-only reading path its weights were trained with
+    assert plain.candidate_fn.agent.name == "fiser-strict" and plain.candidate_fn.agent.lenient is False
 
 
 def test_lenient_candidates_parse_failed_flag():

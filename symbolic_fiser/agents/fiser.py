@@ -243,6 +243,13 @@ class FiserLenientAgent(ListenerAgent):
     lenient = True
 
 
+@register("fiser-strict", description="ablation: fiser reading sentences with the grammar only (the reading "
+          "path before issue #14: a sentence the grammar cannot read is \"that\")")
+class FiserStrictAgent(ListenerAgent):
+    name = "fiser-strict"
+    lenient = False
+
+
 @register("fiser-equal-orders", description="ablation: fiser with ModelConfig.order_evidence off (the reward "
           "tables' location orders weighted equally, not by the human's actions)")
 class FiserEqualOrdersAgent(ListenerAgent):

@@ -40,9 +40,12 @@ def listener_section(ctx) -> dict:
         le = info["lenient"]
         lines.append(f"the grammar could not read it ({info['sentence_error']}); the lenient reader read "
                      f"{le['reading']}")
-        for what in ("skipped", "corrected", "dropped"):
+        for what in ("skipped", "corrected", "lexicon", "dropped"):
             if le.get(what):
-                lines.append(f"  {what}: {', '.join(' → '.join(c) if isinstance(c, list) else c for c in le[what])}")
+                label = {"skipped": "not understood (skipped: the reading widens)",
+                         "lexicon": "read through the lexicon"}.get(what, what)
+                lines.append(f"  {label}: "
+                             f"{', '.join(' → '.join(c) if isinstance(c, list) else c for c in le[what])}")
     elif info.get("sentence_error"):
         lines.append(f"UNREADABLE, read as 'that': {info['sentence_error']}")
     lines.append(f"mode: {info['mode']}; {info['n_meanings']} meanings with prior mass, "

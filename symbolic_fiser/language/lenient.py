@@ -38,22 +38,23 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from ..world import CLASSES, World
+from .lexicon import lexicon, longest_entry
 from .parser import STATE_WORDS as PARSER_STATE_WORDS
 from .semantics import literal_objects
 from .utterance import CLEAN, COLORS, SIZES, Utterance
 
-#: whether `listen_observation` (so the fiser agents) uses the fallback when the strict parse fails. Off: the
-#: pre-committed rule (on only if at most 5 % of the hand set's paraphrases get a reading whose A(u) differs from
-#: the clean sentence's, and fiser's paraphrased success goes up) was not met: 8.3 % of the hand set is read with
-#: a different (wider, never narrower) A(u). See docs/language.md, "Lenient reading". `fiser-lenient` turns it on.
-LENIENT_DEFAULT = False
+#: whether `listen_observation` (so the fiser agents) uses the fallback when the strict parse fails. On since
+#: issue #14 (natural wording: the grammar first, this reader when it fails, "that" when neither reads);
+#: `fiser-strict` is the old path (grammar only). See docs/language.md, "Natural wording".
+LENIENT_DEFAULT = True
 
 #: the benchmark's one-word state words (the parser's table); "not soaked" is read as "not" + "soaked"
 STATE_WORDS: dict[str, tuple[str, bool]] = {w: v for w, v in PARSER_STATE_WORDS.items() if " " not in w}
 DETERMINERS = ("the", "a", "an", "some", "any")
 DEMONSTRATIVES = ("that", "this", "it", "those", "these", "them")
 #: "not X" / "isn't X" inverts a true-or-false state; other negating words only drop what they apply to
-INVERTING = ("not", "isn", "aren", "never", "non")
+INVERTING = ("not", "isn", "aren", "never", "non", "hasn", "hadn", "haven", "wasn", "weren", "doesn", "didn",
+             "isnt", "arent", "hasnt", "havent", "wasnt", "doesnt", "didnt", "ain")
 NEGATING = INVERTING + ("no", "without", "except", "besides", "other", "than", "nor", "neither", "don", "but")
 PREPOSITIONS = ("in", "inside", "within", "into", "from", "on", "onto", "atop", "at", "off")
 #: function words of requests: never corrected, never reported as skipped
@@ -63,6 +64,9 @@ in inside within into from on onto atop top off out over under there here which 
 plz thanks thank you can could would will shall should may might must do does did i me my we us our your
 give hand bring pass get grab fetch take toss want need like have has had let lets kindly just also now
 hey hi okay ok so too very really sitting lying standing placed kept put left s d ll re ve t m
+been yet still already got gotten being something anything over here mind possibly maybe um uh well oh yeah
+actually think sure help sorry excuse right resting located see seen look looks pick up throw reach quick
+quickly when whenever love hmm bit
 """.split()) | frozenset(NEGATING)
 
 
@@ -74,10 +78,12 @@ class LenientReading:
     skipped: tuple[str, ...] = ()  # words of the description it could not read
     corrected: tuple[tuple[str, str], ...] = ()  # (word as written, domain word it was read as)
     dropped: tuple[str, ...] = ()  # constraints it read but dropped (why, in words)
+    translated: tuple[tuple[str, str], ...] = ()  # (words as written, domain words the lexicon reads them as)
 
     def to_info(self) -> dict:
         return {"reading": str(self.utterance), "skipped": list(self.skipped),
-                "corrected": [list(c) for c in self.corrected], "dropped": list(self.dropped)}
+                "corrected": [list(c) for c in self.corrected], "dropped": list(self.dropped),
+                "lexicon": [list(c) for c in self.translated]}
 
 
 @dataclass(frozen=True)
@@ -199,12 +205,39 @@ class _Word:
     text: str  # as read (joined, stemmed)
     written: str
     known: bool  # a domain word, function word, number or bracket
+    lexicon: bool = False  # read through the domain's lexicon (``couch`` → sofa)
+
+
+def _from_lexicon(tokens: list[str], i: int, vocab: _Vocab, lex: dict, longest: int, single: bool):
+    """The lexicon's words for the longest entry starting at tokens[i] (of 2+ words, or of 1 with `single`):
+    (list of _Word, number of tokens used) or None."""
+    for n in range(min(longest, len(tokens) - i), 0 if single else 1, -1):
+        key = " ".join(tokens[i:i + n])
+        means = lex.get(key)
+        if means is None:
+            continue
+        written = " ".join(tokens[i:i + n])
+        out = [_Word(m, written, True, True) for m in means] or [_Word("one", written, True, True)]
+        return out, n
+    return None
+
+
+def _un_state(token: str) -> list[_Word] | None:
+    """``unopened``-style words: "un" + a true/false state word (as written, or through the lexicon) = not it."""
+    if not token.startswith("un") or len(token) < 5:
+        return None
+    rest = token[2:]
+    means = (rest,) if rest in STATE_WORDS else lexicon().get(rest)
+    if means and len(means) == 1 and means[0] in STATE_WORDS and means[0] != "clean":
+        return [_Word("not", token, True, True), _Word(means[0], token, True, True)]
+    return None
 
 
 def _normalise(tokens: list[str], vocab: _Vocab) -> list[_Word]:
     """Join multiword names ("tea bag" → tea_bag), reduce plurals and -ed forms. Typos are corrected later, by
     the role a word has in the description (an object word or a container word)."""
     out: list[_Word] = []
+    lex, longest = lexicon(), longest_entry()
     i = 0
     while i < len(tokens):
         joined = None
@@ -221,10 +254,20 @@ def _normalise(tokens: list[str], vocab: _Vocab) -> list[_Word]:
             out.append(_Word(joined[0], joined[1], True))
             i += joined[2]
             continue
+        multi = _from_lexicon(tokens, i, vocab, lex, longest, single=False)  # "trash can", "turned on"
+        if multi is not None:
+            out += multi[0]
+            i += multi[1]
+            continue
         t = tokens[i]
-        i += 1
         if t in vocab.words or t in FUNCTION_WORDS or t in "()#," or t.isdigit():
             out.append(_Word(t, t, True))
+            i += 1
+            continue
+        one = _from_lexicon(tokens, i, vocab, lex, 1, single=True) or ((_un_state(t), 1) if _un_state(t) else None)
+        i += 1
+        if one is not None:
+            out += one[0]
             continue
         stem = _stem(t, vocab.words)
         out.append(_Word(stem, t, True) if stem is not None else _Word(t, t, False))
@@ -246,6 +289,18 @@ class _Reader:
         self.corrected: list[tuple[str, str]] = []
         self.dropped: list[str] = []
         self.conflict: set[str] = set()
+        self.translated: list[tuple[str, str]] = []
+        last = None
+        for w in words:
+            if w.lexicon:
+                if last is not None and last[0] == w.written:
+                    last = (w.written, last[1] + " " + w.text)
+                    self.translated[-1] = last
+                else:
+                    last = (w.written, w.text)
+                    self.translated.append(last)
+            else:
+                last = None
 
     def word(self, i: int, role: str) -> str:
         """The word at i as read in a role ('object' | 'container'): an unknown word is corrected to the one
@@ -442,8 +497,9 @@ def read_leniently(text: str, world: World) -> LenientReading | None:
     # 1. the description starts at the first determiner (or demonstrative); opening words are skipped
     start = next((i for i in range(len(words))
                   if reader.word(i, "object") in DETERMINERS + DEMONSTRATIVES), None)
-    if start is not None and reader.word(start, "object") in DEMONSTRATIVES:
-        return LenientReading(Utterance())
+    demonstrative = start is not None and reader.word(start, "object") in DEMONSTRATIVES
+    if demonstrative:  # "that one on the sofa": what follows the demonstrative still describes it
+        start += 1
     if start is None:
         start = 0
     elif start > 0 and reader.word(start - 1, "object") in PREPOSITIONS + NEGATING:
@@ -452,7 +508,8 @@ def read_leniently(text: str, world: World) -> LenientReading | None:
     utt = reader.utterance()
     if not literal_objects(utt, world):
         return None
-    return LenientReading(utt, tuple(reader.skipped), tuple(reader.corrected), tuple(reader.dropped))
+    return LenientReading(utt, tuple(reader.skipped), tuple(reader.corrected), tuple(reader.dropped),
+                          tuple(reader.translated))
 
 
 def _resolve_container(world: World, ctype: str, cid: int | None, size, color, after, dropped):

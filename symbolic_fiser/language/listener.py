@@ -54,6 +54,7 @@ class ListenerResult:
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
     sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
     lenient: dict | None = None  # set by `listen_observation` when the fallback reader read it (see lenient.py)
+    unread: str | None = None  # set by `listen_observation` when no reader read it (then it is read as "that")
     goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u) over the meaning space
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × names: o ∈ A(m)
@@ -98,7 +99,8 @@ class ListenerResult:
                 "sentence_error": self.sentence_error,
                 "goal_posterior": None if self.goal_posterior is None else [float(x) for x in self.goal_posterior],
                 "table": self.table(k), "meanings": self.meaning_posterior[:k],
-                **({"lenient": self.lenient} if self.lenient is not None else {})}
+                **({"lenient": self.lenient} if self.lenient is not None else {}),
+                **({"unread": self.unread} if self.unread is not None else {})}
 
 
 def _readings_found(utterance: Utterance, us) -> list[int]:
@@ -271,4 +273,10 @@ def listen_observation(observation, context, alpha: float = ALPHA, depth: int = 
     result = listen(utterance, observation.world, mixture, alpha, depth, **kw)
     result.sentence_error = error
     result.lenient = reading.to_info() if reading is not None else None
+    if error is not None and reading is None:
+        result.unread = UNREAD_NOTE
     return result
+
+
+#: what the listener's info says of a sentence no reader could read
+UNREAD_NOTE = "no reader could read the sentence: read as 'that' (no constraint; the goal prior decides)"

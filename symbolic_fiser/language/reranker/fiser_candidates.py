@@ -1,6 +1,7 @@
 """The fiser agent's top candidates as reranker input: `fiser`'s own decision → `Candidate`s.
 
-`FiserCandidates()(observation)` runs the registered `fiser` agent itself (`symbolic_fiser/agents/fiser.py`:
+`FiserCandidates()(observation)` runs the registered `fiser-strict` agent itself (fiser with the grammar-only
+reading path it was trained with; `fiser` itself also reads natural wording since issue #14) (`symbolic_fiser/agents/fiser.py`:
 plan recognition, listener context, pragmatic listener, its choice) and reads what it reports: the target, and
 the listener's table in ``Decision.info["listener"]`` (per object: prior, literal, pragmatic probability, in
 A(u); ``mode``; ``sentence_error`` when the sentence could not be read). The candidates are fiser's target first,
@@ -33,7 +34,8 @@ class FiserCandidates:
     def __init__(self, k: int = 8, agent=None):
         from ...agents.registry import get
         self.k = k
-        self.agent = agent if agent is not None else get("fiser")
+        # the v4 weights were trained on fiser's candidates when it read with the grammar only: fiser-strict
+        self.agent = agent if agent is not None else get("fiser-strict")
         self._key = None
         self._useful: dict[str, float] = {}
 
