@@ -62,6 +62,8 @@ HAND = {
     "stocking": "xmas_stocking", "christmas stocking": "xmas_stocking", "christmas tree": "xmas_tree",
     "toy": "plaything", "toys": "plaything", "shoes": "footwear",  # "the shoes": people's word for footwear
     "container": "receptacle", "containers": "receptacle",
+    "dishes": "tableware",  # "the dishes": people's word for tableware (as "shoes" for footwear)
+    "covered in dust": "dusty", "something to eat": "food", "something to drink": "drink",
     "veggie": "vegetable", "veggies": "vegetable", "beverage": "drink",
     "device": "tool", "gadget": "tool", "devices": "tool", "gadgets": "tool",
     "stuff": "", "item": "", "items": "", "object": "", "objects": "",  # any object: no category (widens)

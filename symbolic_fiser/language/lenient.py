@@ -54,9 +54,9 @@ DETERMINERS = ("the", "a", "an", "some", "any")
 DEMONSTRATIVES = ("that", "this", "it", "those", "these", "them")
 #: "not X" / "isn't X" inverts a true-or-false state; other negating words only drop what they apply to
 INVERTING = ("not", "isn", "aren", "never", "non", "hasn", "hadn", "haven", "wasn", "weren", "doesn", "didn",
-             "isnt", "arent", "hasnt", "havent", "wasnt", "doesnt", "didnt", "ain")
+             "isnt", "arent", "hasnt", "havent", "wasnt", "doesnt", "didnt", "ain", "neither", "nor")
 NEGATING = INVERTING + ("no", "without", "except", "besides", "other", "than", "nor", "neither", "don", "but")
-PREPOSITIONS = ("in", "inside", "within", "into", "from", "on", "onto", "atop", "at", "off")
+PREPOSITIONS = ("in", "inside", "within", "into", "from", "on", "onto", "atop", "at", "off", "out")
 #: function words of requests: never corrected, never reported as skipped
 FUNCTION_WORDS = frozenset("""
 the a an some any that this it those these them one ones thing is are was be and or but with of to for at by
@@ -182,6 +182,7 @@ def _stem(word: str, known) -> str | None:
     return None
 
 
+@lru_cache(maxsize=4096)  # the same unknown word against the same role's words: one search
 def _correct(word: str, targets: frozenset[str]) -> str | None:
     """The unique word of `targets` or a function word within the allowed edit distance of `word`, else None
     (a function word as the answer means: it is that function word misspelt, not a domain word)."""
@@ -413,6 +414,7 @@ class _Reader:
 
     def read(self, start: int) -> None:
         negate: str | None = None  # the negating word in force (until the next content word)
+        last_negated: str | None = None  # the inverting word of the state word just read, if any
         i, n = start, len(self.words)
         while i < n:
             w = self.word(i, "object")
@@ -440,8 +442,16 @@ class _Reader:
                 negate = w
                 i += 1
                 continue
+            if w in ("or", "nor") and last_negated is not None and i + 1 < n \
+                    and self.word(i + 1, "object") in STATE_WORDS:
+                negate = last_negated  # "not frozen or sliced", "neither cooked nor frozen": both negated
+                i += 1
+                continue
+            last_negated = None
             if w in STATE_WORDS or w in COLORS or w in SIZES:
                 self.note_fix(i, "object")
+                if negate in INVERTING and w in STATE_WORDS:
+                    last_negated = negate
                 self.state(w, negate)
                 negate = None
             elif w in self.vocab.categories:
@@ -500,6 +510,12 @@ def read_leniently(text: str, world: World) -> LenientReading | None:
     demonstrative = start is not None and reader.word(start, "object") in DEMONSTRATIVES
     if demonstrative:  # "that one on the sofa": what follows the demonstrative still describes it
         start += 1
+        if start < len(words) and words[start].text in ("thing", "things"):
+            start += 1  # "that thing over there": the everyday "thing" (any object), not the class THING
+    # a fronted position before the description ("From package 2, the clean one"): read from its preposition
+    first_prep = next((i for i in range(len(words)) if reader.word(i, "object") in PREPOSITIONS), None)
+    if first_prep is not None and (start is None or first_prep < start):
+        start = first_prep
     if start is None:
         start = 0
     elif start > 0 and reader.word(start - 1, "object") in PREPOSITIONS + NEGATING:

@@ -249,6 +249,22 @@ def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float
     return out
 
 
+def read_sentence(sentence: str, world, lenient: bool | None = None):
+    """The one reading path: the grammar (`parse_sentence`) first; when it fails and `lenient` (None:
+    `lenient.LENIENT_DEFAULT`), the fallback reader (`read_leniently`); when neither reads, "that" (no
+    constraint). Returns (utterance, the grammar's error or None, the fallback's `LenientReading` or None)."""
+    from .lenient import LENIENT_DEFAULT, read_leniently
+    try:
+        return parse_sentence(sentence, world), None, None
+    except SentenceError as e:
+        error = str(e)
+    if LENIENT_DEFAULT if lenient is None else lenient:
+        reading = read_leniently(sentence, world)
+        if reading is not None:
+            return reading.utterance, error, reading
+    return Utterance(), error, None
+
+
 def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH,
                        lenient: bool | None = None, **kw) -> ListenerResult:
     """`listen` on an `Observation`'s sentence and current world. `context` is a mixture
@@ -259,17 +275,8 @@ def listen_observation(observation, context, alpha: float = ALPHA, depth: int = 
     (``lenient``: its reading, skipped words, corrections, dropped constraints). Without a lenient reading the
     listener reads it as "that" (the uninformative description, so the goal prior decides alone). The
     fallback is only ever tried after the strict parse has failed: a templated sentence reads as before."""
-    from .lenient import LENIENT_DEFAULT, read_leniently
     mixture = context if isinstance(context, (list, tuple)) else mixture_from_posterior(context)
-    error = reading = None
-    try:
-        utterance = parse_sentence(observation.sentence, observation.world)
-    except SentenceError as e:
-        utterance, error = Utterance(), str(e)
-        if LENIENT_DEFAULT if lenient is None else lenient:
-            reading = read_leniently(observation.sentence, observation.world)
-            if reading is not None:
-                utterance = reading.utterance
+    utterance, error, reading = read_sentence(observation.sentence, observation.world, lenient)
     result = listen(utterance, observation.world, mixture, alpha, depth, **kw)
     result.sentence_error = error
     result.lenient = reading.to_info() if reading is not None else None
