@@ -236,8 +236,8 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
-@register("fiser-lenient", description="fiser with the lenient fallback reader on (a sentence the strict "
-          "parser cannot read is read leniently, language/lenient.py)")
+@register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
+          "whose default reading path has it; kept for old command lines)")
 class FiserLenientAgent(ListenerAgent):
     name = "fiser-lenient"
     lenient = True

@@ -28,8 +28,15 @@ always reads exactly as before. It is generic, not a table of paraphrases:
    unknown, missing from the scene or ambiguous is dropped, a category word naming nothing in the scene is
    dropped, and a reading that fits no object in the scene is no reading (None): constraints are never invented.
 
+5. **Everyday words and forms** (issue #14). Before reading, words are rewritten with the domain's lexicon
+   (`lexicon.py`: data built from WordNet, ``couch`` → sofa, ``raw`` → uncooked, ``item`` → any object);
+   ``hasn't been`` / ``wasn't`` / ``neither ... nor`` negate, ``not X or Y`` negates both, ``un`` + a state word
+   is its negation; a position fronted before the description is read; what follows a demonstrative still
+   describes the object (``that one on the sofa``), ``that thing`` being the everyday thing (no class).
+
 `read_leniently(text, world) -> LenientReading | None` with the `Utterance`, the words skipped, the corrections
-made and the constraints dropped (for the listener's info and the failure breakdown).
+made, the words read through the lexicon and the constraints dropped (for the listener's info and the failure
+breakdown).
 """
 from __future__ import annotations
 
