@@ -155,3 +155,23 @@ def test_hand_set_shape():
         assert it["set"] in ("gen-1414", "dev") and it["paraphrase"] != it["clean"]
         assert it["phenomena"] and set(it["phenomena"]) <= labels
     assert labels == {p for it in items for p in it["phenomena"]}
+
+
+def test_dev_hand_rewordings_read_as_the_clean_sentence_or_wider():
+    """The hand set's dev rewordings (reported only, never tuned on): the default path's A(u) is never narrower
+    than the clean sentence's, and equal on at least 95 % (the issue's bar; docs/language.md has the figure)."""
+    from conftest import DEV, needs_dev  # noqa: F401
+    if not DEV.is_dir():
+        pytest.skip("../shared/data/hmt-v2-dev not present")
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.language import parse_sentence
+    items = json.loads((ROOT / "tests" / "data" / "hand_natural.json").read_text(encoding="utf-8"))["items"]
+    dev = [it for it in items if it["set"] == "dev"]
+    same = 0
+    for it in dev:
+        world = load_episode(DEV / it["episode"]).observation.world
+        clean = set(literal_objects(parse_sentence(it["clean"], world), world))
+        got = set(literal_objects(read_sentence(it["paraphrase"], world)[0], world))
+        assert got >= clean, it["paraphrase"]
+        same += got == clean
+    assert len(dev) >= 100 and same >= 0.95 * len(dev)
