@@ -242,11 +242,18 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
-@register("fiser-lenient", description="fiser with the lenient fallback reader on (a sentence the strict "
-          "parser cannot read is read leniently, language/lenient.py)")
+@register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
+          "whose default reading path has it; kept for old command lines)")
 class FiserLenientAgent(ListenerAgent):
     name = "fiser-lenient"
     lenient = True
+
+
+@register("fiser-strict", description="ablation: fiser reading sentences with the grammar only (the reading "
+          "path before issue #14: a sentence the grammar cannot read is \"that\")")
+class FiserStrictAgent(ListenerAgent):
+    name = "fiser-strict"
+    lenient = False
 
 
 @register("fiser-equal-orders", description="ablation: fiser with ModelConfig.order_evidence off (the reward "

@@ -55,6 +55,7 @@ class ListenerResult:
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)  # top meanings under L_depth
     sentence_error: str | None = None  # set by `listen_observation` when the sentence could not be read
     lenient: dict | None = None  # set by `listen_observation` when the fallback reader read it (see lenient.py)
+    unread: str | None = None  # set by `listen_observation` when no reader read it (then it is read as "that")
     goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u) over the meaning space
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × names: o ∈ A(m)
@@ -98,7 +99,8 @@ class ListenerResult:
                 "sentence_error": self.sentence_error,
                 "goal_posterior": None if self.goal_posterior is None else [float(x) for x in self.goal_posterior],
                 "table": self.table(k), "meanings": self.meaning_posterior[:k],
-                **({"lenient": self.lenient} if self.lenient is not None else {})}
+                **({"lenient": self.lenient} if self.lenient is not None else {}),
+                **({"unread": self.unread} if self.unread is not None else {})}
 
 
 def _readings_found(utterance: Utterance, us) -> list[int]:
@@ -248,6 +250,22 @@ def mixture_from_posterior(posterior, min_prob: float = 0.0) -> list[tuple[float
     return out
 
 
+def read_sentence(sentence: str, world, lenient: bool | None = None):
+    """The one reading path: the grammar (`parse_sentence`) first; when it fails and `lenient` (None:
+    `lenient.LENIENT_DEFAULT`), the fallback reader (`read_leniently`); when neither reads, "that" (no
+    constraint). Returns (utterance, the grammar's error or None, the fallback's `LenientReading` or None)."""
+    from .lenient import LENIENT_DEFAULT, read_leniently
+    try:
+        return parse_sentence(sentence, world), None, None
+    except SentenceError as e:
+        error = str(e)
+    if LENIENT_DEFAULT if lenient is None else lenient:
+        reading = read_leniently(sentence, world)
+        if reading is not None:
+            return reading.utterance, error, reading
+    return Utterance(), error, None
+
+
 def listen_observation(observation, context, alpha: float = ALPHA, depth: int = DEPTH,
                        lenient: bool | None = None, **kw) -> ListenerResult:
     """`listen` on an `Observation`'s sentence and current world. `context` is a mixture
@@ -258,18 +276,15 @@ def listen_observation(observation, context, alpha: float = ALPHA, depth: int = 
     (``lenient``: its reading, skipped words, corrections, dropped constraints). Without a lenient reading the
     listener reads it as "that" (the uninformative description, so the goal prior decides alone). The
     fallback is only ever tried after the strict parse has failed: a templated sentence reads as before."""
-    from .lenient import LENIENT_DEFAULT, read_leniently
     mixture = context if isinstance(context, (list, tuple)) else mixture_from_posterior(context)
-    error = reading = None
-    try:
-        utterance = parse_sentence(observation.sentence, observation.world)
-    except SentenceError as e:
-        utterance, error = Utterance(), str(e)
-        if LENIENT_DEFAULT if lenient is None else lenient:
-            reading = read_leniently(observation.sentence, observation.world)
-            if reading is not None:
-                utterance = reading.utterance
+    utterance, error, reading = read_sentence(observation.sentence, observation.world, lenient)
     result = listen(utterance, observation.world, mixture, alpha, depth, **kw)
     result.sentence_error = error
     result.lenient = reading.to_info() if reading is not None else None
+    if error is not None and reading is None:
+        result.unread = UNREAD_NOTE
     return result
+
+
+#: what the listener's info says of a sentence no reader could read
+UNREAD_NOTE = "no reader could read the sentence: read as 'that' (no constraint; the goal prior decides)"
