@@ -12,8 +12,9 @@ always reads exactly as before. It is generic, not a table of paraphrases:
    state words; the scene's own types; the grammar's words). Space-joined multiword names are joined
    (``tea bag`` → ``tea_bag``, ``counter top`` → ``countertop``); plural and ``-ed`` forms are reduced when the
    stem is a domain word (``cups``, ``opened``); an unknown word of five letters or more is matched to the one
-   word within edit distance 1 (2 from nine letters; a transposition counts 1) among the words of its role (an
-   object word; a container word after a preposition) and the function words, only when that match is unique.
+   word within edit distance 1 (2 from nine letters; optimal string alignment, from rapidfuzz: a transposition
+   counts 1) among the words of its role (an object word; a container word after a preposition) and the
+   function words, only when that match is unique.
    Shorter words are never corrected (``big`` is one letter from ``bag``, ``raw`` from ``rag``).
 3. **Structure.** State, colour and size words anywhere in the description (any order, ``and``, ``that is X``
    relative clauses, ``not X``); one category word (two different ones: none is read); a position: ``in inside
@@ -43,6 +44,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from functools import lru_cache
+
+from rapidfuzz import process
+from rapidfuzz.distance import OSA
 
 from ..world import CLASSES, World
 from .lexicon import lexicon, longest_entry
@@ -150,24 +154,6 @@ def _tokens(text: str) -> list[str]:
     return _TOKEN.findall(text.lower())
 
 
-def _osa(a: str, b: str, limit: int) -> int:
-    """Optimal-string-alignment edit distance (a transposition counts 1), or limit + 1 if it exceeds limit."""
-    if abs(len(a) - len(b)) > limit:
-        return limit + 1
-    prev2, prev = None, list(range(len(b) + 1))
-    for i in range(1, len(a) + 1):
-        cur = [i] + [0] * len(b)
-        for j in range(1, len(b) + 1):
-            cost = a[i - 1] != b[j - 1]
-            cur[j] = min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost)
-            if i > 1 and j > 1 and a[i - 1] == b[j - 2] and a[i - 2] == b[j - 1]:
-                cur[j] = min(cur[j], prev2[j - 2] + 1)
-        if min(cur) > limit:
-            return limit + 1
-        prev2, prev = prev, cur
-    return prev[-1]
-
-
 def _max_edits(word: str) -> int:
     return 0 if len(word) < 5 else 1 if len(word) < 9 else 2
 
@@ -189,23 +175,26 @@ def _stem(word: str, known) -> str | None:
     return None
 
 
+@lru_cache(maxsize=16)
+def _typo_candidates(targets: frozenset[str]) -> tuple[str, ...]:
+    """The words a typo may be corrected to (multiword names are matched only after joining), sorted."""
+    return tuple(sorted(c for c in targets | FUNCTION_WORDS if "_" not in c))
+
+
 @lru_cache(maxsize=4096)  # the same unknown word against the same role's words: one search
 def _correct(word: str, targets: frozenset[str]) -> str | None:
     """The unique word of `targets` or a function word within the allowed edit distance of `word`, else None
-    (a function word as the answer means: it is that function word misspelt, not a domain word)."""
+    (a function word as the answer means: it is that function word misspelt, not a domain word). The distance is
+    the optimal-string-alignment distance (a transposition counts 1), from rapidfuzz."""
     k = _max_edits(word)
     if k == 0 or any(ch.isdigit() for ch in word):
         return None
-    best, found = k + 1, []
-    for cand in targets | FUNCTION_WORDS:
-        if "_" in cand:  # multiword names are matched only after joining
-            continue
-        dist = _osa(word, cand, k)
-        if dist < best:
-            best, found = dist, [cand]
-        elif dist == best and dist <= k:
-            found.append(cand)
-    return found[0] if best <= k and len(found) == 1 else None
+    hits = process.extract(word, _typo_candidates(targets), scorer=OSA.distance, score_cutoff=k, limit=None)
+    if not hits:
+        return None
+    best = min(h[1] for h in hits)
+    found = [h[0] for h in hits if h[1] == best]
+    return found[0] if len(found) == 1 else None
 
 
 @dataclass
