@@ -61,7 +61,7 @@ def order(values, names: Sequence, *keys, descending: bool = True, tol: float = 
         k = np.asarray(k)
         cols.insert(0, snap(k, tol) if k.dtype.kind == "f" else k)
     cols.append(-v if descending else v)
-    return [int(i) for i in np.lexsort(cols)]
+    return np.lexsort(cols).tolist()
 
 
 def at_least(a, b, tol: float = TOL):

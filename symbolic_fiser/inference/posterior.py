@@ -15,10 +15,18 @@ from .order_evidence import OrderEvidence
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
-def ranked_goals(probs, goals) -> list[int]:
+def ranked_goals(probs, goals, key_rank: np.ndarray | None = None) -> list[int]:
     """Goal indices from the most probable down: probabilities compared through `ranking` (one tolerance),
-    exact ties broken by the goal's key (its template and sub-goals, a canonical string)."""
-    return order(probs, [g.key for g in goals])
+    exact ties broken by the goal's key (its template and sub-goals, a canonical string). `key_rank`: each
+    goal's position in key order (`key_ranks(goals)`), when the caller keeps it."""
+    return order(probs, key_ranks(goals) if key_rank is None else key_rank)
+
+
+def key_ranks(goals) -> np.ndarray:
+    """Each goal's position among the goals sorted by key (an integer tie key, cheaper to sort than strings)."""
+    ranks = np.empty(len(goals), dtype=np.int64)
+    ranks[sorted(range(len(goals)), key=lambda i: goals[i].key)] = np.arange(len(goals))
+    return ranks
 
 
 def _ranked_dict(values: dict) -> dict:
@@ -69,13 +77,19 @@ class GoalPosterior:
         return replace(self, probs=probs)
 
     # -- goals -----------------------------------------------------------------------------------------------
+    def _ranked(self) -> list[int]:
+        """`ranked_goals` of this posterior (the goals' key ranks kept: they do not change with `reweighted`)."""
+        if "key_rank" not in self._cache:
+            self._cache["key_rank"] = key_ranks(self.goals)
+        return ranked_goals(self.probs, self.goals, self._cache["key_rank"])
+
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
-        return [(self.goals[i], float(self.probs[i])) for i in ranked_goals(self.probs, self.goals)[:k]]
+        return [(self.goals[i], float(self.probs[i])) for i in self._ranked()[:k]]
 
     def most_probable(self, mass: float = 1 - 1e-4, limit: int | None = None) -> list[int]:
         """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`):
         ranked by `ranked_goals`, cut where the running sum first reaches `mass` up to `ranking.TOL`."""
-        order = np.asarray(ranked_goals(self.probs, self.goals), dtype=np.int64)
+        order = np.asarray(self._ranked(), dtype=np.int64)
         cum = np.cumsum(self.probs[order])
         k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
         if limit is not None:
