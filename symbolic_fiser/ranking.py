@@ -56,10 +56,11 @@ def order(values, names: Sequence, *keys, descending: bool = True, tol: float = 
     position in a list whose order is itself canonical)."""
     v = snap(values, tol)
     last = np.asarray(names)
+    # np.lexsort sorts by its last column first: the least significant key (the name) goes first
     cols = [last if last.dtype.kind in "iu" else last.astype(str)]
     for k in reversed(keys):
         k = np.asarray(k)
-        cols.insert(0, snap(k, tol) if k.dtype.kind == "f" else k)
+        cols.append(snap(k, tol) if k.dtype.kind == "f" else k)
     cols.append(-v if descending else v)
     return np.lexsort(cols).tolist()
 
