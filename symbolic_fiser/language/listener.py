@@ -192,8 +192,8 @@ def listen(utterance: Utterance | str, world: World,
     if pr.sum() <= 0:
         pr = lit
     ext = space.extension.T.astype(np.float64)  # N × M
-    top = order(pr, np.arange(len(pr)))[:10]  # exact ties: meaning-space order
-    meanings = [(str(space.description(int(j))), float(pr[j])) for j in top if pr[j] > 0]
+    held = np.flatnonzero(pr > 0)  # the meanings with mass; exact ties: meaning-space order
+    meanings = [(str(space.description(int(j))), float(pr[j])) for j in held[order(pr[held], held)][:10]]
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
                           n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings,
