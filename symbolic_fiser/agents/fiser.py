@@ -197,7 +197,7 @@ class ListenerAgent:
     def context(self, observation, truth) -> tuple[list, dict, Any]:
         """The listener's context: [(weight, rewards)], the info it adds, (posterior, goals kept, owner of each
         component) or None, and per component the objects serving its goal (None: no mask)."""
-        post = infer_goals(observation, self.domain, **self.plan_config)
+        post = self.posterior(observation)
         keep, info = self.select_goals(post, truth)
         mixture, owner = context_components(post, keep)
         serving = None
@@ -205,6 +205,10 @@ class ListenerAgent:
             serve = [serving_objects(post.model, post.goals[i]) for i in keep]
             serving = [serve[k] for k in owner]
         return mixture, info, (post, keep, owner), serving
+
+    def posterior(self, observation):
+        """P(goal | the human's actions): plan recognition (`inference.infer_goals`); an agent may replace it."""
+        return infer_goals(observation, self.domain, **self.plan_config)
 
     def select_goals(self, posterior, truth) -> tuple[list[int], dict]:
         """The goals (indices into the posterior) the listener's context keeps, and the info they add."""
