@@ -126,3 +126,27 @@ def test_cutoff_probability_matches_the_generators_rule(structure, forall):
             continue
         got = cutoff_probability(n, total, possible[-1] if possible else -1)
         assert got == pytest.approx(want), n
+
+
+@pytest.mark.parametrize("index,true_key", [
+    # seed 6262, episode 46-2-2: ashcan#1 carried to the refrigerator, both juices put in, then carried to the
+    # bed where the book lies; the fast model puts 0.999 on "juice inside ashcan#1"
+    (61, "46: forall book inside some ashcan & forall juice inside some ashcan"),
+    # 62-43-2: both documents shelved, then a walk to the bed and package#0 opened (only a notebook is there)
+    (1095, "62: forall document ontop shelf & forall notebook ontop shelf"),
+])
+def test_exact_posterior_on_generated_trailing_evidence(index, true_key):
+    from symbolic_fiser.agents.fiser import true_goal_index
+    from symbolic_fiser.episode import episode_from_dict
+    from symbolic_fiser.generation.pipeline import Generator, generate_episode
+    from symbolic_fiser.inference import infer_goals
+    from symbolic_fiser.inference.exact_replay import exact_posterior
+
+    ep = episode_from_dict(generate_episode(Generator.load(), 6262, index))
+    fast = infer_goals(ep.observation)
+    ti = true_goal_index(fast, ep.truth)
+    assert fast.goals[ti].key == true_key
+    ex = exact_posterior(fast, ReplayConfig(orders=64))
+    assert not ex.fallback and ex.likelihood[ti] > 0
+    assert int(np.argmax(ex.probs)) == ti and ex.probs[ti] > 0.9
+    assert fast.probs[ti] < 0.5  # the fast model does not (yet) rank it first with that confidence
