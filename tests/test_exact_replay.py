@@ -143,10 +143,14 @@ def test_exact_posterior_on_generated_trailing_evidence(index, true_key):
     from symbolic_fiser.inference.exact_replay import exact_posterior
 
     ep = episode_from_dict(generate_episode(Generator.load(), 6262, index))
-    fast = infer_goals(ep.observation)
+    fast = infer_goals(ep.observation, end_evidence=False)  # the fast model without the trailing evidence
     ti = true_goal_index(fast, ep.truth)
     assert fast.goals[ti].key == true_key
     ex = exact_posterior(fast, ReplayConfig(orders=64))
     assert not ex.fallback and ex.likelihood[ti] > 0
     assert int(np.argmax(ex.probs)) == ti and ex.probs[ti] > 0.9
-    assert fast.probs[ti] < 0.5  # the fast model does not (yet) rank it first with that confidence
+    assert fast.probs[ti] < 0.5  # without the trailing evidence the fast model misses it
+    # with it (the default), the goal that needs the trailing carry / open ranks first
+    new = infer_goals(ep.observation)
+    assert [g.key for g in new.goals] == [g.key for g in fast.goals]
+    assert int(np.argmax(new.probs)) == ti and new.probs[ti] > 0.9

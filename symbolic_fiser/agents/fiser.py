@@ -256,6 +256,15 @@ class FiserEqualOrdersAgent(ListenerAgent):
         super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
 
 
+@register("fiser-no-trailing", description="ablation: fiser with ModelConfig.end_evidence off (a carried target "
+          "receptacle may be set down anywhere; opens after the last put say nothing)")
+class FiserNoTrailingAgent(ListenerAgent):
+    name = "fiser-no-trailing"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"end_evidence": False, **plan_config})
+
+
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
 class FiserMixtureAgent(ListenerAgent):
     name = "fiser-mixture"

@@ -54,6 +54,11 @@ class ModelConfig:
     # default since the pre-committed comparison in docs/plan-recognition.md, "Order evidence")
     order_evidence: bool = True
     order_beta: float = 2.0  # rationality of the human's step choice under an order (per unit of relaxed cost)
+    # end-of-trajectory and carry evidence, as the generator's planner acts (docs/plan-recognition.md, "Trailing
+    # evidence"): a carried target receptacle is set down where its sub-goal's objects still to place lie (and
+    # makes that sub-goal the one in progress); containers opened after the last put are on the way to the
+    # object fetched next. False: a carry may end at any location, trailing opens say nothing
+    end_evidence: bool = True
 
 
 class Trajectory:
@@ -156,6 +161,25 @@ def _choose_next(model: CostModel, part, at, cfg: ModelConfig) -> dict[str, floa
     return dict(zip(needed, w.tolist()))
 
 
+def _carry_put(part, model: CostModel, dest: str, is_location: bool, cfg: ModelConfig) -> float:
+    """P(a carried target receptacle of the sub-goal `part` (at the chunk start, `model`) is set down at `dest`)."""
+    if not cfg.end_evidence:
+        return 1.0 / model_locations(model) if is_location else cfg.put_slip
+    dests = {model.fetch(x).location for x in part.candidates} - {None}
+    if dest in dests:
+        return (1 - cfg.put_slip) / len(dests)
+    return cfg.put_slip / model_locations(model) if is_location else cfg.put_slip
+
+
+def model_locations(model: CostModel) -> int:
+    return max(1, len(model.world.locations))
+
+
+def _trailing_opens(traj: "Trajectory", start: int) -> frozenset[str]:
+    """Containers the human opened after the last put (from state `start` on)."""
+    return frozenset(a.target for a in traj.actions[start:] if a.verb == "open")
+
+
 def _current(parts, active) -> dict[int, float]:
     unsat = [j for j, p in enumerate(parts) if not p.satisfied]
     if active is not None and active in unsat:
@@ -174,6 +198,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     eta = cfg.noise
     active: int | None = None
     pick_mass: dict[tuple[int, str], float] = {}
+    carry_from: dict = {}
     pick_total = 0.0
     completed_last = False
     for i, a in enumerate(traj.actions):
@@ -184,6 +209,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             at = traj.states[s0].human_at
             cur = _current(parts, active)
             pick_mass = {}
+            carry_from = {}
             for j, pj in cur.items():
                 p = parts[j]
                 soft = _choose_next(m0, p, at, cfg)
@@ -192,6 +218,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 cands = m0.candidate_targets(subs[j])
                 if a.target in cands and traj.states[s0][a.target].movable:
                     pick_mass[(j, "carry")] = pj * cfg.target_move / len(cands)
+                    carry_from[j] = (p, m0)
             pick_total = sum(pick_mass.values())
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
             out[i] = math.log(p_pick)
@@ -202,7 +229,8 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             for (j, kind), mass in pick_mass.items():
                 sub = subs[j]
                 if kind == "carry":
-                    pp = 1.0 / traj.n_locations if traj.states[i][a.container].is_location else cfg.put_slip
+                    part0, model0 = carry_from[j]
+                    pp = _carry_put(part0, model0, a.container, traj.states[i][a.container].is_location, cfg)
                 else:
                     pp = _put_prob(sub, a, traj.states[i], m_before, cfg)
                 joint[(j, kind)] = mass * pp
@@ -245,10 +273,12 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             at = traj.states[s0].human_at
             dest = traj.states[-1].human_at
             cur = _current(parts, active)
+            opened = _trailing_opens(traj, s0) if cfg.end_evidence else frozenset()
             p = 0.0
             for j, pj in cur.items():
                 soft = _choose_next(m0, parts[j], at, cfg)
-                p += pj * sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
+                p += pj * sum(v for x, v in soft.items()
+                              if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
             unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
@@ -442,6 +472,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     active = np.full(ng, -1, dtype=np.int64)
     completed = np.zeros(ng, dtype=bool)
     f_fetch = f_carry = None
+    carry_from: dict = {}
     pick_total = np.zeros(ng)
     w_pick = None
     for i, a in enumerate(traj.actions):
@@ -453,6 +484,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             ff = np.zeros(len(subs))
             fc = np.zeros(len(subs))
             costs = states.costs(s0)
+            carry_from = {}
             # only sub-goals that mention the object's type or the object can have it as a candidate or target
             for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,))):
                 s, c = subs[sid], costs[sid]
@@ -461,6 +493,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 cands = m0.candidate_targets(s)
                 if a.target in cands and w0[a.target].movable:
                     fc[sid] = cfg.target_move / len(cands)
+                    carry_from[sid] = (c, m0)
             unsat = idx.valid & ~idx.gather(states.sat(s0), True)
             w_pick = _weights(unsat, active)
             f_fetch, f_carry = idx.gather(ff), idx.gather(fc)
@@ -473,9 +506,12 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             pf = np.zeros(len(subs))  # needed only where the pick had a fetch probability (else jf is 0 anyway)
             for sid in np.flatnonzero(ff):
                 pf[sid] = _put_prob(subs[sid], a, w_b, m_b, cfg)
-            pc = 1.0 / traj.n_locations if w_b[a.container].is_location else cfg.put_slip
+            pc = np.zeros(len(subs))
+            is_loc = w_b[a.container].is_location
+            for sid, (c0, model0) in carry_from.items():
+                pc[sid] = _carry_put(c0, model0, a.container, is_loc, cfg)
             jf = w_pick * f_fetch * idx.gather(pf)
-            jc = w_pick * f_carry * pc
+            jc = w_pick * f_carry * idx.gather(pc)
             chunk = (jf + jc).sum(axis=1)
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
             out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
@@ -506,11 +542,13 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         at = traj.states[s0].human_at
         dest = traj.states[-1].human_at
         tr = np.zeros(len(subs))
+        opened = _trailing_opens(traj, s0) if cfg.end_evidence else frozenset()
         for sid, c in enumerate(states.costs(s0)):
             # the sum below is 0 unless some candidate lies where the walk went
             if c.candidates and any(m0.fetch(x).location == dest for x in c.candidates):
                 soft = _choose_next(m0, c, at, cfg)
-                tr[sid] = sum(v for x, v in soft.items() if m0.fetch(x).location == dest)
+                tr[sid] = sum(v for x, v in soft.items()
+                              if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
         unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)
