@@ -154,3 +154,10 @@ def test_exact_posterior_on_generated_trailing_evidence(index, true_key):
     new = infer_goals(ep.observation)
     assert [g.key for g in new.goals] == [g.key for g in fast.goals]
     assert int(np.argmax(new.probs)) == ti and new.probs[ti] > 0.9
+
+
+def test_sound_rule_reads_moves():
+    # a walk to the table: only a goal with an object there (or a target there) can start with it
+    traj = Trajectory(observe(books_on_bed(), [move("floor", "table")]))
+    goals = [goal(58, BOOKS), goal(62, BOOKS, NOTEBOOKS), goal(3, BOOKS_TABLE)]
+    assert sound_candidates(goals, traj) == [1, 2]

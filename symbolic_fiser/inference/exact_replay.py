@@ -406,7 +406,7 @@ def sound_candidates(goals, traj) -> list[int]:
 @dataclass
 class ExactPosterior:
     probs: np.ndarray  # over all goals (zero off the candidates)
-    likelihood: np.ndarray  # exact likelihood (0 off the candidates; NaN where not computed)
+    likelihood: np.ndarray  # exact likelihood of the replayed candidates (0 for every other goal)
     candidates: list[int]
     dropped_mass: float  # the fast posterior's mass on sound candidates that were not replayed (cap)
     fallback: bool  # every candidate had zero likelihood: the fast posterior is kept
@@ -425,12 +425,11 @@ def exact_posterior(post, config: ReplayConfig = ReplayConfig(), max_goals: int 
         dropped = float(np.sum(post.probs[cands[max_goals:]]))
         cands = sorted(cands[:max_goals])
     rep = ExactReplay(traj, config)
-    lik = np.full(len(post.goals), np.nan)
-    lik[[i for i in range(len(post.goals)) if i not in set(cands)]] = 0.0
+    lik = np.zeros(len(post.goals))  # 0 off the candidates (the sound rule, or not replayed beyond the cap)
     for i in cands:
         lik[i] = rep.likelihood(post.goals[i].subgoals)
     prior = np.exp(np.asarray(post.log_prior, dtype=np.float64))
-    w = np.where(np.isnan(lik), 0.0, lik) * prior
+    w = lik * prior
     if not w.sum() > 0:
         return ExactPosterior(np.asarray(post.probs, dtype=np.float64), lik, cands, dropped, True, rep.stats)
     return ExactPosterior(w / w.sum(), lik, cands, dropped, False, rep.stats)
