@@ -203,7 +203,7 @@ class ListenerAgent:
     def context(self, observation, truth) -> tuple[list, dict, Any]:
         """The listener's context: [(weight, rewards)], the info it adds, (posterior, goals kept, owner of each
         component) or None, and per component the objects serving its goal (None: no mask)."""
-        post = infer_goals(observation, self.domain, **self.plan_config)
+        post = self.posterior(observation)
         keep, info = self.select_goals(post, truth)
         mixture, owner = context_components(post, keep)
         serving = None
@@ -211,6 +211,10 @@ class ListenerAgent:
             serve = [serving_objects(post.model, post.goals[i]) for i in keep]
             serving = [serve[k] for k in owner]
         return mixture, info, (post, keep, owner), serving
+
+    def posterior(self, observation):
+        """P(goal | the human's actions): plan recognition (`inference.infer_goals`); an agent may replace it."""
+        return infer_goals(observation, self.domain, **self.plan_config)
 
     def select_goals(self, posterior, truth) -> tuple[list[int], dict]:
         """The goals (indices into the posterior) the listener's context keeps, and the info they add."""
@@ -263,6 +267,15 @@ class FiserEqualOrdersAgent(ListenerAgent):
 
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
         super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
+
+
+@register("fiser-no-trailing", description="ablation: fiser with ModelConfig.end_evidence off (a carried target "
+          "receptacle may be set down anywhere; opens after the last put say nothing)")
+class FiserNoTrailingAgent(ListenerAgent):
+    name = "fiser-no-trailing"
+
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+        super().__init__(near_tie, domain, **{"end_evidence": False, **plan_config})
 
 
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
