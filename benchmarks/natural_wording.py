@@ -94,6 +94,8 @@ def main(argv=None) -> int:
     for it in todo:
         ep = load_episode(it["path"])
         world = ep.observation.world
+        if "clean" not in it:  # dev items: the clean sentence is the episode's own (not kept in the project)
+            it = dict(it, clean=ep.observation.sentence)
         if ep.observation.sentence != it["clean"]:
             print(f"{it['path']}: its sentence is not the hand item's clean sentence", file=sys.stderr)
             return 2

@@ -152,7 +152,8 @@ def test_hand_set_shape():
     labels = {"lexicon", "negation", "relative", "filler", "fronted", "plural", "order", "question", "multiword",
               "that"}
     for it in items:
-        assert it["set"] in ("gen-1414", "dev") and it["paraphrase"] != it["clean"]
+        assert it["set"] in ("gen-1414", "dev") and it["paraphrase"] != it.get("clean")
+        assert ("clean" in it) == (it["set"] != "dev")  # a dev item's clean sentence is read from its episode
         assert it["phenomena"] and set(it["phenomena"]) <= labels
     assert labels == {p for it in items for p in it["phenomena"]}
 
@@ -169,8 +170,9 @@ def test_dev_hand_rewordings_read_as_the_clean_sentence_or_wider():
     dev = [it for it in items if it["set"] == "dev"]
     same = 0
     for it in dev:
-        world = load_episode(DEV / it["episode"]).observation.world
-        clean = set(literal_objects(parse_sentence(it["clean"], world), world))
+        obs = load_episode(DEV / it["episode"]).observation
+        world = obs.world
+        clean = set(literal_objects(parse_sentence(obs.sentence, world), world))
         got = set(literal_objects(read_sentence(it["paraphrase"], world)[0], world))
         assert got >= clean, it["paraphrase"]
         same += got == clean
