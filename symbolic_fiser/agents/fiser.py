@@ -188,9 +188,11 @@ class ListenerAgent:
     mask_serving = True  # drop meanings whose first object serves no sub-goal (the generator's rejection)
     lenient: bool | None = None  # read unparsable sentences with the fallback reader (None: LENIENT_DEFAULT)
 
+    plan_defaults: dict = {}  # plan-recognition options an ablation turns off (the caller's options win)
+
     def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
         self.near_tie = near_tie
-        self.plan_config = plan_config
+        self.plan_config = {**self.plan_defaults, **plan_config}
         self._domain = domain
 
     @property
@@ -264,18 +266,14 @@ class FiserStrictAgent(ListenerAgent):
           "tables' location orders weighted equally, not by the human's actions)")
 class FiserEqualOrdersAgent(ListenerAgent):
     name = "fiser-equal-orders"
-
-    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
-        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
+    plan_defaults = {"order_evidence": False}
 
 
 @register("fiser-no-trailing", description="ablation: fiser with ModelConfig.end_evidence off (a carried target "
           "receptacle may be set down anywhere; opens after the last put say nothing)")
 class FiserNoTrailingAgent(ListenerAgent):
     name = "fiser-no-trailing"
-
-    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
-        super().__init__(near_tie, domain, **{"end_evidence": False, **plan_config})
+    plan_defaults = {"end_evidence": False}
 
 
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
@@ -324,9 +322,7 @@ class GoalOracleAgent(ListenerAgent):
           "equally)")
 class GoalOracleEqualOrdersAgent(GoalOracleAgent):
     name = "goal-oracle-equal-orders"
-
-    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
-        super().__init__(near_tie, domain, **{"order_evidence": False, **plan_config})
+    plan_defaults = {"order_evidence": False}
 
 
 #: Two goals are "tied" when their prior + log-likelihood of the actions differ by less than this (nats).
