@@ -5,7 +5,7 @@ import pytest
 from symbolic_fiser.actions.human import HumanAction, replay
 from symbolic_fiser.generation.cutoff import cut_off, draw_stop_step
 from symbolic_fiser.generation.goals import GoalNotFillable, fill_goal, goal_ids, goal_pddl
-from symbolic_fiser.generation.human_planner import NoPlan, goal_cost, plan_goal, plan_subgoal
+from symbolic_fiser.generation.human_planner import NoPlan, SubgoalSearch, goal_cost, plan_goal, plan_subgoal
 from symbolic_fiser.generation.placement import load_placement
 from symbolic_fiser.generation.scene import sample_scene
 from symbolic_fiser.logic.subgoal import Subgoal
@@ -109,6 +109,18 @@ def test_plan_into_closed_box_is_optimal_and_valid():
         names = [a.name for a in plan]
         assert names.count("human-open-receptacle-at-location") == 1
         assert names.count("human-open-location") == 1
+
+
+def test_reused_search_draws_the_same_plans_as_fresh_searches():
+    # the memoised h and successors must not change what a run with given tie keys returns
+    w = books_world()
+    for sg in (Subgoal("forall", "book", "inside", "box#0", "box"),
+               Subgoal("forall", "book", "inside", None, "box", target_closed=True)):
+        search = SubgoalSearch(w, sg)
+        plans = [search.plan(np.random.default_rng(seed)) for seed in range(12)]
+        fresh = [plan_subgoal(w, sg, np.random.default_rng(seed)) for seed in range(12)]
+        assert plans == fresh
+        assert search._h and search._succ  # the memo is in use
 
 
 def test_plan_with_existential_target_and_closed_requirement():

@@ -228,49 +228,76 @@ class _Problem:
         return HumanAction(f"human-put-{rel}-{where}", "put", target=x, location=at, container=t, relation=rel)
 
 
+class SubgoalSearch:
+    """The weighted A* for one sub-goal from one world under one location order, reusable: `plan(rng)` runs the
+    search with fresh tie keys from `rng`. The relaxed cost and the successors of a state are memoised, since they
+    do not depend on the tie keys: repeated runs (the exact replay draws several per sub-goal) revisit the same
+    states, and a single run asks h of each expanded state twice (when it is queued and when it is popped)."""
+
+    def __init__(self, world: World, sg: Subgoal, order=None):
+        self.prefix: tuple[HumanAction, ...] = ()
+        held = world.human_holding
+        if held is not None and held not in world.of_type(sg.subject_type) and held not in sg.candidate_targets(world):
+            self.prefix = put_down(world)  # hands full of something this sub-goal does not need: set it down here first
+            world = apply_plan(world, self.prefix)
+        self.problem = _Problem(world, sg, order)  # raises NoPlan when there is no subject or no target
+        self._h: dict = {}
+        self._succ: dict = {}
+
+    def h(self, state) -> int:
+        v = self._h.get(state)
+        if v is None:
+            v = self._h[state] = self.problem.h(state)
+        return v
+
+    def successors(self, state) -> list:
+        v = self._succ.get(state)
+        if v is None:
+            v = self._succ[state] = list(self.problem.successors(state))
+        return v
+
+    def plan(self, rng: np.random.Generator, max_expansions: int = MAX_EXPANSIONS) -> tuple[HumanAction, ...]:
+        problem = self.problem
+        start = problem.start()
+        h0 = self.h(start)
+        if h0 == 0:
+            return self.prefix
+        ties = rng.random(4096)
+        tick = 0
+        # queue entries: (f, tie, g, state, parent entry id); nodes: id -> (state, parent id, action)
+        nodes: list = [(start, -1, None)]
+        queue = [(float(h0), 0.0, 0, 0)]
+        visited = {start}
+        expansions = 0
+        while queue:
+            f, _, g, nid = heapq.heappop(queue)
+            state = nodes[nid][0]
+            if self.h(state) == 0:  # satisfied
+                acts = []
+                while nodes[nid][1] >= 0:
+                    st, parent, act = nodes[nid]
+                    acts.append((nodes[parent][0], act))
+                    nid = parent
+                return self.prefix + tuple(problem.to_action(s, a) for s, a in reversed(acts))
+            expansions += 1
+            if expansions > max_expansions:
+                break
+            for act, child in self.successors(state):
+                if child in visited:
+                    continue
+                visited.add(child)
+                nodes.append((child, nid, act))
+                h = self.h(child)
+                tie = ties[tick % 4096]
+                tick += 1
+                heapq.heappush(queue, (h + G_WEIGHT * (g + 1), tie, g + 1, len(nodes) - 1))
+        raise NoPlan(f"no plan for {problem.sg} within {max_expansions} expansions")
+
+
 def plan_subgoal(world: World, sg: Subgoal, rng: np.random.Generator,
                  max_expansions: int = MAX_EXPANSIONS, order=None) -> tuple[HumanAction, ...]:
     """A plan for one sub-goal from `world` (empty if it already holds). Raises NoPlan."""
-    prefix: tuple[HumanAction, ...] = ()
-    held = world.human_holding
-    if held is not None and held not in world.of_type(sg.subject_type) and held not in sg.candidate_targets(world):
-        prefix = put_down(world)  # hands full of something this sub-goal does not need: set it down here first
-        world = apply_plan(world, prefix)
-    problem = _Problem(world, sg, order)
-    start = problem.start()
-    h0 = problem.h(start)
-    if h0 == 0:
-        return prefix
-    ties = rng.random(4096)
-    tick = 0
-    # queue entries: (f, tie, g, state, parent entry id); nodes: id -> (state, parent id, action)
-    nodes: list = [(start, -1, None)]
-    queue = [(float(h0), 0.0, 0, 0)]
-    visited = {start}
-    expansions = 0
-    while queue:
-        f, _, g, nid = heapq.heappop(queue)
-        state = nodes[nid][0]
-        if problem.satisfied(state):
-            acts = []
-            while nodes[nid][1] >= 0:
-                st, parent, act = nodes[nid]
-                acts.append((nodes[parent][0], act))
-                nid = parent
-            return prefix + tuple(problem.to_action(s, a) for s, a in reversed(acts))
-        expansions += 1
-        if expansions > max_expansions:
-            break
-        for act, child in problem.successors(state):
-            if child in visited:
-                continue
-            visited.add(child)
-            nodes.append((child, nid, act))
-            h = problem.h(child)
-            tie = ties[tick % 4096]
-            tick += 1
-            heapq.heappush(queue, (h + G_WEIGHT * (g + 1), tie, g + 1, len(nodes) - 1))
-    raise NoPlan(f"no plan for {sg} within {max_expansions} expansions")
+    return SubgoalSearch(world, sg, order).plan(rng, max_expansions)
 
 
 def put_down(world: World) -> tuple[HumanAction, ...]:

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..generation.cutoff import MIN_DONE, MIN_LEFT
-from ..generation.human_planner import NoPlan, apply_plan, plan_subgoal
+from ..generation.human_planner import NoPlan, SubgoalSearch, apply_plan
 from ..generation.relaxed import TracedOrder, _first_ranked, location_order
 
 #: "some y" candidate sets up to this size have every ranking enumerated (4! = 24)
@@ -209,11 +209,17 @@ class ExactReplay:
         sym = Symmetry(world, sg.subject_type)
         counts: dict = {}
         m = self.cfg.ties
+        try:
+            search = SubgoalSearch(world, sg, order=traced)  # h and successors shared by the m runs
+        except NoPlan:
+            search = None
         for _ in range(m):
             rng = np.random.default_rng([self.cfg.seed, self._runs])
             self._runs += 1
             try:
-                out = sym.canonical(plan_subgoal(world, sg, rng, order=traced))
+                if search is None:
+                    raise NoPlan(str(sg))
+                out = sym.canonical(search.plan(rng))
             except NoPlan:
                 out = NO_PLAN
             counts[out] = counts.get(out, 0) + 1
