@@ -2,12 +2,17 @@
 
     python3 benchmarks/bayes_limit.py table fiser=F.jsonl bayes-oracle=B.jsonl ...   # eval --out files
     python3 benchmarks/bayes_limit.py mc DIR [--limit N] [--seeds 0,1]               # reads the truth
+    python3 benchmarks/bayes_limit.py gap OLD.jsonl NEW.jsonl LIMIT.jsonl [--levels 2,4]
 
 `table`: per level and agent, success within the demo length, goal top-1 and QSVO accuracy (from the actions
 alone) with 95 % Wilson intervals. `mc`: the exact-replay posterior (`inference.exact_replay`, as `bayes-oracle`
 computes it) with independent seeds (tie keys and location orders): seconds per episode, the spread of
-P(true goal) between seeds and how often the top goal agrees (a diagnostic: it reads the true goal). Generated
-episodes only for any choice (never choose on ../shared).
+P(true goal) between seeds and how often the top goal agrees (a diagnostic: it reads the true goal). `gap`: how
+much of the gap between an old agent and the limit (`bayes-oracle`) a new agent closes, per level, on the
+episodes all three files scored: successes, the gap limit − old and the part new − old closes, with the paired
+counts and exact sign tests (old vs limit: is there a gap beyond noise; new vs old; new vs limit) and a paired
+bootstrap 95 % interval for the closed fraction. Generated episodes only for any choice (never choose on
+../shared).
 """
 from __future__ import annotations
 
@@ -119,6 +124,56 @@ def mc(folder: str, limit: int, seeds: list[int], orders: int, ties: int) -> int
     return 0
 
 
+def sign_p(a: int, b: int) -> float:
+    """Exact two-sided sign test on a vs b discordant pairs."""
+    n = a + b
+    if n == 0:
+        return 1.0
+    k = min(a, b)
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2 ** n
+    return min(1.0, 2 * tail)
+
+
+def gap(old_path: str, new_path: str, limit_path: str, levels: list[int] | None, boot: int, seed: int) -> int:
+    old, new, lim = read(old_path), read(new_path), read(limit_path)
+    common = sorted(set(old) & set(new) & set(lim))
+    have = sorted({old[e]["level"] for e in common})
+    levels = [lv for lv in (levels or have) if lv in have]
+    print(f"{len(common)} episodes in all three files; success within the demo length")
+    head = (f"{'level':>5} {'n':>5} {'old':>6} {'new':>6} {'limit':>6} {'gap':>5} {'closed':>6} {'fraction':>9} "
+            f"{'95% (bootstrap)':>16} {'old|lim':>9} {'p':>6} {'old|new':>9} {'p':>6} {'new|lim':>9} {'p':>6}")
+    print(head)
+    print("-" * len(head))
+    rng = np.random.default_rng(seed)
+    for lv in levels + ["all"]:
+        eps = [e for e in common if (lv == "all" and old[e]["level"] in levels) or old[e]["level"] == lv]
+        o = np.array([old[e]["metrics"]["success_at_demo"] for e in eps])
+        w = np.array([new[e]["metrics"]["success_at_demo"] for e in eps])
+        m = np.array([lim[e]["metrics"]["success_at_demo"] for e in eps])
+        g, c = m.sum() - o.sum(), w.sum() - o.sum()
+        frac = c / g if g else float("nan")
+        lo = hi = float("nan")
+        if g and boot:
+            idx = rng.integers(0, len(eps), size=(boot, len(eps)))
+            gb, cb = (m[idx] - o[idx]).sum(1), (w[idx] - o[idx]).sum(1)
+            ok = gb > 0
+            if ok.mean() > 0.5:
+                fb = cb[ok] / gb[ok]
+                lo, hi = np.quantile(fb, [0.025, 0.975])
+        def pair(a, b):
+            x, y = int(((a == 1) & (b == 0)).sum()), int(((a == 0) & (b == 1)).sum())
+            return f"{x:>4}|{y:<4}", sign_p(x, y)
+        ol, p1 = pair(o, m)
+        on, p2 = pair(o, w)
+        nl, p3 = pair(w, m)
+        print(f"{lv:>5} {len(eps):>5} {100 * o.mean():6.2f} {100 * w.mean():6.2f} {100 * m.mean():6.2f} {int(g):>5} "
+              f"{int(c):>6} {frac:9.2f} {'[' + f'{lo:.2f}, {hi:.2f}' + ']':>16} {ol:>9} {p1:6.3f} {on:>9} {p2:6.3f} "
+              f"{nl:>9} {p3:6.3f}")
+    print("gap = limit − old successes, closed = new − old; a|b = episodes only a / only b solves; p: exact sign test;"
+          " the interval is over resampled episodes where the resampled gap is > 0 (blank if that is under half)")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -130,9 +185,19 @@ def main(argv=None) -> int:
     m.add_argument("--seeds", default="0,1")
     m.add_argument("--orders", type=int, default=ReplayConfig.orders)
     m.add_argument("--ties", type=int, default=ReplayConfig.ties)
+    gp = sub.add_parser("gap")
+    gp.add_argument("old")
+    gp.add_argument("new")
+    gp.add_argument("limit")
+    gp.add_argument("--levels", default=None, help="comma-separated levels (default: all in the files)")
+    gp.add_argument("--bootstrap", type=int, default=2000)
+    gp.add_argument("--seed", type=int, default=0)
     a = ap.parse_args(argv)
     if a.cmd == "table":
         return table(a.runs)
+    if a.cmd == "gap":
+        lv = [int(x) for x in a.levels.split(",")] if a.levels else None
+        return gap(a.old, a.new, a.limit, lv, a.bootstrap, a.seed)
     return mc(a.dir, a.limit, [int(s) for s in a.seeds.split(",")], a.orders, a.ties)
 
 
