@@ -198,3 +198,55 @@ def test_reweighted_posterior_moves_the_qsvo_with_the_new_goal_weights():
     assert next(iter(q)) == ("forall", "pen", "inside", "cabinet")
     with pytest.raises(ValueError):
         post.reweighted(np.array([1.0]))
+
+
+def test_an_empty_handed_walk_argues_against_the_goal_whose_objects_the_planner_would_carry_the_bin_to():
+    # Books went into the ashcan on the floor; the human now walks to the table with an empty hand. Both waters
+    # are on the table: the generator's planner would carry the ashcan there (carry_rule: 0.67); the pops lie at
+    # two places, so a pop goal fetches and the walk fits it. Without the rule the waters, all at the table,
+    # explained the walk best.
+    from symbolic_fiser.world import Obj
+    from inference_helpers import loc, scene, thing, act
+    w = scene(loc("floor"), loc("table"), loc("countertop"), loc("sofa"),
+              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
+              thing("book#0", "sofa"), thing("water#0", "table", cls="FOOD", subclass="drink"),
+              thing("water#1", "table", cls="FOOD", subclass="drink"),
+              thing("pop#0", "table", cls="FOOD", subclass="drink"),
+              thing("pop#1", "countertop", cls="FOOD", subclass="drink"))
+    acts = [move("floor", "sofa"), pick("book#0", "sofa"), move("sofa", "floor"),
+            act("human-put-inside-receptacle-at-location", "book#0", "ashcan#0", "floor"), move("floor", "table")]
+    obs = observe(w, acts)
+    water = goal(1, allin("book", "ashcan#0", "inside"), allin("water", "ashcan#0", "inside"))
+    pop = goal(2, allin("book", "ashcan#0", "inside"), allin("pop", "ashcan#0", "inside"))
+    new = infer_goals(obs, goals=[water, pop])
+    old = infer_goals(obs, goals=[water, pop], carry_rule=False)
+    assert new.probs[1] > new.probs[0]
+    assert old.probs[0] > old.probs[1]
+
+
+@pytest.mark.parametrize("carry_rule", [True, False])
+def test_carry_rule_fast_likelihood_equals_the_reference(carry_rule):
+    from symbolic_fiser.world import Obj
+    from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
+    from inference_helpers import loc, scene, thing, act
+    w = scene(loc("floor"), loc("table"), loc("countertop"), loc("sofa"),
+              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
+              thing("book#0", "sofa"), thing("water#0", "table", cls="FOOD", subclass="drink"),
+              thing("water#1", "table", cls="FOOD", subclass="drink"),
+              thing("pop#0", "table", cls="FOOD", subclass="drink"),
+              thing("pop#1", "countertop", cls="FOOD", subclass="drink"))
+    acts = [move("floor", "sofa"), pick("book#0", "sofa"), move("sofa", "floor"),
+            act("human-put-inside-receptacle-at-location", "book#0", "ashcan#0", "floor"),
+            pick("ashcan#0", "floor"), move("floor", "table"), put_on("ashcan#0", "table"),
+            pick("water#0", "table"), act("human-put-inside-receptacle-at-location", "water#0", "ashcan#0", "table"),
+            move("table", "countertop")]
+    obs = observe(w, acts)
+    goals = [goal(1, allin("book", "ashcan#0", "inside"), allin("water", "ashcan#0", "inside")),
+             goal(2, allin("book", "ashcan#0", "inside"), allin("pop", "ashcan#0", "inside")),
+             goal(3, allin("water", "ashcan#0", "inside"))]
+    cfg = ModelConfig(carry_rule=carry_rule)
+    a = loglik_matrix(goals, Trajectory(obs), cfg)
+    b = loglik_matrix_fast(goals, Trajectory(obs), cfg)
+    assert np.allclose(a, b, rtol=0, atol=1e-12)
+    if carry_rule:  # the carry to the waters (both at the table) is the likely chunk under the water goal
+        assert a[4, 0] > a[4, 1]

@@ -276,6 +276,13 @@ class FiserNoTrailingAgent(ListenerAgent):
     plan_defaults = {"end_evidence": False}
 
 
+@register("fiser-fixed-carry", description="ablation: fiser with ModelConfig.carry_rule off (a carry of a target "
+          "receptacle has a fixed share wherever the objects lie)")
+class FiserFixedCarryAgent(ListenerAgent):
+    name = "fiser-fixed-carry"
+    plan_defaults = {"carry_rule": False}
+
+
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
 class FiserMixtureAgent(ListenerAgent):
     name = "fiser-mixture"

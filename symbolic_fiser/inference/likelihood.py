@@ -59,6 +59,13 @@ class ModelConfig:
     # makes that sub-goal the one in progress); containers opened after the last put are on the way to the
     # object fetched next. False: a carry may end at any location, trailing opens say nothing
     end_evidence: bool = True
+    # when the human carries a target receptacle (docs/plan-recognition.md, "When the human carries the target
+    # receptacle"): standing empty-handed where a carriable target receptacle of sub-goal j rests, the chunk is a
+    # carry with probability carry_share if at least two of j's subjects still to place lie all at one other
+    # location (none where the human stands), else carry_floor. False: a fixed share target_move anywhere
+    carry_rule: bool = True
+    carry_share: float = 0.67
+    carry_floor: float = 0.02
 
 
 class Trajectory:
@@ -161,6 +168,48 @@ def _choose_next(model: CostModel, part, at, cfg: ModelConfig) -> dict[str, floa
     return dict(zip(needed, w.tolist()))
 
 
+def _carry_split(sub, model: CostModel, at: str | None, cfg: ModelConfig) -> tuple[float, tuple[str, ...]]:
+    """(P(the chunk that starts here is a carry of a target receptacle of `sub`), the receptacles it may carry)
+    for a human standing empty-handed at `at` in `model`'s world. With `carry_rule` off: (target_move, all
+    movable candidate targets), the old fixed share."""
+    w = model.world
+    cands = model.candidate_targets(sub)
+    if not cfg.carry_rule:
+        return cfg.target_move, tuple(t for t in cands if w[t].movable)
+    subjects = model.of_type(sub.subject_type)
+    here = tuple(t for t in cands if t not in subjects and not w[t].is_location and w[t].movable
+                 and w[t].container == at and at is not None)
+    if not here:
+        return 0.0, ()
+    locs = set()
+    n = 0
+    for x in subjects:
+        if sub.target is not None and model.placed(x, sub, sub.target):
+            continue  # already in place (for "some y" every subject counts, as the planner counts them)
+        loc = model.fetch(x).location
+        if loc is None:
+            continue
+        locs.add(loc)
+        n += 1
+    concentrated = n >= 2 and len(locs) == 1 and at not in locs
+    return (cfg.carry_share if concentrated else cfg.carry_floor), here
+
+
+def _carry_pick(sub, model: CostModel, at: str | None, target: str, cfg: ModelConfig) -> tuple[float, float]:
+    """(the factor on a fetch's probability, the probability of picking `target` to carry it) at a chunk start."""
+    w = model.world
+    cands = model.candidate_targets(sub)
+    if not cfg.carry_rule:  # the old fixed share
+        movable = target in cands and w[target].movable
+        return 1 - cfg.target_move, (cfg.target_move / len(cands) if movable else 0.0)
+    q, here = _carry_split(sub, model, at, cfg)
+    if target in here:
+        return 1 - q, q / len(here)
+    if target in cands and w[target].movable:  # a target receptacle picked where the planner would not carry it
+        return 1 - q, cfg.carry_floor / len(cands)
+    return 1 - q, 0.0
+
+
 def _carry_put(part, model: CostModel, dest: str, is_location: bool, cfg: ModelConfig) -> float:
     """P(a carried target receptacle of the sub-goal `part` (at the chunk start, `model`) is set down at `dest`)."""
     if not cfg.end_evidence:
@@ -213,11 +262,11 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             for j, pj in cur.items():
                 p = parts[j]
                 soft = _choose_next(m0, p, at, cfg)
+                keep, carry = _carry_pick(subs[j], m0, at, a.target, cfg)
                 if a.target in soft:
-                    pick_mass[(j, "fetch")] = pj * soft[a.target] * (1 - cfg.target_move)
-                cands = m0.candidate_targets(subs[j])
-                if a.target in cands and traj.states[s0][a.target].movable:
-                    pick_mass[(j, "carry")] = pj * cfg.target_move / len(cands)
+                    pick_mass[(j, "fetch")] = pj * soft[a.target] * keep
+                if carry > 0:
+                    pick_mass[(j, "carry")] = pj * carry
                     carry_from[j] = (p, m0)
             pick_total = sum(pick_mass.values())
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
@@ -277,8 +326,9 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             p = 0.0
             for j, pj in cur.items():
                 soft = _choose_next(m0, parts[j], at, cfg)
-                p += pj * sum(v for x, v in soft.items()
-                              if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
+                keep = 1 - _carry_split(subs[j], m0, at, cfg)[0] if cfg.carry_rule else 1.0
+                p += pj * keep * sum(v for x, v in soft.items()
+                                     if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
             unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
@@ -488,11 +538,11 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             # only sub-goals that mention the object's type or the object can have it as a candidate or target
             for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,))):
                 s, c = subs[sid], costs[sid]
+                keep, carry = _carry_pick(s, m0, at, a.target, cfg)
                 if a.target in c.candidates:
-                    ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * (1 - cfg.target_move)
-                cands = m0.candidate_targets(s)
-                if a.target in cands and w0[a.target].movable:
-                    fc[sid] = cfg.target_move / len(cands)
+                    ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * keep
+                if carry > 0:
+                    fc[sid] = carry
                     carry_from[sid] = (c, m0)
             unsat = idx.valid & ~idx.gather(states.sat(s0), True)
             w_pick = _weights(unsat, active)
@@ -547,8 +597,9 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             # the sum below is 0 unless some candidate lies where the walk went
             if c.candidates and any(m0.fetch(x).location == dest for x in c.candidates):
                 soft = _choose_next(m0, c, at, cfg)
-                tr[sid] = sum(v for x, v in soft.items()
-                              if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
+                keep = 1 - _carry_split(subs[sid], m0, at, cfg)[0] if cfg.carry_rule else 1.0
+                tr[sid] = keep * sum(v for x, v in soft.items()
+                                     if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
         unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)
