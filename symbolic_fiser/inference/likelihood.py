@@ -64,6 +64,9 @@ class ModelConfig:
     # carry with probability carry_share if at least two of j's subjects still to place lie all at one other
     # location (none where the human stands), else carry_floor. False: a fixed share target_move anywhere
     carry_rule: bool = True
+    # the cut-off's remaining plan after a trailing walk that ended where an object of an unfinished sub-goal
+    # lies: that walk is the fetch's first move, already among the n observed actions, so one less remains
+    walked_rest: bool = False
     carry_share: float = 0.67
     carry_floor: float = 0.02
 
@@ -336,6 +339,8 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             end += math.log((1 - eta) * share + eta)
         if cfg.cutoff:
             rem = final_model.plan_cost(goal)
+            if cfg.walked_rest and trailing and _walked_to_next(traj, parts_f, goal):
+                rem = max(0, rem - 1)
             p_cut = _cutoff_prob(traj, rem, cfg)
             if trailing and completed_last:  # the walk starts a new sub-goal: blocked before it if that is ∀
                 unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
@@ -344,6 +349,17 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             end += math.log(p_cut)
     out[n - 1] += end
     return out
+
+
+def _walked_to_next(traj: "Trajectory", parts_f, goal) -> bool:
+    """Did the trailing walk end where an object still to place for one of the goal's unfinished sub-goals lies
+    (at the start of the walk)?"""
+    s0 = traj.last_put + 1
+    m0 = traj.models[s0]
+    dest = traj.states[-1].human_at
+    parts0 = m0.parts(goal)
+    return any(not q.satisfied and any(m0.fetch(x).location == dest for x in p0.candidates)
+               for p0, q in zip(parts0, parts_f))
 
 
 def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
@@ -609,6 +625,13 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if cfg.cutoff:
         plan = np.array([c.plan if not c.satisfied else 0 for c in states.costs(n)] or [0])
         remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
+        if cfg.walked_rest and k < n - 1:
+            dest = traj.states[-1].human_at
+            m0 = traj.models[k + 1]
+            here = np.array([bool(c.candidates) and any(m0.fetch(x).location == dest for x in c.candidates)
+                             for c in states.costs(k + 1)] or [False])
+            walked = (idx.gather(here, False) & unsat_f).any(axis=1)
+            remaining = np.maximum(0, remaining - walked)
         uniq, which = np.unique(remaining, return_inverse=True)  # a few distinct plan lengths
         values = [int(r) for r in uniq]
         free = _cutoff_probs(traj, values, cfg)
