@@ -224,8 +224,8 @@ def test_an_empty_handed_walk_argues_against_the_goal_whose_objects_the_planner_
     assert old.probs[0] > old.probs[1]
 
 
-@pytest.mark.parametrize("carry_rule", [True, False])
-def test_carry_rule_fast_likelihood_equals_the_reference(carry_rule):
+@pytest.mark.parametrize("carry_rule,walked_rest", [(True, False), (False, False), (True, True)])
+def test_carry_rule_fast_likelihood_equals_the_reference(carry_rule, walked_rest):
     from symbolic_fiser.world import Obj
     from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
     from inference_helpers import loc, scene, thing, act
@@ -244,9 +244,33 @@ def test_carry_rule_fast_likelihood_equals_the_reference(carry_rule):
     goals = [goal(1, allin("book", "ashcan#0", "inside"), allin("water", "ashcan#0", "inside")),
              goal(2, allin("book", "ashcan#0", "inside"), allin("pop", "ashcan#0", "inside")),
              goal(3, allin("water", "ashcan#0", "inside"))]
-    cfg = ModelConfig(carry_rule=carry_rule)
+    cfg = ModelConfig(carry_rule=carry_rule, walked_rest=walked_rest)
     a = loglik_matrix(goals, Trajectory(obs), cfg)
     b = loglik_matrix_fast(goals, Trajectory(obs), cfg)
     assert np.allclose(a, b, rtol=0, atol=1e-12)
     if carry_rule:  # the carry to the waters (both at the table) is the likely chunk under the water goal
         assert a[4, 0] > a[4, 1]
+
+
+def test_walked_rest_counts_the_trailing_walk_to_the_next_object_once():
+    # books shelved; the human walks to the bed where the one pad and one of three books lie. The walk is the
+    # first move of the next fetch: with walked_rest the cut-off's remaining plan is one shorter for both goals.
+    from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, goal_loglik
+    from inference_helpers import loc, scene, thing
+    w = scene(loc("floor"), loc("shelf"), loc("bed"), loc("sofa"),
+              thing("hardback#0", "sofa"), thing("pad#0", "bed"), thing("book#0", "bed"), thing("book#1", "floor"),
+              thing("book#2", "floor"))
+    acts = [move("floor", "sofa"), pick("hardback#0", "sofa"), move("sofa", "shelf"), put_on("hardback#0", "shelf"),
+            move("shelf", "bed")]
+    obs = observe(w, acts)
+    traj = Trajectory(obs)
+    g = goal(1, allin("hardback", "shelf"), allin("pad", "shelf"))
+    far = goal(2, allin("hardback", "shelf"), allin("book", "shelf"))
+    for x in (g, far):
+        on = goal_loglik(x, traj, ModelConfig(walked_rest=True))[-1]
+        off = goal_loglik(x, traj, ModelConfig(walked_rest=False))[-1]
+        assert on != off  # the end term changed
+    # a walk that ends where nothing of the goal lies leaves the count alone
+    obs2 = observe(w, acts[:-1] + [move("shelf", "floor")])
+    traj2 = Trajectory(obs2)
+    assert goal_loglik(g, traj2, ModelConfig(walked_rest=True))[-1] == goal_loglik(g, traj2, ModelConfig())[-1]
