@@ -67,6 +67,10 @@ class ModelConfig:
     # the cut-off's remaining plan after a trailing walk that ended where an object of an unfinished sub-goal
     # lies: that walk is the fetch's first move, already among the n observed actions, so one less remains
     walked_rest: bool = False
+    # which containers a trailing walk may have opened (with end_evidence): "next": only those on the way to the
+    # object it fetches; "any": those of any object the sub-goal still needs (the planner opens a subject's
+    # container and may then fetch another subject first)
+    trailing_opens: str = "next"
     carry_share: float = 0.67
     carry_floor: float = 0.02
 
@@ -232,6 +236,19 @@ def _trailing_opens(traj: "Trajectory", start: int) -> frozenset[str]:
     return frozenset(a.target for a in traj.actions[start:] if a.verb == "open")
 
 
+def _opens_fit(opened: frozenset, model: CostModel, part, cfg: ModelConfig):
+    """x -> whether the containers `opened` on the trailing walk fit fetching x next for the sub-goal `part`."""
+    if not opened:
+        return lambda x: True
+    if cfg.trailing_opens == "next":
+        return lambda x: opened <= model.fetch(x).closed
+    if cfg.trailing_opens != "any":
+        raise ValueError(f"unknown trailing_opens {cfg.trailing_opens!r}: use 'next' or 'any'")
+    union = frozenset().union(*(model.fetch(y).closed for y in part.candidates))
+    ok = opened <= union
+    return lambda x: ok
+
+
 def _current(parts, active) -> dict[int, float]:
     unsat = [j for j, p in enumerate(parts) if not p.satisfied]
     if active is not None and active in unsat:
@@ -330,8 +347,8 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             for j, pj in cur.items():
                 soft = _choose_next(m0, parts[j], at, cfg)
                 keep = 1 - _carry_split(subs[j], m0, at, cfg)[0] if cfg.carry_rule else 1.0
-                p += pj * keep * sum(v for x, v in soft.items()
-                                     if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
+                fits = _opens_fit(opened, m0, parts[j], cfg)
+                p += pj * keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
             unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
@@ -614,8 +631,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             if c.candidates and any(m0.fetch(x).location == dest for x in c.candidates):
                 soft = _choose_next(m0, c, at, cfg)
                 keep = 1 - _carry_split(subs[sid], m0, at, cfg)[0] if cfg.carry_rule else 1.0
-                tr[sid] = keep * sum(v for x, v in soft.items()
-                                     if m0.fetch(x).location == dest and opened <= m0.fetch(x).closed)
+                fits = _opens_fit(opened, m0, c, cfg)
+                tr[sid] = keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
         unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)
