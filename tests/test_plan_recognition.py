@@ -274,3 +274,30 @@ def test_walked_rest_counts_the_trailing_walk_to_the_next_object_once():
     obs2 = observe(w, acts[:-1] + [move("shelf", "floor")])
     traj2 = Trajectory(obs2)
     assert goal_loglik(g, traj2, ModelConfig(walked_rest=True))[-1] == goal_loglik(g, traj2, ModelConfig())[-1]
+
+
+def test_a_trailing_walk_may_open_the_container_of_another_object_it_still_needs():
+    # The generator's planner walks to the closed cabinet, opens it (one milk is inside) and then fetches the
+    # milk on the table first. With trailing_opens="any" that fits "every milk into the ashcan"; with "next"
+    # (only opens on the way to the object fetched) its end term is the noise floor, as for a goal of the
+    # table's cup, whose objects are nowhere near the cabinet.
+    from symbolic_fiser.world import Obj
+    from inference_helpers import loc, scene, thing, act
+    w = scene(loc("floor"), loc("table"), Obj("cabinet", "LOCATION", "cabinet", "cabinet", ("openable",), "inside", None,
+                                                {"open": False}),
+              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
+              thing("milk#0", "table", cls="FOOD", subclass="drink"),
+              Obj("milk#1", "FOOD", "drink", "milk", (), "inside", "cabinet", {}),
+              thing("cup#0", "table"))
+    acts = [move("floor", "cabinet"), act("human-open-location", "cabinet"), move("cabinet", "table")]
+    obs = observe(w, acts)
+    milk = goal(1, allin("milk", "ashcan#0", "inside"))
+    cup = goal(2, allin("cup", "ashcan#0", "inside"))
+    from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, goal_loglik
+    traj = Trajectory(obs)
+    end = {o: [goal_loglik(g, traj, ModelConfig(trailing_opens=o))[-1] for g in (milk, cup)] for o in ("any", "next")}
+    assert end["any"][0] > end["next"][0] + 2  # the walk now fits the milk goal ...
+    assert end["any"][1] == end["next"][1]  # ... and the cup goal is unchanged (the cabinet holds no cup)
+    any_ = infer_goals(obs, goals=[milk, cup])
+    nxt = infer_goals(obs, goals=[milk, cup], trailing_opens="next")
+    assert any_.probs[0] > 0.9 and nxt.probs[0] < 0.7

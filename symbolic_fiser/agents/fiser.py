@@ -303,13 +303,6 @@ class FiserOpensNextAgent(ListenerAgent):
     plan_defaults = {"trailing_opens": "next"}
 
 
-@register("fiser-opens-any", description="variant: fiser with ModelConfig.trailing_opens = 'any' (a trailing walk "
-          "may open the container of any object its sub-goal still needs)")
-class FiserOpensAnyAgent(ListenerAgent):
-    name = "fiser-opens-any"
-    plan_defaults = {"trailing_opens": "any"}
-
-
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
 class FiserMixtureAgent(ListenerAgent):
     name = "fiser-mixture"

@@ -67,10 +67,11 @@ class ModelConfig:
     # the cut-off's remaining plan after a trailing walk that ended where an object of an unfinished sub-goal
     # lies: that walk is the fetch's first move, already among the n observed actions, so one less remains
     walked_rest: bool = False
-    # which containers a trailing walk may have opened (with end_evidence): "next": only those on the way to the
-    # object it fetches; "any": those of any object the sub-goal still needs (the planner opens a subject's
-    # container and may then fetch another subject first)
-    trailing_opens: str = "next"
+    # which containers a trailing walk may have opened (with end_evidence): "any": those of any object the
+    # sub-goal still needs (the planner opens a subject's container and may then fetch another subject first;
+    # the default since the pre-committed comparison in docs/plan-recognition.md, "Opens on a trailing walk");
+    # "next": only those on the way to the object it fetches
+    trailing_opens: str = "any"
     carry_share: float = 0.67
     carry_floor: float = 0.02
 
