@@ -283,13 +283,6 @@ class FiserFixedCarryAgent(ListenerAgent):
     plan_defaults = {"carry_rule": False}
 
 
-@register("fiser-double-walk", description="ablation: fiser with ModelConfig.walked_rest off (after a trailing "
-          "walk the cut-off counts the walk to the next object again)")
-class FiserDoubleWalkAgent(ListenerAgent):
-    name = "fiser-double-walk"
-    plan_defaults = {"walked_rest": False}
-
-
 @register("fiser-walked-rest", description="variant: fiser with ModelConfig.walked_rest on")
 class FiserWalkedRestAgent(ListenerAgent):
     name = "fiser-walked-rest"
