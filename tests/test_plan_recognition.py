@@ -200,19 +200,26 @@ def test_reweighted_posterior_moves_the_qsvo_with_the_new_goal_weights():
         post.reweighted(np.array([1.0]))
 
 
+def _bin_scene():
+    """An ashcan on the floor, a book on the sofa, both waters on the table, one pop on the table and one on the
+    countertop."""
+    from symbolic_fiser.world import Obj
+    from inference_helpers import loc, scene, thing
+    return scene(loc("floor"), loc("table"), loc("countertop"), loc("sofa"),
+                 Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
+                 thing("book#0", "sofa"), thing("water#0", "table", cls="FOOD", subclass="drink"),
+                 thing("water#1", "table", cls="FOOD", subclass="drink"),
+                 thing("pop#0", "table", cls="FOOD", subclass="drink"),
+                 thing("pop#1", "countertop", cls="FOOD", subclass="drink"))
+
+
 def test_an_empty_handed_walk_argues_against_the_goal_whose_objects_the_planner_would_carry_the_bin_to():
     # Books went into the ashcan on the floor; the human now walks to the table with an empty hand. Both waters
     # are on the table: the generator's planner would carry the ashcan there (carry_rule: 0.67); the pops lie at
     # two places, so a pop goal fetches and the walk fits it. Without the rule the waters, all at the table,
     # explained the walk best.
-    from symbolic_fiser.world import Obj
-    from inference_helpers import loc, scene, thing, act
-    w = scene(loc("floor"), loc("table"), loc("countertop"), loc("sofa"),
-              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
-              thing("book#0", "sofa"), thing("water#0", "table", cls="FOOD", subclass="drink"),
-              thing("water#1", "table", cls="FOOD", subclass="drink"),
-              thing("pop#0", "table", cls="FOOD", subclass="drink"),
-              thing("pop#1", "countertop", cls="FOOD", subclass="drink"))
+    from inference_helpers import act
+    w = _bin_scene()
     acts = [move("floor", "sofa"), pick("book#0", "sofa"), move("sofa", "floor"),
             act("human-put-inside-receptacle-at-location", "book#0", "ashcan#0", "floor"), move("floor", "table")]
     obs = observe(w, acts)
@@ -226,15 +233,9 @@ def test_an_empty_handed_walk_argues_against_the_goal_whose_objects_the_planner_
 
 @pytest.mark.parametrize("carry_rule,walked_rest", [(True, False), (False, False), (True, True)])
 def test_carry_rule_fast_likelihood_equals_the_reference(carry_rule, walked_rest):
-    from symbolic_fiser.world import Obj
     from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
-    from inference_helpers import loc, scene, thing, act
-    w = scene(loc("floor"), loc("table"), loc("countertop"), loc("sofa"),
-              Obj("ashcan#0", "RECEPTACLE", "ashcan", "ashcan", ("has-inside",), "ontop", "floor", {}),
-              thing("book#0", "sofa"), thing("water#0", "table", cls="FOOD", subclass="drink"),
-              thing("water#1", "table", cls="FOOD", subclass="drink"),
-              thing("pop#0", "table", cls="FOOD", subclass="drink"),
-              thing("pop#1", "countertop", cls="FOOD", subclass="drink"))
+    from inference_helpers import act
+    w = _bin_scene()
     acts = [move("floor", "sofa"), pick("book#0", "sofa"), move("sofa", "floor"),
             act("human-put-inside-receptacle-at-location", "book#0", "ashcan#0", "floor"),
             pick("ashcan#0", "floor"), move("floor", "table"), put_on("ashcan#0", "table"),
