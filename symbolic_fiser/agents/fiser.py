@@ -262,38 +262,31 @@ class FiserStrictAgent(ListenerAgent):
     lenient = False
 
 
-@register("fiser-equal-orders", description="ablation: fiser with ModelConfig.order_evidence off (the reward "
-          "tables' location orders weighted equally, not by the human's actions)")
-class FiserEqualOrdersAgent(ListenerAgent):
-    name = "fiser-equal-orders"
-    plan_defaults = {"order_evidence": False}
+# Agents that differ from fiser only in plan-recognition options (`inference.ModelConfig` fields): the ablation
+# of each replaced piece, and variants kept after a decision rule turned them down. name -> (options, description)
+PLAN_VARIANTS = {
+    "fiser-equal-orders": ({"order_evidence": False}, "ablation: fiser with ModelConfig.order_evidence off (the "
+                           "reward tables' location orders weighted equally, not by the human's actions)"),
+    "fiser-no-trailing": ({"end_evidence": False}, "ablation: fiser with ModelConfig.end_evidence off (a carried "
+                          "target receptacle may be set down anywhere; opens after the last put say nothing)"),
+    "fiser-fixed-carry": ({"carry_rule": False}, "ablation: fiser with ModelConfig.carry_rule off (a carry of a "
+                          "target receptacle has a fixed share wherever the objects lie)"),
+    "fiser-opens-next": ({"trailing_opens": "next"}, "ablation: fiser with ModelConfig.trailing_opens = 'next' (a "
+                         "trailing walk may open only what lies on the way to the object it fetches)"),
+    "fiser-walked-rest": ({"walked_rest": True}, "variant: fiser with ModelConfig.walked_rest on"),
+}
 
 
-@register("fiser-no-trailing", description="ablation: fiser with ModelConfig.end_evidence off (a carried target "
-          "receptacle may be set down anywhere; opens after the last put say nothing)")
-class FiserNoTrailingAgent(ListenerAgent):
-    name = "fiser-no-trailing"
-    plan_defaults = {"end_evidence": False}
+def _plan_variant(name: str, options: dict, description: str) -> type:
+    cls = type("".join(w.capitalize() for w in name.split("-")) + "Agent", (ListenerAgent,),
+               {"name": name, "plan_defaults": dict(options), "__doc__": description,
+                "__module__": __name__})
+    return register(name, description=description)(cls)
 
 
-@register("fiser-fixed-carry", description="ablation: fiser with ModelConfig.carry_rule off (a carry of a target "
-          "receptacle has a fixed share wherever the objects lie)")
-class FiserFixedCarryAgent(ListenerAgent):
-    name = "fiser-fixed-carry"
-    plan_defaults = {"carry_rule": False}
-
-
-@register("fiser-walked-rest", description="variant: fiser with ModelConfig.walked_rest on")
-class FiserWalkedRestAgent(ListenerAgent):
-    name = "fiser-walked-rest"
-    plan_defaults = {"walked_rest": True}
-
-
-@register("fiser-opens-next", description="ablation: fiser with ModelConfig.trailing_opens = 'next' (a trailing "
-          "walk may open only what lies on the way to the object it fetches)")
-class FiserOpensNextAgent(ListenerAgent):
-    name = "fiser-opens-next"
-    plan_defaults = {"trailing_opens": "next"}
+for _name, (_options, _description) in PLAN_VARIANTS.items():
+    _cls = _plan_variant(_name, _options, _description)
+    globals()[_cls.__name__] = _cls  # e.g. FiserNoTrailingAgent, importable like the other agents
 
 
 @register("fiser-mixture", description="ablation: one RSA recursion over the mixture prior Σ_g P(g|obs) P(m|g)")
