@@ -110,9 +110,6 @@ class _Problem:
     def h(self, state) -> int:
         return relaxed_cost(_SearchView(self, state), self.world, (self.sg,), self.order)
 
-    def satisfied(self, state) -> bool:
-        return self.h(state) == 0
-
     # -- helpers over a state ---------------------------------------------------------------------------------
     def _loc(self, view: _SearchView, c: str) -> str | None:
         return c if self.world[c].is_location else view.container(c)

@@ -178,15 +178,12 @@ def _choose_next(model: CostModel, part, at, cfg: ModelConfig) -> dict[str, floa
 
 def _carry_split(sub, model: CostModel, at: str | None, cfg: ModelConfig) -> tuple[float, tuple[str, ...]]:
     """(P(the chunk that starts here is a carry of a target receptacle of `sub`), the receptacles it may carry)
-    for a human standing empty-handed at `at` in `model`'s world. With `carry_rule` off: (target_move, all
-    movable candidate targets), the old fixed share."""
+    for a human standing empty-handed at `at` in `model`'s world, under `carry_rule`."""
     w = model.world
-    cands = model.candidate_targets(sub)
-    if not cfg.carry_rule:
-        return cfg.target_move, tuple(t for t in cands if w[t].movable)
     subjects = model.of_type(sub.subject_type)
-    here = tuple(t for t in cands if t not in subjects and not w[t].is_location and w[t].movable
-                 and w[t].container == at and at is not None)
+    here = () if at is None else tuple(
+        t for t in model.candidate_targets(sub)
+        if t not in subjects and not w[t].is_location and w[t].movable and w[t].container == at)
     if not here:
         return 0.0, ()
     locs = set()
@@ -216,6 +213,17 @@ def _carry_pick(sub, model: CostModel, at: str | None, target: str, cfg: ModelCo
     if target in cands and w[target].movable:  # a target receptacle picked where the planner would not carry it
         return 1 - q, cfg.carry_floor / len(cands)
     return 1 - q, 0.0
+
+
+def _fetch_share(sub, model: CostModel, at: str | None, cfg: ModelConfig) -> float:
+    """P(the chunk that starts here, with an empty hand at `at`, is a fetch rather than a carry of a target
+    receptacle of `sub`), as the trailing walk needs it (without `carry_rule` the walk is not discounted)."""
+    return 1 - _carry_split(sub, model, at, cfg)[0] if cfg.carry_rule else 1.0
+
+
+def _has_candidate_at(model: CostModel, part, dest: str | None) -> bool:
+    """Does an object the sub-goal `part` may fetch next lie at `dest` (in `model`'s world)?"""
+    return any(model.fetch(x).location == dest for x in part.candidates)
 
 
 def _carry_put(part, model: CostModel, dest: str, is_location: bool, cfg: ModelConfig) -> float:
@@ -347,7 +355,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             p = 0.0
             for j, pj in cur.items():
                 soft = _choose_next(m0, parts[j], at, cfg)
-                keep = 1 - _carry_split(subs[j], m0, at, cfg)[0] if cfg.carry_rule else 1.0
+                keep = _fetch_share(subs[j], m0, at, cfg)
                 fits = _opens_fit(opened, m0, parts[j], cfg)
                 p += pj * keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
             end += math.log((1 - eta) * p + eta / traj.n_locations)
@@ -376,8 +384,7 @@ def _walked_to_next(traj: "Trajectory", parts_f, goal) -> bool:
     m0 = traj.models[s0]
     dest = traj.states[-1].human_at
     parts0 = m0.parts(goal)
-    return any(not q.satisfied and any(m0.fetch(x).location == dest for x in p0.candidates)
-               for p0, q in zip(parts0, parts_f))
+    return any(not q.satisfied and _has_candidate_at(m0, p0, dest) for p0, q in zip(parts0, parts_f))
 
 
 def _put_prob(sub, a, world, model: CostModel, cfg: ModelConfig) -> float:
@@ -629,9 +636,9 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         opened = _trailing_opens(traj, s0) if cfg.end_evidence else frozenset()
         for sid, c in enumerate(states.costs(s0)):
             # the sum below is 0 unless some candidate lies where the walk went
-            if c.candidates and any(m0.fetch(x).location == dest for x in c.candidates):
+            if _has_candidate_at(m0, c, dest):
                 soft = _choose_next(m0, c, at, cfg)
-                keep = 1 - _carry_split(subs[sid], m0, at, cfg)[0] if cfg.carry_rule else 1.0
+                keep = _fetch_share(subs[sid], m0, at, cfg)
                 fits = _opens_fit(opened, m0, c, cfg)
                 tr[sid] = keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
         unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
@@ -646,8 +653,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         if cfg.walked_rest and k < n - 1:
             dest = traj.states[-1].human_at
             m0 = traj.models[k + 1]
-            here = np.array([bool(c.candidates) and any(m0.fetch(x).location == dest for x in c.candidates)
-                             for c in states.costs(k + 1)] or [False])
+            here = np.array([_has_candidate_at(m0, c, dest) for c in states.costs(k + 1)] or [False])
             walked = (idx.gather(here, False) & unsat_f).any(axis=1)
             remaining = np.maximum(0, remaining - walked)
         uniq, which = np.unique(remaining, return_inverse=True)  # a few distinct plan lengths
