@@ -15,20 +15,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from symbolic_fiser.evaluation.loop import LEVELS, collect_paths, run_eval, summarize  # noqa: E402
-from symbolic_fiser.evaluation.predictions import PredictionWriter, record_from_line  # noqa: E402
+from symbolic_fiser.evaluation.loop import LEVELS, collect_paths, summarize  # noqa: E402
+from symbolic_fiser.evaluation.predictions import run_eval_into  # noqa: E402
 
 
 def run(paths, agent: str, out: Path, jobs: int, paraphrase: int | None):
-    files = collect_paths(paths)
     out.parent.mkdir(parents=True, exist_ok=True)
-    with PredictionWriter(out, agent, paraphrase, resume=True) as w:
-        done = {n: r for n, r in w.done.items() if n in {f.name for f in files}}
-        records = run_eval(files, agent, jobs=jobs, progress=False, paraphrase_seed=paraphrase, skip=done,
-                           on_record=w.write)
-    by = {r.episode: r for r in records}
-    by.update({n: record_from_line(r) for n, r in done.items()})
-    return summarize([by[f.name] for f in files if f.name in by], agent)
+    records, _ = run_eval_into(collect_paths(paths), agent, out, resume=True, jobs=jobs, progress=False,
+                               paraphrase_seed=paraphrase)
+    return summarize(records, agent)
 
 
 def cell(block: dict, key: str, pct: bool = False) -> str:

@@ -32,36 +32,30 @@ def run(args) -> int:
     from ..agents import registry
     from ..evaluation import format_table, run_eval, summarize
     from ..evaluation.loop import collect_paths
-    from ..evaluation.predictions import PredictionsError, PredictionWriter, record_from_line
+    from ..evaluation.predictions import PredictionsError, run_eval_into
 
     if args.resume and not args.out:
         print("error: --resume needs --out F (the predictions file to go on with)", file=sys.stderr)
         return 2
-    writer = None
     try:
         registry.entry(args.agent)
         files = collect_paths(args.paths)[:args.limit] if args.limit is not None else collect_paths(args.paths)
         if args.out:
-            writer = PredictionWriter(args.out, args.agent, args.paraphrase, resume=args.resume)
-            if writer.dropped:
-                print(f"resume: {writer.dropped}", file=sys.stderr)
-        wanted = {f.name for f in files}
-        done = {name: row for name, row in (writer.done.items() if writer else []) if name in wanted}
-        if args.resume:
-            print(f"resume: {len(done)} of {len(files)} episodes already in {args.out}; running "
-                  f"{len(files) - len(done)}", file=sys.stderr)
-        records = run_eval(files, args.agent, jobs=max(1, args.jobs), progress=args.progress,
-                           paraphrase_seed=args.paraphrase, skip=done,
-                           on_record=writer.write if writer else None)
+            def started(done: int, dropped: str | None) -> None:
+                if dropped:
+                    print(f"resume: {dropped}", file=sys.stderr)
+                if args.resume:
+                    print(f"resume: {done} of {len(files)} episodes already in {args.out}; running "
+                          f"{len(files) - done}", file=sys.stderr)
+
+            records, _ = run_eval_into(files, args.agent, args.out, resume=args.resume, jobs=max(1, args.jobs),
+                                       progress=args.progress, paraphrase_seed=args.paraphrase, on_start=started)
+        else:
+            records = run_eval(files, args.agent, jobs=max(1, args.jobs), progress=args.progress,
+                               paraphrase_seed=args.paraphrase)
     except (KeyError, FileNotFoundError, PredictionsError) as e:
         print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
         return 2
-    finally:
-        if writer is not None:
-            writer.close()
-    by_name = {r.episode: r for r in records}
-    by_name.update({name: record_from_line(row) for name, row in done.items()})
-    records = [by_name[f.name] for f in files if f.name in by_name]
     summary = summarize(records, args.agent)
     print(format_table(summary))
     for f in summary["failures"][:10]:

@@ -123,3 +123,23 @@ def record_from_line(row: dict):
     from .loop import EpisodeRecord
     return EpisodeRecord(row["episode"], row.get("level"), list(row.get("actions") or []), row.get("target"),
                          dict(row.get("metrics") or {}), None, list(row.get("errors") or []))
+
+
+def run_eval_into(files, agent: str, path: str | Path, resume: bool = False, jobs: int = 1,
+                  progress: bool | None = None, paraphrase_seed: int | None = None,
+                  on_start=None) -> tuple[list, int]:
+    """`run_eval` on `files` (a list of paths, in order) writing each record to the predictions file `path` as it
+    is done; with `resume`, the episodes already in the file are not run again. Returns (the records of every
+    file in input order, those read back from the file included; how many were read back).
+    `on_start(done, dropped)` is called before any episode runs (`dropped`: `PredictionWriter.dropped`)."""
+    from .loop import run_eval
+    with PredictionWriter(path, agent, paraphrase_seed, resume=resume) as writer:
+        wanted = {Path(f).name for f in files}
+        done = {name: row for name, row in writer.done.items() if name in wanted}
+        if on_start is not None:
+            on_start(len(done), writer.dropped)
+        records = run_eval(files, agent, jobs=jobs, progress=progress, paraphrase_seed=paraphrase_seed,
+                           skip=done, on_record=writer.write)
+    by_name = {r.episode: r for r in records}
+    by_name.update({name: record_from_line(row) for name, row in done.items()})
+    return [by_name[Path(f).name] for f in files if Path(f).name in by_name], len(done)
