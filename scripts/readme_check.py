@@ -398,8 +398,8 @@ def run_block(block: Block, root: Path = ROOT, shared: Path | None = None, timeo
                 res.problems.append(f"{where}: output differs\n" + "\n".join(explain_mismatch(exp, act)))
     finally:
         res.seconds = time.perf_counter() - t0
-        if keep:
-            res.problems and res.problems.append(f"(folder kept: {tmp})")
+        if keep and res.problems:
+            res.problems.append(f"(folder kept: {tmp})")
         else:
             shutil.rmtree(tmp, ignore_errors=True)
     if res.problems:
