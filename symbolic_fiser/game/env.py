@@ -39,8 +39,6 @@ class GameEnv:
     """One episode of the benchmark's game. `fully`: the fully observable look (every place) or only where the
     robot stands; `step_limit`: the game ends when this many steps were taken (None or 0: no limit)."""
 
-    metadata = {"render_modes": []}
-
     def __init__(self, episode_path: str | os.PathLike | None, fully: bool = True, step_limit: int | None = 40,
                  *, raw: dict | None = None):
         path = Path(episode_path) if episode_path is not None else None
@@ -75,13 +73,10 @@ class GameEnv:
         self._order = {n: i for i, n in enumerate(names)}
         self._cls = {o.name: o.cls for o in objs}
         self._type = {o.name: o.type for o in objs}
-        self._abil = {o.name: frozenset(o.abilities) for o in objs}
-        self._cls[H], self._type[H], self._abil[H] = "HUMAN", "human", frozenset()
+        self._abil = {o.name: o.abilities for o in objs}  # tuples of a few abilities
+        self._cls[H], self._type[H], self._abil[H] = "HUMAN", "human", ()
         self._names = _Names(objs)
         self._locations = [H] + [o.name for o in objs if o.cls == _LOC]
-        # valid-clean-pair: an object with ability "<tool>-cleanable" is cleaned by the object named "<tool>#0"
-        self._clean_pairs = frozenset((o.name, a.split("-")[0] + "#0") for o in objs for a in o.abilities
-                                      if "cleanable" in a)
         self._scene = T.scene_message(self._locations[1:])
         self._states0 = {o.name: o.states for o in objs}  # read-only: copied on first change
         self._where0 = {o.name: (o.relation, o.container) for o in objs if o.relation is not None}
@@ -90,6 +85,8 @@ class GameEnv:
             kids0.setdefault(w, []).append(n)  # in scene order
         self._kids0 = kids0
         self._opening_cache: tuple | None = None
+        self._expr0: dict[str, str] = {}  # states texts of the objects as the episode starts (shared by games)
+        self._blocks0: dict[tuple[str, bool], str] = {}  # location texts as the episode starts (shared by games)
         self._transcript: list[str] = []
 
     # -- the contract ----------------------------------------------------------------------------------------
@@ -144,8 +141,9 @@ class GameEnv:
             info = self._info(T.clean(look))
             self._transcript.append(T.transcript_step(action, result, None if self.fully else look))
         self._steps += 1
-        if self.step_limit and self._steps >= self.step_limit:
-            done = True
+        self.terminated = done  # the game ended by itself (the goal, or "stop")
+        self.truncated = bool(not done and self.step_limit and self._steps >= self.step_limit)
+        done = done or self.truncated
         self.done = done
         return ob, reward, done, info
 
@@ -184,9 +182,10 @@ class GameEnv:
         self._holding: str | None = None
         self._human: list[str] = []
         self._moves = self._score = self._question_cost = self._steps = 0
-        self.done = False
-        self._expr: dict[str, str] = {}
-        self._blocks: dict[tuple[str, bool], str] = {}
+        self.done = self.terminated = self.truncated = False
+        self._expr: dict[str, str] = {}  # states texts of the objects this game changed
+        self._blocks: dict[tuple[str, bool], str] = {}  # texts of the locations this game changed
+        self._touched: set[str] = set()
         self._transcript = []
 
     def _info(self, look: str) -> dict:
@@ -194,29 +193,33 @@ class GameEnv:
                 "score": self._score, "moves": self._moves, "question_cost": self._question_cost}
 
     # -- texts -----------------------------------------------------------------------------------------------
-    def _entry(self, name: str) -> str:
-        e = self._expr.get(name)
+    def _states_text(self, name: str) -> str:
+        cache = self._expr if name in self._own else self._expr0
+        e = cache.get(name)
         if e is None:
-            e = self._expr[name] = T.states_expr(self._shown[name])
-        return f"{e} {name}"
+            e = cache[name] = T.states_expr(self._shown[name])
+        return e
+
+    def _entry(self, name: str) -> str:
+        return f"{self._states_text(name)} {name}"
 
     def _block(self, loc: str, fully: bool) -> str:
         key = (loc, fully)
-        b = self._blocks.get(key)
+        cache = self._blocks if loc in self._touched else self._blocks0
+        b = cache.get(key)
         if b is not None:
             return b
         st = self._shown[loc]
         closed = "open" in st and not st["open"]
         inside = "has-inside" in self._abil[loc]
-        if self._expr.get(loc) is None:
-            self._expr[loc] = T.states_expr(st)
+        expr = self._states_text(loc)
         if closed and not fully:
-            b = T.location_block(loc, self._expr[loc], True, inside, (), (), False)
+            b = T.location_block(loc, expr, True, inside, (), (), False)
         else:
             kids = self._kids.get(("inside" if inside else "ontop", loc), ())
             recs = [self._receptacle(k, fully) for k in kids if self._cls[k] == _REC]
-            b = T.location_block(loc, self._expr[loc], closed, inside, [self._entry(k) for k in kids], recs, fully)
-        self._blocks[key] = b
+            b = T.location_block(loc, expr, closed, inside, [self._entry(k) for k in kids], recs, fully)
+        cache[key] = b
         return b
 
     def _receptacle(self, rec: str, fully: bool) -> str:
@@ -253,6 +256,7 @@ class GameEnv:
         for n in names:
             self._expr.pop(n, None)
         at = self._at
+        self._touched.add(at)
         self._blocks.pop((at, False), None)
         self._blocks.pop((at, True), None)
 
@@ -603,7 +607,7 @@ class GameEnv:
     def _tool_ready(self, target: str, tool: str) -> bool:
         return (self._holding == tool and ("dustyable" in self._abil[target] or "stainable" in self._abil[target])
                 and ("soakable" not in self._abil[tool] or self._state(tool, "soaked"))
-                and (target, tool) in self._clean_pairs)
+                and _cleans(self._abil[target], tool))
 
     def _clean_obj(self, o: str, tool: str) -> str:
         loc = self._at
@@ -622,6 +626,12 @@ class GameEnv:
         self._set(loc, "stained", False)
         self._changed(loc)
         return T.RESULTS["clean"].format(x=self._w(loc), t=self._w(tool))
+
+
+def _cleans(abilities, tool: str) -> bool:
+    """valid-clean-pair: an object with the ability "<t>-cleanable" is cleaned by the object named "<t>#0" (only
+    that one: the benchmark's state defines the pair with "#0")."""
+    return any(a.endswith("-cleanable") and a.split("-")[0] + "#0" == tool for a in abilities)
 
 
 class _Names:
