@@ -245,3 +245,39 @@ def test_other_verbs_follow_the_benchmark():
     assert env.step("heat apple")[0] == "You are not able to do so."
     assert env.step("toggle off oven")[0] == "You are not able to do so."
     assert env.step("toggle on oven")[0] == "You toggle the oven on."
+
+
+def test_other_tasks_goals():
+    """The benchmark's goals of the other task kinds (its get_meaning_goal): move-to, the object in/on the target;
+    a state task, the object has the state."""
+    raw = small_episode()
+    raw["_meaning"] = ["move_to", {"type": "book"}, "floor"]
+    raw["_objects_in_meaning"] = [["book#1", None]]
+    env = GameEnv(None, raw=raw)
+    env.reset()
+    for a in ("move to table", "pick up book 1", "move to floor"):
+        assert not env.step(a)[2]
+    ob, r, done, _ = env.step("put book 1 onto floor")
+    assert done and r == 99 and ob.endswith("You reach the goal!")
+    raw = small_episode()
+    raw["_meaning"] = ["change_state", {"type": "apple"}, "heat"]
+    raw["_objects_in_meaning"] = [["apple#0", None]]
+    env = GameEnv(None, raw=raw)
+    env.reset()
+    assert not env.step("move to oven")[2]
+    assert env.step("heat apple")[1:3] == (99, True)
+    raw["_meaning"][2] = "fly"
+    with pytest.raises(ValueError, match="_meaning"):
+        GameEnv(None, raw=raw)
+
+
+def test_views_share_the_episode_and_reset_starts_over():
+    env = make(fully=True)
+    ob, info = env.reset()
+    env.step("move to table")
+    env.step("pick up book 1")
+    part = env.view(False)
+    pob, pinfo = part.reset()
+    assert pob != ob and pinfo["look"].startswith("\nYou are at the floor.") and "Human is" not in pinfo["look"]
+    assert env.reset() == (ob, info)  # a reset forgets the game
+    assert env.transcript() == env.transcript().split(" [SEP] ")[0]

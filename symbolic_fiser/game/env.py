@@ -32,6 +32,9 @@ from . import texts as T
 from .answers import answer
 
 _LOC, _REC = "LOCATION", "RECEPTACLE"
+#: the state a task's verb asks for (the benchmark's MAPPING; "clean" is neither stained nor dusty)
+GOAL_STATES = {"slice": "sliced", "open": "open", "toggle": "toggled", "heat": "cooked", "cool": "frozen",
+               "soak": "soaked", "clean": None}
 H = T.HUMAN
 
 
@@ -63,7 +66,12 @@ class GameEnv:
         if not (isinstance(meaning, list) and len(meaning) >= 2 and isinstance(meaning[1], dict)):
             raise EpisodeError(path, "_meaning", "expected [task, {attribute: value}, ...]")
         self._meaning = meaning
-        self._meant = frozenset(episode.truth.meant)
+        self._meant = tuple(episode.truth.meant)
+        self._meant_set = frozenset(self._meant)
+        self._task_kind = meaning[0]
+        if self._task_kind not in ("bring_me", "move_to") and (len(meaning) < 3 or meaning[2] not in GOAL_STATES):
+            raise EpisodeError(path, "_meaning", f"task {meaning[0]!r} with verb {meaning[2:3]!r}: expected "
+                                                 f"bring_me, move_to or a verb of {sorted(GOAL_STATES)}")
         task = raw.get("task_description")
         self._task = task  # the file's wording of the human's actions and sentence (episode.py checked it)
 
@@ -125,7 +133,7 @@ class GameEnv:
                 self._question_cost += 20
         else:
             result = self._interact(action)
-            if not self._meant.isdisjoint(self._human):
+            if self._goal_reached():
                 result += T.GOAL
                 done = True
                 reward += 100
@@ -416,6 +424,21 @@ class GameEnv:
                     return self._clean_loc(former[-1], latter[-1])
                 return self._clean_obj(former[-1], latter[-1])
         return T.CANNOT
+
+    def _goal_reached(self) -> bool:
+        """The benchmark's goal (`get_meaning_goal`), on the planning state, for any object of A(m): bring-me, the
+        human holds it; move-to, it is in or on the target; a state task, it has the state ("clean": neither
+        stained nor dusty)."""
+        kind = self._task_kind
+        if kind == "bring_me":
+            return not self._meant_set.isdisjoint(self._human)
+        if kind == "move_to":
+            target = self._meaning[2]
+            return any(self._where.get(o) in (("inside", target), ("ontop", target)) for o in self._meant)
+        verb = self._meaning[2]
+        if verb == "clean":
+            return any(not self._state(o, "stained") and not self._state(o, "dusty") for o in self._meant)
+        return any(self._state(o, GOAL_STATES[verb]) for o in self._meant)
 
     # preconditions: the benchmark's robot domain, on the planning state
     def _movable(self, o: str) -> bool:
