@@ -15,6 +15,8 @@ from typing import Any, Callable
 
 #: The agent `run`, `demo` and `explain` use unless told otherwise: the product's default.
 DEFAULT_AGENT = "fiser"
+#: The agent `eval --game` and `play` use unless told otherwise (the asking robot, `fiser-ask`, once it exists).
+DEFAULT_GAME_AGENT = "fiser"
 
 
 @dataclass

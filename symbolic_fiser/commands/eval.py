@@ -1,4 +1,5 @@
-"""`symbolic-fiser eval PATH... --agent NAME`: success by level over episode files or folders."""
+"""`symbolic-fiser eval PATH... --agent NAME`: success by level over episode files or folders; with `--game`, each
+episode played as the benchmark's game (`--partial`: partially observable; `--steps N`: the step limit)."""
 from __future__ import annotations
 
 import json
@@ -10,7 +11,14 @@ def register(subparsers) -> None:
                               description="Run an agent on episodes and report success by level "
                                           "(within the demo length, and within 40 steps).")
     p.add_argument("paths", nargs="+", metavar="PATH", help="episode JSON files or folders of them")
-    p.add_argument("--agent", required=True, help="agent name (see `symbolic-fiser agents`)")
+    p.add_argument("--agent", help="agent name (see `symbolic-fiser agents`); required without --game, whose "
+                                    "default is the game's default agent")
+    p.add_argument("--game", action="store_true",
+                   help="play each episode as the benchmark's game (step by step, the texts only, its reward): "
+                        "per level success, score, steps, questions, first_handover")
+    p.add_argument("--partial", action="store_true", help="with --game: the partially observable game")
+    p.add_argument("--steps", type=int, default=None, metavar="N",
+                   help="with --game: the step limit (default 40, the benchmark's)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
     p.add_argument("--out", metavar="predictions.jsonl",
@@ -37,6 +45,25 @@ def run(args) -> int:
     if args.resume and not args.out:
         print("error: --resume needs --out F (the predictions file to go on with)", file=sys.stderr)
         return 2
+    if not args.game and (args.partial or args.steps is not None):
+        print("error: --partial and --steps are options of --game", file=sys.stderr)
+        return 2
+    if args.game and args.paraphrase is not None:
+        print("error: --paraphrase is not an option of --game (the game words the sentence itself)", file=sys.stderr)
+        return 2
+    if args.agent is None:
+        if not args.game:
+            print("error: --agent NAME is required (see `symbolic-fiser agents`)", file=sys.stderr)
+            return 2
+        args.agent = registry.DEFAULT_GAME_AGENT
+    episode_fn = game = metrics = None
+    if args.game:
+        from ..evaluation.game import GAME_METRICS, GameEpisode
+        if args.steps is not None and args.steps < 1:
+            print("error: --steps N needs N >= 1", file=sys.stderr)
+            return 2
+        episode_fn = GameEpisode(fully=not args.partial, step_limit=args.steps or 40)
+        game, metrics = episode_fn.settings, GAME_METRICS
     try:
         registry.entry(args.agent)
         files = collect_paths(args.paths)[:args.limit] if args.limit is not None else collect_paths(args.paths)
@@ -49,14 +76,19 @@ def run(args) -> int:
                           f"{len(files) - done}", file=sys.stderr)
 
             records, _ = run_eval_into(files, args.agent, args.out, resume=args.resume, jobs=max(1, args.jobs),
-                                       progress=args.progress, paraphrase_seed=args.paraphrase, on_start=started)
+                                       progress=args.progress, paraphrase_seed=args.paraphrase, on_start=started,
+                                       episode_fn=episode_fn, game=game)
         else:
             records = run_eval(files, args.agent, jobs=max(1, args.jobs), progress=args.progress,
-                               paraphrase_seed=args.paraphrase)
+                               paraphrase_seed=args.paraphrase, episode_fn=episode_fn)
     except (KeyError, FileNotFoundError, PredictionsError) as e:
         print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
         return 2
-    summary = summarize(records, args.agent)
+    summary = summarize(records, args.agent, metrics)
+    if game is not None:
+        summary["game"] = game
+        print(f"game: {'fully' if game['fully'] else 'partially'} observable, step limit {game['steps']}"
+              + (" (privileged agent: reads the ground truth)" if registry.entry(args.agent).privileged else ""))
     print(format_table(summary))
     for f in summary["failures"][:10]:
         print(f"failure: {f['episode']}: {f['error']}", file=sys.stderr)

@@ -12,7 +12,7 @@ import multiprocessing as mp
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterable
+from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
@@ -57,12 +57,16 @@ class EpisodeRecord:
     ms: float | None  # None: read back from a predictions file (`predictions.record_from_line`)
     errors: list[str]
     decision_info: dict = field(default_factory=dict)
+    dialogue: dict | None = None  # a game's turns (`game.Dialogue.to_dict`), for `eval --game`
 
     def prediction(self) -> dict:
         """The agent's output for this episode, with the scores eval gave it (`level` and `metrics` come from the
         ground truth: they are for `compare` and analysis, never an agent's input)."""
-        return {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
-                "metrics": self.metrics, "errors": self.errors}
+        row = {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
+               "metrics": self.metrics, "errors": self.errors}
+        if self.dialogue is not None:
+            row["dialogue"] = self.dialogue
+        return row
 
 
 def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
@@ -136,25 +140,31 @@ def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
 # -- running many ------------------------------------------------------------------------------------------------
 _worker_agent = None  # one agent per worker process, built by the pool initializer
 _worker_paraphrase: int | None = None
+_worker_episode_fn = None
 
 
-def _init_worker(agent_name: str, paraphrase_seed: int | None = None) -> None:
-    global _worker_agent, _worker_paraphrase
+def _init_worker(agent_name: str, paraphrase_seed: int | None = None, episode_fn=None) -> None:
+    global _worker_agent, _worker_paraphrase, _worker_episode_fn
     _worker_agent = registry.get(agent_name)
     _worker_paraphrase = paraphrase_seed
+    _worker_episode_fn = episode_fn
 
 
 def _work(path: str) -> EpisodeRecord:
+    if _worker_episode_fn is not None:
+        return _worker_episode_fn(_worker_agent, path)
     return evaluate_episode(_worker_agent, path, _worker_paraphrase)
 
 
 def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit: int | None = None,
              progress: bool | None = None, paraphrase_seed: int | None = None, skip: Iterable[str] = (),
-             on_record: Callable[[EpisodeRecord], None] | None = None) -> list[EpisodeRecord]:
+             on_record: Callable[[EpisodeRecord], None] | None = None,
+             episode_fn: Callable[..., EpisodeRecord] | None = None) -> list[EpisodeRecord]:
     """Evaluate `agent_name` on the episode files of `paths` (the first `limit`), in input order, leaving out
     those whose file name is in `skip` (already done: `eval --resume`). `on_record` is called with each record
     as soon as it is ready, in input order (the predictions file is written that way, so a killed run keeps what
-    it finished)."""
+    it finished). `episode_fn(agent, path) -> EpisodeRecord` replaces the one-shot `evaluate_episode` (the game:
+    `evaluation.game.GameEpisode`; picklable, for ``jobs > 1``)."""
     files = collect_paths(paths)
     if limit is not None:
         files = files[:limit]
@@ -173,10 +183,10 @@ def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit:
     if jobs <= 1 or len(files) < 2:
         agent = registry.get(agent_name)
         for f in files:
-            done(evaluate_episode(agent, f, paraphrase_seed))
+            done(episode_fn(agent, f) if episode_fn is not None else evaluate_episode(agent, f, paraphrase_seed))
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed)) as pool:
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed, episode_fn)) as pool:
             for rec in pool.imap(_work, [str(f) for f in files], chunksize=4):
                 done(rec)
     bar.close()
@@ -189,12 +199,16 @@ def _mean(values: list) -> float | None:
     return float(np.mean(vals)) if vals else None
 
 
-def summarize(records: list[EpisodeRecord], agent_name: str) -> dict:
+def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[str] | None = None) -> dict:
+    """Per-level means of every metric (or of `metrics`, in that order: the game's), timings and failures."""
     scored = [r for r in records if r.level is not None]
-    keys = list(dict.fromkeys(k for r in scored for k in r.metrics))
-    for k in ("success_at_demo", "success_at_40"):
-        if k not in keys:
-            keys.insert(0, k)
+    if metrics is not None:
+        keys = list(metrics)
+    else:
+        keys = list(dict.fromkeys(k for r in scored for k in r.metrics))
+        for k in ("success_at_demo", "success_at_40"):
+            if k not in keys:
+                keys.insert(0, k)
 
     def block(rs: list[EpisodeRecord]) -> dict:
         out: dict = {"n": len(rs)}

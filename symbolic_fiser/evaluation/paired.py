@@ -38,10 +38,10 @@ def sign_test(k: int, m: int) -> float:
     return min(1.0, 2.0 * tail)
 
 
-def read_predictions(path: str | Path, metric: str) -> dict[str, tuple[str, bool]]:
-    """episode → (level, solved) from an `eval --out` file. Raises ValueError naming the file and line when a
-    line lacks the level or the metric (files written before eval recorded them)."""
-    out: dict[str, tuple[str, bool]] = {}
+def read_values(path: str | Path, metric: str) -> dict[str, tuple[str, float]]:
+    """episode → (level, value of `metric`) from an `eval --out` file. Raises ValueError naming the file and line
+    when a line lacks the level or the metric (files written before eval recorded them)."""
+    out: dict[str, tuple[str, float]] = {}
     with open(path) as fh:
         for i, line in enumerate(fh, 1):
             if not line.strip():
@@ -52,8 +52,62 @@ def read_predictions(path: str | Path, metric: str) -> dict[str, tuple[str, bool
             value = row.get("metrics", {}).get(metric)
             if value is None:
                 raise ValueError(f"{path}:{i}: no metric {metric!r} (re-run `eval --out` to record it)")
-            out[row["episode"]] = (str(row["level"]), bool(value))
+            out[row["episode"]] = (str(row["level"]), float(value))
     return out
+
+
+def read_predictions(path: str | Path, metric: str) -> dict[str, tuple[str, bool]]:
+    """episode → (level, solved) from an `eval --out` file (a 0/1 metric)."""
+    return {e: (lv, bool(v)) for e, (lv, v) in read_values(path, metric).items()}
+
+
+def is_binary(*files: dict[str, tuple[str, float]]) -> bool:
+    """Whether every value is 0 or 1 (a success metric: compared by McNemar's test on the discordant episodes)."""
+    return all(v in (0.0, 1.0) for f in files for _, v in f.values())
+
+
+@dataclass(frozen=True)
+class ValueRow:
+    """A metric with any values (the game's score), paired per episode: the means, how often each agent got the
+    higher value, and the sign test on those episodes (ties left out)."""
+
+    level: str
+    n: int
+    mean_a: float | None
+    mean_b: float | None
+    a_higher: int
+    b_higher: int
+
+    @property
+    def p_value(self) -> float:
+        return sign_test(self.a_higher, self.b_higher)
+
+
+def compare_values(a: dict[str, tuple[str, float]], b: dict[str, tuple[str, float]]) -> list[ValueRow]:
+    """One row per level and one for all, over the episodes both files scored: the paired sign test on the
+    per-episode difference of the values."""
+    common = sorted(set(a) & set(b))
+    rows = []
+    for level in (*LEVELS, "all"):
+        eps = [e for e in common if level == "all" or a[e][0] == level]
+        va = [a[e][1] for e in eps]
+        vb = [b[e][1] for e in eps]
+        rows.append(ValueRow(level, len(eps), sum(va) / len(eps) if eps else None,
+                             sum(vb) / len(eps) if eps else None,
+                             sum(x > y for x, y in zip(va, vb)), sum(y > x for x, y in zip(va, vb))))
+    return rows
+
+
+def format_value_rows(rows: list[ValueRow], name_a: str = "A", name_b: str = "B") -> str:
+    head = ["level", "n", f"mean {name_a}", f"mean {name_b}", "difference", f"{name_a} higher",
+            f"{name_b} higher", "p (sign test)"]
+    table = [head]
+    for r in rows:
+        f = (lambda v: "-" if v is None else f"{v:.2f}")
+        diff = None if r.mean_a is None else r.mean_a - r.mean_b
+        table.append([r.level, str(r.n), f(r.mean_a), f(r.mean_b), "-" if diff is None else f"{diff:+.2f}",
+                      str(r.a_higher), str(r.b_higher), f"{r.p_value:.3f}"])
+    return text_table(table)
 
 
 def compare(a: dict[str, tuple[str, bool]], b: dict[str, tuple[str, bool]]) -> list[PairedRow]:

@@ -64,10 +64,12 @@ class PredictionWriter:
     """Appends one whole line per record to `path` (truncated first unless `resume`). With `resume`, the
     episodes already there are in `done`, and an incomplete last line is cut off (`dropped` says so)."""
 
-    def __init__(self, path: str | Path, agent: str, paraphrase_seed: int | None = None, resume: bool = False):
+    def __init__(self, path: str | Path, agent: str, paraphrase_seed: int | None = None, resume: bool = False,
+                 game: dict | None = None):
         self.path = Path(path)
         self.agent = agent
         self.paraphrase_seed = paraphrase_seed
+        self.game = game  # eval --game: the game's settings ({"fully": ..., "steps": ...}), on every line
         self.done: dict[str, dict] = {}
         self.dropped: str | None = None
         if resume and self.path.exists():
@@ -84,18 +86,22 @@ class PredictionWriter:
         self._fd = os.open(self.path, os.O_WRONLY | os.O_APPEND)
 
     def _check(self, row: dict) -> None:
-        agent, seed = row.get("agent"), row.get("paraphrase")
-        if agent != self.agent or seed != self.paraphrase_seed:
-            what = f"agent {agent!r}" + (f", paraphrase seed {seed}" if seed is not None else "")
-            want = f"agent {self.agent!r}" + (f", paraphrase seed {self.paraphrase_seed}"
+        agent, seed, game = row.get("agent"), row.get("paraphrase"), row.get("game")
+        if agent != self.agent or seed != self.paraphrase_seed or game != self.game:
+            modes = game is not None or self.game is not None  # name the mode only where games are involved
+            what = (f"agent {agent!r}" + (f", paraphrase seed {seed}" if seed is not None else "")
+                    + ((f", game {game}" if game is not None else ", one-shot") if modes else ""))
+            want = (f"agent {self.agent!r}" + (f", paraphrase seed {self.paraphrase_seed}"
                                                if self.paraphrase_seed is not None else "")
+                    + ((f", game {self.game}" if self.game is not None else ", one-shot") if modes else ""))
             raise PredictionsError(f"{self.path}: episode {row.get('episode')!r} was run with {what}, not {want}; "
                                    "resume with the same agent and seed, or write to another file")
 
     def line(self, record) -> bytes:
         row = record.prediction()
         row = {"agent": self.agent, **({"paraphrase": self.paraphrase_seed}
-                                        if self.paraphrase_seed is not None else {}), **row}
+                                        if self.paraphrase_seed is not None else {}),
+               **({"game": self.game} if self.game is not None else {}), **row}
         return (json.dumps(row) + "\n").encode()
 
     def write(self, record) -> None:
@@ -122,24 +128,26 @@ def record_from_line(row: dict):
     decision info)."""
     from .loop import EpisodeRecord
     return EpisodeRecord(row["episode"], row.get("level"), list(row.get("actions") or []), row.get("target"),
-                         dict(row.get("metrics") or {}), None, list(row.get("errors") or []))
+                         dict(row.get("metrics") or {}), None, list(row.get("errors") or []),
+                         dialogue=row.get("dialogue"))
 
 
 def run_eval_into(files, agent: str, path: str | Path, resume: bool = False, jobs: int = 1,
                   progress: bool | None = None, paraphrase_seed: int | None = None,
-                  on_start=None) -> tuple[list, int]:
+                  on_start=None, episode_fn=None, game: dict | None = None) -> tuple[list, int]:
     """`run_eval` on `files` (a list of paths, in order) writing each record to the predictions file `path` as it
-    is done; with `resume`, the episodes already in the file are not run again. Returns (the records of every
+    is done; with `resume`, the episodes already in the file are not run again. `episode_fn` and `game`: the
+    game's episode runner (`run_eval`) and its settings (written on every line, checked on resume). Returns (the records of every
     file in input order, those read back from the file included; how many were read back).
     `on_start(done, dropped)` is called before any episode runs (`dropped`: `PredictionWriter.dropped`)."""
     from .loop import run_eval
-    with PredictionWriter(path, agent, paraphrase_seed, resume=resume) as writer:
+    with PredictionWriter(path, agent, paraphrase_seed, resume=resume, game=game) as writer:
         wanted = {Path(f).name for f in files}
         done = {name: row for name, row in writer.done.items() if name in wanted}
         if on_start is not None:
             on_start(len(done), writer.dropped)
         records = run_eval(files, agent, jobs=jobs, progress=progress, paraphrase_seed=paraphrase_seed,
-                           skip=done, on_record=writer.write)
+                           skip=done, on_record=writer.write, episode_fn=episode_fn)
     by_name = {r.episode: r for r in records}
     by_name.update({name: record_from_line(row) for name, row in done.items()})
     return [by_name[Path(f).name] for f in files if Path(f).name in by_name], len(done)

@@ -1,0 +1,131 @@
+"""`symbolic-fiser play EPISODE [--partial] [--agent NAME]`: one episode played as the benchmark's game, step by
+step (action, result text, reward, running score; why, where the agent says), then the result line."""
+from __future__ import annotations
+
+import json
+import sys
+import textwrap
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("play", help="play one episode as the benchmark's game and print the dialogue",
+                              description="Play one episode file as the benchmark's text game (the robot reads "
+                                          "only the game's texts) and print it step by step.")
+    p.add_argument("episode", metavar="EPISODE", help="an episode JSON file")
+    p.add_argument("--agent", default=None, help="agent name (default: the game's default agent)")
+    p.add_argument("--partial", action="store_true", help="the partially observable game")
+    p.add_argument("--steps", type=int, default=40, metavar="N", help="the step limit (default 40)")
+    p.add_argument("--opening", action="store_true", help="print the whole opening text (with the look)")
+    p.add_argument("--json", metavar="dialogue.json", help="also write the dialogue as JSON")
+    p.set_defaults(func=run)
+
+
+def _task_lines(opening: str) -> list[str]:
+    """The opening's task part (the human's actions and sentence), one sentence a line."""
+    start = opening.find("The human agent has taken")
+    if start < 0:
+        start = opening.find("You cannot see whether")
+    end = opening.find("Now you are standing")
+    if start < 0 or end < 0:
+        return [opening]
+    task = opening[start:end].strip()
+    head, sep, rest = task.partition("which includes: ")
+    lines = [head + sep.strip()] if sep else []
+    said = rest.find("Human stops and says") if sep else task.find("Human stops and says")
+    body = rest if sep else task
+    if said >= 0:
+        acts, sentence = body[:said].strip(), body[said:].strip()
+    else:
+        acts, sentence = body, ""
+    lines += ["  " + a.strip() + ("" if a.strip().endswith(".") else ".") for a in acts.split(". ") if a.strip()]
+    if sentence:
+        lines.append(sentence)
+    return lines
+
+
+def _why_text(why: dict) -> str:
+    """A Move's why, short: a one-shot plan as its target and actions; anything else as key=value pairs."""
+    if why.get("one_shot"):
+        plan = why.get("plan") or []
+        return (f"one-shot plan for {why.get('target')}: " + ", ".join(plan) if plan
+                else f"one-shot: no plan ({why.get('target')})")
+    parts = []
+    for k, v in why.items():
+        if isinstance(v, float):
+            v = f"{v:.3g}"
+        elif not isinstance(v, (str, int)):
+            v = json.dumps(v, separators=(",", ":"))
+        parts.append(f"{k}={v}")
+    return ", ".join(parts)
+
+
+def run(args) -> int:
+    from ..agents import registry
+    from ..episode import EpisodeError, load_episode
+    from ..evaluation.game import player_for
+    from ..game import GameEnv, play
+    from ..game.play import reached
+
+    name = args.agent or registry.DEFAULT_GAME_AGENT
+    try:
+        agent = registry.get(name)
+        episode = load_episode(args.episode)
+        env = GameEnv(args.episode, fully=not args.partial, step_limit=args.steps)
+    except (KeyError, EpisodeError) as e:
+        print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
+        return 2
+    view = "partially" if args.partial else "fully"
+    priv = " [privileged: reads ground truth]" if getattr(agent, "privileged", False) else ""
+    print(f"{episode.id}: the game, {view} observable, step limit {args.steps}; agent {name}{priv}")
+    player = player_for(agent, episode)
+    out = sys.stdout
+
+    def show(turn, score):
+        n = len(shown) + 1
+        shown.append(turn)
+        ob = textwrap.shorten(turn.ob, 160, placeholder=" ...")
+        out.write(f"{n:3d}  {turn.action:<34} {ob}\n")
+        out.write(f"     reward {turn.reward:+g}, score {score:g}\n")
+        if turn.why:
+            out.write(textwrap.fill("why: " + _why_text(turn.why), 116, initial_indent="     ",
+                                    subsequent_indent="          ") + "\n")
+
+    shown: list = []
+
+    class _Opening:
+        """Prints the opening as play starts (play gives the texts to the agent; this only shows them)."""
+
+        def __init__(self, inner):
+            self.inner = inner
+
+        def reset(self):
+            ob, info = self.inner.reset()
+            if args.opening:
+                print(ob)
+            else:
+                print("\n".join(_task_lines(ob)))
+            print()
+            return ob, info
+
+        def step(self, action):
+            return self.inner.step(action)
+
+        def __getattr__(self, k):
+            return getattr(self.inner, k)
+
+    try:
+        dialogue = play(player, _Opening(env), callback=show, episode=episode.id)
+    except Exception as e:
+        print(f"error: agent {name}: {type(e).__name__}: {e}", file=sys.stderr)
+        return 1
+    ho = dialogue.first_handover
+    handover = ("first hand-over right" if ho else "first hand-over wrong" if ho is False else "nothing handed over")
+    steps_to_goal = next((i + 1 for i, t in enumerate(dialogue.turns) if reached(t)), None)
+    result = (f"success (the goal at step {steps_to_goal})" if dialogue.success else "failure")
+    print(f"result: {result}; score {dialogue.score:g}, {dialogue.moves} steps, {dialogue.questions} "
+          f"question(s), {handover}")
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(dialogue.to_dict(), fh, indent=2)
+            fh.write("\n")
+    return 0
