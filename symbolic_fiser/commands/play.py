@@ -50,6 +50,14 @@ def _why_text(why: dict) -> str:
         return (f"one-shot plan for {why.get('target')}: " + ", ".join(plan) if plan
                 else f"one-shot: no plan ({why.get('target')})")
     parts = []
+    why = dict(why)
+    if "act" in why and isinstance(why.get("questions"), dict):  # a question's expected score against acting now
+        qs = sorted(why.pop("questions").items(), key=lambda kv: -kv[1])
+        act = why.pop("act")
+        parts.append(f"expected score acting now {act:.3g}")
+        if qs:
+            parts.append("asking " + "; ".join(f"'{q}' {v:.3g}" for q, v in qs[:3])
+                         + (f" (+{len(qs) - 3} more)" if len(qs) > 3 else ""))
     for k, v in why.items():
         if isinstance(v, float):
             v = f"{v:.3g}"

@@ -322,7 +322,7 @@ class TextReader:
             self.goal_reached = True
             text = text[:-len(GOAL_REACHED)].strip()
         act = " ".join(action.split())
-        if act.lower().startswith("question:") or "question:" in act.lower():
+        if "question:" in act.lower():  # the benchmark's test for a question
             self.answers.append(Answer(act, text))
             return
         if text.startswith("You are at the ") or text.startswith("You are in front of the human"):
