@@ -99,10 +99,12 @@ def fetch(od: dict, obj: str) -> list[str]:
     return out + [f"pick up {_n(obj)} from {_n(rec)}"]
 
 
-def directed(od: dict, rng: random.Random) -> list[str]:
-    """A scripted game about the rarer actions, read from the scene (this is a test tool: it may read the file):
+def directed(raw: dict, rng: random.Random) -> list[str]:
+    """A scripted game about the rarer actions, read from the episode (this is a test tool: it may read the file):
     heat, cool, soak (before and after switching on), cleaning with a tool before and after soaking it, slicing,
-    several hand-overs and taking back, a receptacle moved with its contents, opening and closing places."""
+    several hand-overs and taking back, a receptacle moved with its contents, opening and closing places; then the
+    goal of a bring-me or move-to task (an object of A(m) fetched and handed over, or put on the target)."""
+    od = raw["current_object_dict"]
     out: list[str] = []
     by = collections.defaultdict(list)
     for n, d in od.items():
@@ -157,6 +159,16 @@ def directed(od: dict, rng: random.Random) -> list[str]:
                                f"put {_n(knives[0]) if knives else 'x'} into {_n(r)}", f"open {_n(r)}",
                                f"put {_n(knives[0]) if knives else 'x'} into {_n(r)}", "look", f"close {_n(r)}",
                                "look", f"pick up {_n(r)}", "move to human", f"give {_n(r)} to human", "look"]
+    meaning, meant = raw.get("_meaning") or [None], [m[0] for m in raw.get("_objects_in_meaning") or []]
+    if meant and meaning[0] in ("bring_me", "move_to"):
+        x = rng.choice(meant)
+        out += ["move to human", "take " + _n(x) + " from human"] + fetch(od, x)
+        if meaning[0] == "bring_me":
+            out += ["move to human", f"give {_n(x)} to human"]
+        elif meaning[2] in od:
+            t = meaning[2]
+            out += [f"move to {t}", f"open {t}",
+                    f"put {_n(x)} {'into' if 'has-inside' in od[t]['ability'] else 'onto'} {t}"]
     return out
 
 
@@ -226,7 +238,8 @@ def main(argv=None) -> int:
     results = collections.Counter()
     t0 = time.time()
     for f in sample:
-        od = json.load(open(f))["current_object_dict"]
+        raw = json.load(open(f))
+        od = raw["current_object_dict"]
         names = list(od)
         name_set = set(names)
         for fully in (True, False):
@@ -241,7 +254,7 @@ def main(argv=None) -> int:
             b_ = snapshot(oob, 0, False, oinfo)
             diff = "" if a_ == b_ else "reset: " + first_difference(a_, b_)
             history = []
-            script = directed(od, random.Random(rng.random())) if args.directed else None
+            script = directed(raw, random.Random(rng.random())) if args.directed else None
             while not diff:
                 if script is not None:
                     if not script:
