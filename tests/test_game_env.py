@@ -273,6 +273,7 @@ def test_other_tasks_goals():
 
 def test_views_share_the_episode_and_reset_starts_over():
     env = make(fully=True)
+    assert "move to table" in env.valid_actions and env.transcript() == ""  # before the first reset
     ob, info = env.reset()
     env.step("move to table")
     env.step("pick up book 1")

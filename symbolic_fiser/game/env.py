@@ -95,7 +95,7 @@ class GameEnv:
         self._opening_cache: tuple | None = None
         self._expr0: dict[str, str] = {}  # states texts of the objects as the episode starts (shared by games)
         self._blocks0: dict[tuple[str, bool], str] = {}  # location texts as the episode starts (shared by games)
-        self._transcript: list[str] = []
+        self.reset_state()
 
     # -- the contract ----------------------------------------------------------------------------------------
     def reset(self):
