@@ -18,7 +18,7 @@ enough, and the human's plan depends on where things are; both are evidence for 
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from math import comb
 from typing import Iterable, Mapping
@@ -75,6 +75,7 @@ class SceneModel:
     relation: Mapping[tuple[str, str], str]  # (type, container type) -> "inside" / "ontop"
     subclasses: tuple[tuple[str, str, tuple[str, ...]], ...]  # (class, subclass, types), the generator's order
     max_count: int
+    cache: dict = field(default_factory=dict, compare=False, repr=False)  # subclass posteriors by their inputs
 
     @staticmethod
     def load(domain=None) -> "SceneModel":
@@ -308,7 +309,12 @@ class SceneBelief:
             u = np.array([self._u[t] for t in types])
             n_known = np.array([len(self._known.get(t, {})) for t in types])
             req = np.array([max(self._known[t]) + 1 if t in self._known else 0 for t in types])
-            sp = _subclass_posterior(model, cls, sub, types, u, n_known, req)
+            key = (sub, u.tobytes(), n_known.tobytes(), req.tobytes())
+            sp = model.cache.get(key)
+            if sp is None:
+                if len(model.cache) > 4096:
+                    model.cache.clear()
+                sp = model.cache[key] = _subclass_posterior(model, cls, sub, types, u, n_known, req)
             self._subs[sub] = sp
             for i, t in enumerate(types):
                 self._sub_of[t] = (sub, i)
@@ -368,6 +374,14 @@ class SceneBelief:
             return 1.0
         return float(self.count_distribution(t)[i + 1:].sum())
 
+    def implied_names(self) -> tuple[str, ...]:
+        """Objects that must exist (a higher index of their type is known) but that the robot does not know:
+        ``notebook#0`` and ``#1`` when only ``notebook#2`` was seen."""
+        out = []
+        for t, known in self._known.items():
+            out.extend(f"{t}#{i}" for i in range(max(known) + 1) if i not in known)
+        return tuple(sorted(out))
+
     def p_object_at(self, name: str) -> np.ndarray:
         """P(the object `name` exists and rests at each location), over `locations`."""
         t, i = type_of(name), index_of(name)
@@ -384,56 +398,70 @@ class SceneBelief:
 
     def p_type_at(self, type_: str) -> np.ndarray:
         """P(at least one object of `type_` rests at each location), over `locations`."""
-        L = self.model.n_locations
-        known = self._known.get(type_, {})
-        hit = np.zeros(L, dtype=bool)
-        for r in known.values():
+        types, table = self.type_table()
+        if type_ in self._type_row:
+            return table[self._type_row[type_]].copy()
+        out = np.zeros(self.model.n_locations)
+        for r in self._known.get(type_, {}).values():  # a type the domain does not list: what is known only
             if r in self._lindex:
-                hit[self._lindex[r]] = True
-        if type_ not in self._sub_of:
-            return hit.astype(float)
-        joint = self.count_distribution(type_)
-        nk = len(known)
-        if not joint[nk + 1:].sum() > 0:  # no object of it the robot does not know
-            out = hit.astype(float)
-            return out
-        q = self._position(type_)
-        certain = np.ones(len(q), dtype=bool)
-        certain[self._uncertain] = False
-        a = q[certain] @ self._roots[certain]  # P(at L through a container whose place is known)
-        jmax = self.model.max_count
-        mom = np.zeros((jmax + 1, L))  # E[X^j], X = share of the uncertain receptacles that stand at L
-        mom[0] = 1.0
-        for ci in self._uncertain:
-            b = q[ci]
-            if b <= 0:
-                continue
-            rho = self._roots[ci]
-            new = mom.copy()
-            for j in range(1, jmax + 1):
-                for i2 in range(j):
-                    new[j] += comb(j, i2) * mom[i2] * (b ** (j - i2)) * rho
-            mom = new
-        out = np.zeros(L)
-        for n in range(nk, jmax + 1):
-            pn = joint[n]
-            if pn <= 0:
-                continue
-            mu = n - nk
-            none = (1 - a) ** mu
-            for j in range(1, mu + 1):
-                none = none + comb(mu, j) * (1 - a) ** (mu - j) * (-1) ** j * mom[j]
-            out += pn * (1.0 - np.clip(none, 0.0, 1.0))
-        out[hit] = 1.0
-        return np.clip(out, 0.0, 1.0)
+                out[self._lindex[r]] = 1.0
+        return out
 
     def type_table(self) -> tuple[tuple[str, ...], np.ndarray]:
-        """(types, P[type, location]) for every non-location type of the domain."""
-        if self._table is None:
-            types = tuple(t for _, _, ts in self.model.subclasses for t in ts)
-            self._types = types
-            self._table = np.array([self.p_type_at(t) for t in types])
-        return self._types, self._table
+        """(types, P[type, location]) for every non-location type of the domain: P(at least one object of the
+        type rests at the location). Unknown objects of a type start in containers drawn independently; those
+        in a receptacle whose own place is unknown rest where it stands, so the objects of one type are
+        correlated through it: P(none at L) = E_z[(1 - a - sum_r b_r z_r)^m] over z_r = [receptacle r at L],
+        from the moments of that sum (independent receptacles)."""
+        if self._table is not None:
+            return self._types, self._table
+        types = tuple(t for _, _, ts in self.model.subclasses for t in ts)
+        self._types = types
+        self._type_row = {t: i for i, t in enumerate(types)}
+        T, L, jmax = len(types), self.model.n_locations, self.model.max_count
+        joint = np.array([self.count_distribution(t) for t in types])  # [T, n]
+        nk = np.array([len(self._known.get(t, {})) for t in types])
+        hit = np.zeros((T, L), dtype=bool)
+        for i, t in enumerate(types):
+            for r in self._known.get(t, {}).values():
+                if r in self._lindex:
+                    hit[i, self._lindex[r]] = True
+        n_idx = np.arange(jmax + 1)
+        unknown_mass = (joint * (n_idx[None, :] > nk[:, None])).sum(axis=1)
+        active = np.flatnonzero(unknown_mass > 0)
+        table = hit.astype(float)
+        if len(active):
+            Q = np.array([self._position(types[i]) for i in active])  # [A, C]
+            certain = np.ones(Q.shape[1], dtype=bool)
+            certain[self._uncertain] = False
+            a = Q[:, certain] @ self._roots[certain]  # [A, L]
+            mom = np.zeros((jmax + 1, len(active), L))
+            mom[0] = 1.0
+            for ci in self._uncertain:
+                b = Q[:, ci]
+                if not b.any():
+                    continue
+                rho = self._roots[ci][None, :]
+                new = mom.copy()
+                for j in range(1, jmax + 1):
+                    for i2 in range(j):
+                        new[j] += comb(j, i2) * mom[i2] * (b ** (j - i2))[:, None] * rho
+                mom = new
+            out = np.zeros((len(active), L))
+            one_minus_a = 1.0 - a
+            for n in range(jmax + 1):
+                pn = joint[active, n]
+                mu = n - nk[active]
+                for mu_val in np.unique(mu[(mu >= 0) & (pn > 0)]):
+                    rows = np.flatnonzero((mu == mu_val) & (pn > 0))
+                    none = one_minus_a[rows] ** mu_val
+                    for j in range(1, int(mu_val) + 1):
+                        none = none + comb(int(mu_val), j) * one_minus_a[rows] ** (mu_val - j) * (-1) ** j * mom[j][rows]
+                    out[rows] += pn[rows, None] * (1.0 - np.clip(none, 0.0, 1.0))
+            table[active] = np.maximum(table[active], np.clip(out, 0.0, 1.0))
+        table[hit] = 1.0
+        self._table = table
+        return types, table
 
     # -- sampling ------------------------------------------------------------------------------------------
     def sample_world(self, rng: np.random.Generator) -> World:
