@@ -7,4 +7,12 @@ from .evidence import Evidence
 from .model import SceneBelief, SceneModel, SceneModelError
 from .view import partial_view
 
-__all__ = ["Evidence", "SceneBelief", "SceneModel", "SceneModelError", "partial_view"]
+__all__ = ["Evidence", "SceneBelief", "SceneModel", "SceneModelError", "partial_view", "listen_over_belief",
+           "BeliefListening"]
+
+
+def __getattr__(name):  # the listener pulls in plan recognition and language: imported on first use
+    if name in ("listen_over_belief", "BeliefListening"):
+        from . import listener
+        return getattr(listener, name)
+    raise AttributeError(name)

@@ -94,14 +94,13 @@ class Evidence:
                 placed[a.target] = Placed(a.relation, a.container)
                 if holding == a.target:
                     holding = None
-        objects: dict[str, Obj | None] = {}
-        for name in list(placed) + [n for a in actions for n in a.objects]:
-            if type_of(name) != name or index_of(name) is not None:  # not a location
-                objects.setdefault(name, None)
-        for o in world_seen:  # what a look showed wins
-            objects[o.name] = o
+        objects: dict[str, Obj | None] = {o.name: o for o in world_seen}  # what a look showed wins
+        for o in world_seen:
             if not o.is_location:
                 placed[o.name] = Placed(o.relation, o.container)
+        for name in list(placed) + [n for a in actions for n in a.objects]:
+            if index_of(name) is not None:  # not a location
+                objects.setdefault(name, None)
         for name in list(placed):
             if name in world_seen and world_seen[name].is_location:
                 del placed[name]

@@ -374,6 +374,19 @@ class SceneBelief:
             return 1.0
         return float(self.count_distribution(t)[i + 1:].sum())
 
+    def is_certain(self) -> bool:
+        """Whether the belief is a point mass: no object the robot does not know can exist, and every known
+        object was seen (its states are known), so every sampled world is the seen world."""
+        if any(v is None for v in self.evidence.objects.values()):
+            return False
+        if any(loc not in self.evidence.objects for loc in self.model.locations):
+            return False
+        for _, _, types in self.model.subclasses:
+            for t in types:
+                if self.count_distribution(t)[len(self._known.get(t, {}))] < 1.0:
+                    return False
+        return True
+
     def implied_names(self) -> tuple[str, ...]:
         """Objects that must exist (a higher index of their type is known) but that the robot does not know:
         ``notebook#0`` and ``#1`` when only ``notebook#2`` was seen."""
@@ -466,7 +479,8 @@ class SceneBelief:
     # -- sampling ------------------------------------------------------------------------------------------
     def sample_world(self, rng: np.random.Generator) -> World:
         """One complete current world drawn from the belief: the known objects as known, the rest sampled (types,
-        counts, containers, states). Objects in the domain's order (class, subclass, type, index)."""
+        counts, containers, states). The seen objects first, in the seen world's order, then the others in the
+        domain's order (class, subclass, type, index)."""
         model, ev, p = self.model, self.evidence, self.model.placement
         objects: dict[str, Obj] = {}
         order: dict[str, tuple] = {}
@@ -510,7 +524,12 @@ class SceneBelief:
         def key(o: Obj):
             r = rank.get(o.type, (len(p.classes), 0, 0))
             return (r, o.index if o.index is not None else -1, o.name)
-        ordered = {o.name: o for o in sorted(objects.values(), key=key)}
+        # the seen objects keep the order the texts gave them (the episode's order: the listener's reward tables
+        # depend on it), the others follow in the domain's order
+        seen_names = [n for n, o in ev.objects.items() if o is not None and n in objects]
+        rest = sorted((o for n, o in objects.items() if n not in set(seen_names)), key=key)
+        ordered = {n: objects[n] for n in seen_names}
+        ordered.update((o.name, o) for o in rest)
         return World(ordered, human_at=ev.human_at or p.scene.get("human_start", "floor"),
                      human_holding=ev.human_holding)
 
