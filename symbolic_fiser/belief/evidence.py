@@ -56,9 +56,13 @@ class Evidence:
 
     @staticmethod
     def build(world_seen: World, seen: Iterable[str], actions: Iterable[HumanAction] = (),
-              location_relation: Mapping[str, str] | None = None) -> "Evidence":
+              location_relation: Mapping[str, str] | None = None,
+              unknown_states: Iterable[str] = ()) -> "Evidence":
         """`location_relation`: location name -> "inside" / "ontop" (how things rest in it), for the places the
-        actions name; read from `world_seen` when it has the location."""
+        actions name; read from `world_seen` when it has the location. `unknown_states`: objects of `world_seen`
+        whose states no look showed (the text reader's `unknown_states`: known from the human's sentences only):
+        their place is known, their states are drawn (an open or closed state the world has is kept)."""
+        unknown_states = frozenset(unknown_states)
         actions = tuple(actions)
         placed: dict[str, Placed] = {}
         initial: dict[str, str] = {}
@@ -94,7 +98,11 @@ class Evidence:
                 placed[a.target] = Placed(a.relation, a.container)
                 if holding == a.target:
                     holding = None
-        objects: dict[str, Obj | None] = {o.name: o for o in world_seen}  # what a look showed wins
+        objects: dict[str, Obj | None] = {o.name: (None if o.name in unknown_states else o)
+                                          for o in world_seen}  # what a look showed wins
+        for name in unknown_states:
+            if name in world_seen and "open" in world_seen[name].states:
+                opened[name] = bool(world_seen[name].states["open"])
         for o in world_seen:
             if not o.is_location:
                 placed[o.name] = Placed(o.relation, o.container)

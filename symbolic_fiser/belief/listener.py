@@ -42,6 +42,7 @@ class BeliefListening:
     results: list = field(repr=False)
     contexts: list = field(repr=False)
     certain: bool = False
+    unseen_in: dict = field(default_factory=dict)  # container -> P(a meant object not yet seen rests in/on it)
 
     @property
     def ess(self) -> float:
@@ -82,24 +83,31 @@ def _log_evidence(post) -> float:
 
 
 def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_worlds: int = 8,
-                       rng: np.random.Generator | None = None, weigh: str = "actions") -> BeliefListening:
+                       rng: np.random.Generator | None = None, weigh: str = "actions", excluded=(),
+                       as_spoken=None) -> BeliefListening:
     """The agent's (a `fiser`-family `ListenerAgent`) plan recognition and listener on `n_worlds` worlds drawn
     from `belief`, averaged. `observation`: what the robot knows (its world is the seen world; the human's
-    actions; the sentence). A point-mass belief uses one world."""
+    actions; the sentence). A point-mass belief uses one world.
+
+    `excluded`: objects known not to be meant (handed over without ending the game): meanings whose objects
+    include one of them get no weight. `as_spoken(world) -> world`: the world as the human left it when speaking,
+    for plan recognition and the sentence (the robot's own opens and moves undone); the places kept for where to
+    look are the sampled world's own (where things are now)."""
     if weigh not in ("actions", "equal"):
         raise ValueError(f"weigh must be 'actions' or 'equal', not {weigh!r}")
+    from ..agents.fiser import LISTENER_MAX_GOALS
     rng = rng if rng is not None else np.random.default_rng(0)
+    excluded = set(excluded)
     certain = belief.is_certain()
     worlds = [belief.sample_world(rng)] if certain else belief.sample_worlds(n_worlds, rng)
     known = frozenset(n for n in observation.world.objects if not observation.world[n].is_location)
     locations = belief.locations
-    li = {loc: i for i, loc in enumerate(locations)}
     results, contexts, logev = [], [], []
     for w in worlds:
-        obs = Observation(observation.episode_id, w, observation.actions, observation.sentence)
+        spoken = as_spoken(w) if as_spoken is not None else w
+        obs = Observation(observation.episode_id, spoken, observation.actions, observation.sentence)
         mixture, _info, context, serving = agent.context(obs, None)
         extra = {"serving": serving} if serving is not None and agent.speakers == "per-goal" else {}
-        from ..agents.fiser import LISTENER_MAX_GOALS
         res = listen_observation(obs, mixture, speakers=agent.speakers, max_goals=LISTENER_MAX_GOALS,
                                  lenient=agent.lenient, **extra)
         results.append(res)
@@ -113,32 +121,59 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
         weights = np.exp(z)
         weights /= weights.sum()
     names: dict[str, int] = {}
-    for res in results:
+    containers: dict[str, int] = {loc: i for i, loc in enumerate(locations)}
+    for w, res in zip(worlds, results):
         for n in res.names:
             names.setdefault(n, len(names))
+            if w[n].is_receptacle:
+                containers.setdefault(n, len(containers))
     p_success = np.zeros(len(names))
     p_at = np.zeros(len(locations))
-    p_unseen = np.zeros(len(locations))
-    for w, res, om in zip(worlds, results, weights):
+    p_unseen_in = np.zeros(len(containers))
+    mass = np.zeros(len(worlds))  # each world's listener mass left once `excluded` is ruled out
+    for k, (w, res) in enumerate(zip(worlds, results)):
         scores = np.asarray(getattr(res, agent.which), dtype=np.float64)
-        for n, s in zip(res.names, scores):
-            p_success[names[n]] += om * s
         at = np.zeros((len(res.names), len(locations)))
-        unseen = np.zeros_like(at)
+        inside = np.zeros((len(res.names), len(containers)))  # o rests in/on c (any depth), o not yet seen
         for j, n in enumerate(res.names):
-            r = w.location_of(n)
-            if r in li:
-                at[j, li[r]] = 1.0
+            chain = w.chain(n)
+            if chain and chain[-1] in containers:
+                at[j, containers[chain[-1]]] = 1.0
                 if n not in known:
-                    unseen[j, li[r]] = 1.0
-        if res.meaning_weights is not None and res.extension is not None and np.sum(res.meaning_weights) > 0:
-            mw = np.asarray(res.meaning_weights, dtype=np.float64)
-            mw = mw / mw.sum()
-            ext = np.asarray(res.extension, dtype=np.float64)
-            p_at += om * (mw @ ((ext @ at) > 0))
-            p_unseen += om * (mw @ ((ext @ unseen) > 0))
-        else:  # no meaning posterior: the objects' scores, capped at 1 per location
-            p_at += om * np.minimum(scores @ at, 1.0)
-            p_unseen += om * np.minimum(scores @ unseen, 1.0)
-    return BeliefListening(tuple(names), p_success, known, locations, p_at, p_unseen, weights, worlds, results,
-                           contexts, certain)
+                    for c in chain:
+                        inside[j, containers[c]] = 1.0
+        mw = np.asarray(res.meaning_weights, dtype=np.float64) if res.meaning_weights is not None else None
+        if mw is not None and res.extension is not None and mw.sum() > 0:
+            ext = np.asarray(res.extension, dtype=bool)
+            if excluded:
+                cols = [j for j, n in enumerate(res.names) if n in excluded]
+                if cols:
+                    mw = np.where(ext[:, cols].any(axis=1), 0.0, mw)
+            total = mw.sum()
+            mass[k] = total / max(np.asarray(res.meaning_weights, dtype=np.float64).sum(), 1e-300)
+            if total > 0:
+                mw = mw / total
+                extf = ext.astype(np.float64)
+                score_k = mw @ extf
+                at_k = mw @ ((extf @ at) > 0)
+                in_k = mw @ ((extf @ inside) > 0)
+            else:
+                score_k, at_k, in_k = np.zeros(len(res.names)), np.zeros(len(locations)), np.zeros(len(containers))
+        else:  # no meaning posterior: the objects' scores (capped at 1 per place)
+            score_k = np.where([n in excluded for n in res.names], 0.0, scores)
+            mass[k] = 1.0 if score_k.sum() > 0 else 0.0
+            at_k = np.minimum(score_k @ at, 1.0)
+            in_k = np.minimum(score_k @ inside, 1.0)
+        results[k] = (res, score_k, at_k, in_k)
+    # a world whose meanings the exclusions rule out loses its weight with them
+    weights = weights * mass if excluded and (weights * mass).sum() > 0 else weights
+    weights = weights / weights.sum()
+    for om, (res, score_k, at_k, in_k) in zip(weights, results):
+        for n, s in zip(res.names, score_k):
+            p_success[names[n]] += om * s
+        p_at += om * at_k
+        p_unseen_in += om * in_k
+    results = [r[0] for r in results]
+    return BeliefListening(tuple(names), p_success, known, locations, p_at, p_unseen_in[:len(locations)],
+                           weights, worlds, results, contexts, certain,
+                           unseen_in={c: float(p_unseen_in[i]) for c, i in containers.items()})

@@ -324,13 +324,14 @@ class SceneBelief:
     # -- construction --------------------------------------------------------------------------------------
     @staticmethod
     def from_view(world_seen: World, seen: Iterable[str], actions: Iterable[HumanAction] = (),
-                  model: SceneModel | None = None) -> "SceneBelief":
+                  model: SceneModel | None = None, unknown_states: Iterable[str] = ()) -> "SceneBelief":
         """The belief from the game's reading of the texts: the world of what was seen, the containers whose
-        whole contents were seen, and the human's actions."""
+        whole contents were seen, the human's actions, and (optionally) the objects whose states no look showed
+        (`TextReader.unknown_states`)."""
         model = model or SceneModel.load()
         rel = {t: ("inside" if sub == "inside" else "ontop")
                for sub, ts in model.placement.hierarchy["LOCATION"].items() for t in ts}
-        return SceneBelief(model, Evidence.build(world_seen, seen, actions, rel))
+        return SceneBelief(model, Evidence.build(world_seen, seen, actions, rel, unknown_states))
 
     @property
     def locations(self) -> tuple[str, ...]:
@@ -488,8 +489,12 @@ class SceneBelief:
                 for si, (sub, ts) in enumerate(p.hierarchy[cls].items()) for ti, t in enumerate(ts)}
         for loc in model.locations:
             seen_loc = ev.objects.get(loc)
-            objects[loc] = (seen_loc if seen_loc is not None
-                            else _new_obj(p, loc, None, None, sample_states(p, p.types[loc], None, None, rng)))
+            if seen_loc is None:
+                states = sample_states(p, p.types[loc], None, None, rng)
+                if loc in ev.opened and "open" in states:
+                    states["open"] = ev.opened[loc]
+                seen_loc = _new_obj(p, loc, None, None, states)
+            objects[loc] = seen_loc
         for name, obj in ev.objects.items():
             if name in objects:
                 continue
