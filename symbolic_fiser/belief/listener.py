@@ -102,6 +102,7 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
     worlds = [belief.sample_world(rng)] if certain else belief.sample_worlds(n_worlds, rng)
     known = frozenset(n for n in observation.world.objects if not observation.world[n].is_location)
     locations = belief.locations
+    li = {loc: i for i, loc in enumerate(locations)}
     results, contexts, logev = [], [], []
     for w in worlds:
         spoken = as_spoken(w) if as_spoken is not None else w
@@ -137,8 +138,8 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
         inside = np.zeros((len(res.names), len(containers)))  # o rests in/on c (any depth), o not yet seen
         for j, n in enumerate(res.names):
             chain = w.chain(n)
-            if chain and chain[-1] in containers:
-                at[j, containers[chain[-1]]] = 1.0
+            if chain and chain[-1] in li:  # it rests at a location (not held)
+                at[j, li[chain[-1]]] = 1.0
                 if n not in known:
                     for c in chain:
                         inside[j, containers[c]] = 1.0
