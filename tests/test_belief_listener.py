@@ -69,3 +69,22 @@ def test_a_partial_view_spreads_the_meant_object_over_unseen_places(episodes, fi
     assert np.allclose(equal.weights, 1 / 6)
     with pytest.raises(ValueError, match="weigh"):
         listen_over_belief(fiser, view, belief, 2, weigh="bogus")
+
+
+def test_what_a_wrong_handover_rules_out_gets_no_mass(episodes, fiser):
+    for ep in episodes[:3]:
+        o = ep.observation
+        ws, seen = partial_view(o.world, [loc for loc in o.world.locations][:8])
+        belief = SceneBelief.from_view(ws, seen, o.actions)
+        view = Observation(o.episode_id, ws, o.actions, o.sentence)
+        first = listen_over_belief(fiser, view, belief, 4, np.random.default_rng(3))
+        ranked = first.ranked_known()
+        if not ranked:
+            continue
+        x = ranked[0][0]
+        after = listen_over_belief(fiser, view, belief, 4, np.random.default_rng(3), excluded=[x])
+        assert after.p(x) == 0.0
+        assert len(after.worlds) == 0 or abs(after.weights.sum() - 1) < 1e-12
+        for w, res in zip(after.worlds, after.results):  # every kept world leaves something else to mean
+            assert res.mode != "no-referent"
+        assert after.draws >= len(after.worlds)

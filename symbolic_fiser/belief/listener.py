@@ -43,6 +43,7 @@ class BeliefListening:
     contexts: list = field(repr=False)
     certain: bool = False
     unseen_in: dict = field(default_factory=dict)  # container -> P(a meant object not yet seen rests in/on it)
+    draws: int = 0  # worlds drawn (those with nothing left to mean are dropped)
 
     @property
     def ess(self) -> float:
@@ -74,6 +75,30 @@ class BeliefListening:
                 "unseen_at": [{"location": loc, "p": round(p, 4)} for loc, p in where[:k]]}
 
 
+def _referent_left(sentence: str, world: World, excluded: set, lenient) -> bool:
+    """The sentence fits something in `world` that is not ruled out (A(u) minus `excluded` is not empty)."""
+    from ..language import literal_objects
+    from ..language.listener import read_sentence
+    utterance, _, _ = read_sentence(sentence, world, lenient)
+    return any(n not in excluded for n in literal_objects(utterance, world))
+
+
+def _possible(res, excluded: set, which: str) -> bool:
+    """Whether a world's listener leaves something to mean: a referent, and meanings without excluded objects."""
+    if res.mode == "no-referent":
+        return False
+    mw, ext = res.meaning_weights, res.extension
+    if mw is None or ext is None or not np.sum(mw) > 0:
+        scores = np.asarray(getattr(res, which), dtype=np.float64)
+        return bool(any(s > 0 and n not in excluded for n, s in zip(res.names, scores)))
+    mw = np.asarray(mw, dtype=np.float64)
+    if excluded:
+        cols = [j for j, n in enumerate(res.names) if n in excluded]
+        if cols:
+            mw = np.where(np.asarray(ext, dtype=bool)[:, cols].any(axis=1), 0.0, mw)
+    return bool(mw.sum() > 0)
+
+
 def _log_evidence(post) -> float:
     s = np.asarray(post.log_prior, dtype=np.float64) + np.asarray(post.log_likelihood, dtype=np.float64)
     if s.size == 0:
@@ -84,7 +109,7 @@ def _log_evidence(post) -> float:
 
 def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_worlds: int = 8,
                        rng: np.random.Generator | None = None, weigh: str = "actions", excluded=(),
-                       as_spoken=None) -> BeliefListening:
+                       as_spoken=None, max_draws: int = 8) -> BeliefListening:
     """The agent's (a `fiser`-family `ListenerAgent`) plan recognition and listener on `n_worlds` worlds drawn
     from `belief`, averaged. `observation`: what the robot knows (its world is the seen world; the human's
     actions; the sentence). A point-mass belief uses one world.
@@ -92,28 +117,42 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
     `excluded`: objects known not to be meant (handed over without ending the game): meanings whose objects
     include one of them get no weight. `as_spoken(world) -> world`: the world as the human left it when speaking,
     for plan recognition and the sentence (the robot's own opens and moves undone); the places kept for where to
-    look are the sampled world's own (where things are now)."""
+    look are the sampled world's own (where things are now).
+
+    A drawn world in which the sentence has no referent, or every meaning left includes an excluded object, is
+    impossible (the human meant something, and it was not handed over yet): it is dropped and another drawn, up to
+    `max_draws` × `n_worlds` draws (`draws` says how many it took)."""
     if weigh not in ("actions", "equal"):
         raise ValueError(f"weigh must be 'actions' or 'equal', not {weigh!r}")
     from ..agents.fiser import LISTENER_MAX_GOALS
     rng = rng if rng is not None else np.random.default_rng(0)
     excluded = set(excluded)
     certain = belief.is_certain()
-    worlds = [belief.sample_world(rng)] if certain else belief.sample_worlds(n_worlds, rng)
     known = frozenset(n for n in observation.world.objects if not observation.world[n].is_location)
     locations = belief.locations
     li = {loc: i for i, loc in enumerate(locations)}
-    results, contexts, logev = [], [], []
-    for w in worlds:
+    worlds, results, contexts, logev = [], [], [], []
+    draws, limit = 0, (1 if certain else n_worlds * max_draws)
+    while len(worlds) < (1 if certain else n_worlds) and draws < limit:
+        w = belief.sample_world(rng)
+        draws += 1
         spoken = as_spoken(w) if as_spoken is not None else w
+        if not certain and not _referent_left(observation.sentence, spoken, excluded, agent.lenient):
+            continue  # cheap: the sentence fits nothing here but what was ruled out
         obs = Observation(observation.episode_id, spoken, observation.actions, observation.sentence)
         mixture, _info, context, serving = agent.context(obs, None)
         extra = {"serving": serving} if serving is not None and agent.speakers == "per-goal" else {}
         res = listen_observation(obs, mixture, speakers=agent.speakers, max_goals=LISTENER_MAX_GOALS,
                                  lenient=agent.lenient, **extra)
+        if not certain and not _possible(res, excluded, agent.which):
+            continue  # the human meant something there that is not ruled out: a world without one is impossible
+        worlds.append(w)
         results.append(res)
         contexts.append((mixture, context, serving))
         logev.append(_log_evidence(context[0]) if context is not None else 0.0)
+    if not worlds:  # no world drawn had anything left to mean: an empty view
+        return BeliefListening((), np.zeros(0), known, locations, np.zeros(len(locations)),
+                               np.zeros(len(locations)), np.zeros(0), [], [], [], certain, draws=draws)
     logev = np.asarray(logev)
     if weigh == "equal" or not np.isfinite(logev).any():
         weights = np.full(len(worlds), 1.0 / len(worlds))
@@ -177,4 +216,4 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
     results = [r[0] for r in results]
     return BeliefListening(tuple(names), p_success, known, locations, p_at, p_unseen_in[:len(locations)],
                            weights, worlds, results, contexts, certain,
-                           unseen_in={c: float(p_unseen_in[i]) for c, i in containers.items()})
+                           unseen_in={c: float(p_unseen_in[i]) for c, i in containers.items()}, draws=draws)
