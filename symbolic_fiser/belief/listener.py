@@ -99,6 +99,25 @@ def _possible(res, excluded: set, which: str) -> bool:
     return bool(mw.sum() > 0)
 
 
+def _context(agent, obs):
+    """The agent's listener context on one world: (mixture, (posterior, goals kept, owner) or None, serving).
+    For a `ListenerAgent` that keeps fiser's own goal selection, its pieces without the plan digest `act` adds to
+    its info (a sixth of the time); any other agent through its own `context`."""
+    from ..agents.fiser import ListenerAgent, context_components, context_goals, serving_objects
+    cls = type(agent)
+    if cls.context is ListenerAgent.context and cls.select_goals is ListenerAgent.select_goals:
+        post = agent.posterior(obs)
+        keep = context_goals(post)
+        mixture, owner = context_components(post, keep)
+        serving = None
+        if agent.mask_serving:
+            serve = [serving_objects(post.model, post.goals[i]) for i in keep]
+            serving = [serve[k] for k in owner]
+        return mixture, (post, keep, owner), serving
+    mixture, _info, context, serving = agent.context(obs, None)
+    return mixture, context, serving
+
+
 def _log_evidence(post) -> float:
     s = np.asarray(post.log_prior, dtype=np.float64) + np.asarray(post.log_likelihood, dtype=np.float64)
     if s.size == 0:
@@ -140,7 +159,7 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
         if not certain and not _referent_left(observation.sentence, spoken, excluded, agent.lenient):
             continue  # cheap: the sentence fits nothing here but what was ruled out
         obs = Observation(observation.episode_id, spoken, observation.actions, observation.sentence)
-        mixture, _info, context, serving = agent.context(obs, None)
+        mixture, context, serving = _context(agent, obs)
         extra = {"serving": serving} if serving is not None and agent.speakers == "per-goal" else {}
         res = listen_observation(obs, mixture, speakers=agent.speakers, max_goals=LISTENER_MAX_GOALS,
                                  lenient=agent.lenient, **extra)

@@ -39,6 +39,12 @@ class SceneModelError(ValueError):
         super().__init__(f"{path}: field {field!r}: {message}")
 
 
+def _pick(rng: np.random.Generator, p) -> int:
+    """An index drawn with probabilities proportional to `p` (rng.choice without its per-call checks)."""
+    c = np.cumsum(p)
+    return min(int(np.searchsorted(c, rng.random() * c[-1], side="right")), len(c) - 1)
+
+
 def _esp(w: np.ndarray) -> np.ndarray:
     """Elementary symmetric polynomials e_0..e_len(w) of the values `w`."""
     e = np.zeros(len(w) + 1)
@@ -168,7 +174,7 @@ class _Subclass:
 
     def sample(self, rng: np.random.Generator) -> dict[str, int]:
         """Counts of the chosen types, drawn from the posterior."""
-        ki = int(rng.choice(len(self.ks), p=self.pk))
+        ki = _pick(rng, self.pk)
         k = int(self.ks[ki])
         chosen = list(np.flatnonzero(self.required))
         free = [i for i in range(len(self.types)) if not self.required[i]]
@@ -190,7 +196,7 @@ class _Subclass:
         out = {}
         for t in sorted(chosen):
             c = self.count[ki, t]
-            out[self.types[t]] = int(rng.choice(len(c), p=c / c.sum()))
+            out[self.types[t]] = _pick(rng, c)
         return out
 
 
@@ -320,6 +326,7 @@ class SceneBelief:
                 self._sub_of[t] = (sub, i)
         self._joint = {sub: sp.joint() for sub, sp in self._subs.items()}
         self._table: np.ndarray | None = None
+        self._cum: dict[str, np.ndarray] = {}
 
     # -- construction --------------------------------------------------------------------------------------
     @staticmethod
@@ -539,8 +546,11 @@ class SceneBelief:
                      human_holding=ev.human_holding)
 
     def _draw_container(self, t: str, rng: np.random.Generator) -> tuple[str, str]:
-        q = self._position(t)
-        c = self.model.containers[int(rng.choice(len(q), p=q))]
+        cum = self._cum.get(t)
+        if cum is None:
+            cum = self._cum[t] = np.cumsum(self._position(t))
+        i = min(int(np.searchsorted(cum, rng.random() * cum[-1], side="right")), len(cum) - 1)
+        c = self.model.containers[i]
         rel = self.model.relation.get((t, type_of(c)))
         if rel is None:  # a fallback place outside the type's positions (contradictory evidence)
             rel = "inside" if c in self.model.placement.hierarchy["LOCATION"].get("inside", ()) else "ontop"
