@@ -224,6 +224,14 @@ class ListenerAgent:
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
+        result, info = self.hear(observation, truth)
+        target, why = choose_expected(result, observation.world, self.which, self.near_tie)
+        info["decision"] = why
+        return _finish(observation.world, target, info, t0)
+
+    def hear(self, observation, truth=None):
+        """The listener's reading of the observation in its context: (`ListenerResult`, the decision's info so
+        far). `act` decides from it; the asking agent (agents/ask.py) takes its meaning posterior as its belief."""
         mixture, info, context, serving = self.context(observation, truth)
         extra = {"serving": serving} if serving is not None and self.speakers == "per-goal" else {}
         result = listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
@@ -238,9 +246,7 @@ class ListenerAgent:
             weights = result.goal_posterior if result.goal_posterior is not None else [w for w, _ in mixture]
             weights = per_goal(weights, owner, len(keep))
             info["task"] = sentence_subgoals(post, keep, weights, result.names, scores)
-        target, why = choose_expected(result, observation.world, self.which, self.near_tie)
-        info["decision"] = why
-        return _finish(observation.world, target, info, t0)
+        return result, info
 
 
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")

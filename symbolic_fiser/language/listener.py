@@ -59,6 +59,7 @@ class ListenerResult:
     goal_posterior: np.ndarray | None = None  # P(g | obs, sentence), with speakers="per-goal"
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u) over the meaning space
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × names: o ∈ A(m)
+    space: MeaningSpace | None = field(default=None, repr=False)  # the meaning space (its rows' descriptions)
 
     def top(self, which: str = "pragmatic", rel_tol: float = TIE_TOL) -> list[str]:
         """The objects tied for the highest score (within `rel_tol`, so rounding does not break a tie), in
@@ -197,7 +198,8 @@ def listen(utterance: Utterance | str, world: World,
     return ListenerResult(utterance, names, prior_o, ext @ lit, ext @ pr, in_u, "pragmatic",
                           utterance_index=int(cols[0]), utterance_indices=tuple(int(c) for c in cols),
                           n_meanings=len(prag.kept), n_utterances=len(us), meaning_posterior=meanings,
-                          goal_posterior=goal_posterior, meaning_weights=pr, extension=space.extension)
+                          goal_posterior=goal_posterior, meaning_weights=pr, extension=space.extension,
+                          space=space)
 
 
 def _per_goal(space: MeaningSpace, used, live, n_goals: int, utterance: Utterance, alpha: float, depth: int,

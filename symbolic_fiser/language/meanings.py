@@ -184,6 +184,11 @@ class MeaningSpace:
     def description(self, i: int) -> Utterance:
         return self.features.describe(self.rows[i])
 
+    def attributes(self, i: int) -> dict[str, object]:
+        """Meaning `i` as the benchmark's ``_meaning[1]``: {attr: value} (keys in feature order)."""
+        keys = self.features.keys
+        return {keys[f][0]: keys[f][1] for f in self.rows[i].tolist() if f != self.features.pad}
+
     @cached_property
     def _lookup(self) -> dict[tuple[int, ...], int]:
         pad = self.features.pad

@@ -1,0 +1,176 @@
+"""`fiser-ask`, the asking robot of the game (docs/game.md, "The asking robot"), and its ablation.
+
+A step-wise agent (`symbolic_fiser.game.play`): `begin` reads the opening texts into an `Observation`, the
+`fiser` listener gives the posterior over what was meant (`asking.belief`), and at each decision point (the
+start, after each answer, after each wrong hand-over) the robot weighs acting now against every question by
+expected score (`asking.value.evaluate`): it asks the best question while that beats acting now, else hands
+over the first object of the best order (the plan's actions, one per step), or stops when nothing is worth a
+step. Each answer and each wrong hand-over narrows the belief. It reads only the texts it is given and the
+domain's data.
+
+* `fiser-ask`: the rule above (questions weighed `value.DEPTH` deep).
+* `fiser-ask-never`: the same robot that never asks: it hands over in the best order and tries again after a
+  wrong hand-over (the value of asking apart from retrying).
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..actions.robot import HUMAN, ROBOT_START, Simulator
+from ..game.answers import is_question
+from ..language.listener import read_sentence
+from ..planning.bfs import plan_for, plan_lengths
+from .asking.belief import Belief, fallback_belief, listener_belief
+from .asking.value import DEPTH, INF, REWARD, evaluate
+from .fiser import FiserAgent
+from .registry import register
+
+try:  # the game's player loop defines the move (symbolic_fiser.game.play)
+    from ..game.play import Move
+except ImportError:  # pragma: no cover - until the game's play module is in this branch
+    @dataclass
+    class Move:
+        action: str
+        why: dict | None = None
+
+#: the benchmark's own evaluation plays 40 steps
+STEP_LIMIT = 40
+#: results of an action the game did not carry out
+NOT_DONE = ("I cannot understand.", "I can't understand what you mean!", "You are not able to do so.")
+
+
+class AskingAgent:
+    """The asking robot. `start(observation)` is `begin` for a robot given its `Observation` directly (the
+    texts' reading is the only difference)."""
+
+    name = "fiser-ask"
+    privileged = False
+    ask = True
+    depth = DEPTH
+
+    def __init__(self, step_limit: int = STEP_LIMIT, domain=None, **plan_config):
+        self.step_limit = step_limit
+        self.listener = FiserAgent(domain=domain, **plan_config)
+        self.sim = Simulator()
+
+    # -- the step-wise protocol ---------------------------------------------------------------------------------
+    def begin(self, opening: str, look: str, inv: str) -> None:
+        from ..game.reader import TextReader
+        reader = TextReader(getattr(self.listener, "_domain", None))
+        reader.read_opening(opening)
+        reader.read_look(look)
+        self.start(reader.observation())
+
+    def start(self, observation) -> None:
+        t0 = time.perf_counter()
+        self.observation = observation
+        world = observation.world
+        result, _ = self.listener.hear(observation)
+        self.readings = self._readings(observation)
+        belief = listener_belief(result, world)
+        self.belief: Belief = belief if belief is not None else fallback_belief(world, self.readings)
+        self.state = self.sim.start(world, ROBOT_START)
+        self.moves = 0
+        self.queue: list[str] = []
+        self.target: str | None = None
+        self.done = False
+        self.listen_ms = round((time.perf_counter() - t0) * 1000, 2)
+
+    def next_action(self) -> Move:
+        if self.queue:
+            return Move(self.queue[0], None)
+        return self._decide()
+
+    def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
+        self.moves += 1
+        self.done = done
+        if is_question(action):
+            self._narrow(self.belief.hear(action, ob))
+            return
+        planned = bool(self.queue) and self.queue[0] == action
+        if planned:
+            self.queue.pop(0)
+        step = self.sim.step(self.state, action)
+        carried = not any(ob.startswith(t) for t in NOT_DONE)
+        if step.applied and carried:
+            self.state = step.state
+        elif step.applied != carried:  # the game and the robot's model disagree: plan again from what it knows
+            self.queue = []
+        if action.startswith("give ") and step.applied and carried and not done:
+            given = self.target if planned and self.target is not None else None
+            if given is not None:
+                self._narrow(self.belief.handed_wrong(given))
+            self.target = None
+            self.queue = []
+
+    # -- deciding -----------------------------------------------------------------------------------------------
+    def _narrow(self, belief: Belief) -> None:
+        if belief.empty and not belief.fallback:  # nothing the listener held possible fits: every meaning
+            belief = fallback_belief(self.observation.world, self.readings, belief.heard, belief.wrong)
+        self.belief = belief
+
+    def _readings(self, observation) -> list[dict]:
+        utterance, _, _ = read_sentence(observation.sentence, observation.world)
+        out = []
+        for r in utterance.readings() if not utterance.is_that else [utterance]:
+            try:
+                out.append(r.to_dict())
+            except ValueError:
+                continue
+        return out or [{}]
+
+    def lengths(self) -> tuple[np.ndarray, np.ndarray]:
+        """Plan lengths per object of the belief's table: from where the robot is, and from the human."""
+        names = self.belief.table.names
+        w = self.state.world
+        held = set(self.state.human_holds)
+        live = [n for n in names if n in w and n not in held and w[n].container is not None]
+        first = plan_lengths(w, live, self.state.robot_at, self.state.holding)
+        nxt = plan_lengths(w, live, HUMAN, None)
+        return (np.array([first.get(n, INF) for n in names], dtype=np.float64),
+                np.array([nxt.get(n, INF) for n in names], dtype=np.float64))
+
+    def valuation(self):
+        first, nxt = self.lengths()
+        budget = self.step_limit - self.moves
+        return evaluate(self.belief, first, nxt, budget, self.depth if self.ask else 0)
+
+    def _decide(self) -> Move:
+        t0 = time.perf_counter()
+        v = self.valuation()
+        names = self.belief.table.names
+        why = {"act": round(v.act, 3), "questions": {q: round(x, 3) for q, x in sorted(v.questions.items())},
+               "belief": [{"meaning": m, "p": round(p, 4)} for m, p in self.belief.top_meanings(5)],
+               "fallback": self.belief.fallback}
+        if v.choice is not None:
+            why["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+            return Move(v.choice, dict(why, chose="ask"))
+        if v.first < 0:
+            why["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+            return Move("stop", dict(why, chose="stop"))
+        target = names[v.first]
+        plan = plan_for(self.state.world, target, self.state.robot_at, self.state.holding)
+        why["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+        if plan is None or not plan.actions:
+            return Move("stop", dict(why, chose="stop", reason=f"no plan for {target}"))
+        self.target = target
+        self.queue = list(plan.actions)
+        p = float(self.belief.object_probs()[v.first])
+        return Move(self.queue[0], dict(why, chose="act", target=target, p_target=round(p, 4),
+                                        plan_length=len(plan.actions)))
+
+
+@register("fiser-ask", description="the asking robot of the game: the fiser posterior over meanings; asks the "
+          "question whose expected score beats acting now, hands over in the best order, retries")
+class FiserAskAgent(AskingAgent):
+    name = "fiser-ask"
+
+
+@register("fiser-ask-never", description="ablation of fiser-ask: never asks (hands over in the best order and "
+          "retries after a wrong hand-over)")
+class FiserAskNeverAgent(AskingAgent):
+    name = "fiser-ask-never"
+    ask = False
