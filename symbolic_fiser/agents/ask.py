@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions.robot import HUMAN, ROBOT_START, Simulator
+from ..game import texts
 from ..game.answers import is_question
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
@@ -39,7 +40,7 @@ except ImportError:  # pragma: no cover - until the game's play module is in thi
 #: the benchmark's own evaluation plays 40 steps
 STEP_LIMIT = 40
 #: results of an action the game did not carry out
-NOT_DONE = ("I cannot understand.", "I can't understand what you mean!", "You are not able to do so.")
+NOT_DONE = (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE)
 
 
 class AskingAgent:

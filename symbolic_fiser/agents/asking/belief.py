@@ -22,6 +22,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ...game import texts
 from ...game.answers import CLEARLY, QUESTIONS, answer
 from ...language.meanings import MeaningSpace
 from ...world import World
@@ -31,8 +32,8 @@ ASKABLE: tuple[str, ...] = tuple(q for q in QUESTIONS if "place it" not in q)
 
 
 def clean(text: str) -> str:
-    """The game's cleaning of a text it sends: `#` → space, commas removed, whitespace collapsed."""
-    return " ".join(text.replace("#", " ").replace(",", "").split())
+    """The game's cleaning of an answer it sends: `#` → space, commas removed, whitespace collapsed."""
+    return texts.collapse(texts.clean(text))
 
 
 def answer_key(question: str, text: str) -> str:
