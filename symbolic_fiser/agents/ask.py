@@ -27,7 +27,7 @@ from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
 from .asking.value import DEPTH, INF, REWARD, evaluate
 from .fiser import FiserAgent
-from .registry import register
+from .registry import Decision, register
 
 try:  # the game's player loop defines the move (symbolic_fiser.game.play)
     from ..game.play import Move
@@ -106,6 +106,18 @@ class AskingAgent:
                 self._narrow(self.belief.handed_wrong(given))
             self.target = None
             self.queue = []
+
+    def act(self, observation, truth=None) -> Decision:
+        """The one-shot interface (no game to ask in): the first hand-over the robot would make without asking."""
+        t0 = time.perf_counter()
+        self.start(observation)
+        v = evaluate(self.belief, *self.lengths(), self.step_limit - self.moves, 0)
+        info = {"act": round(v.act, 3), "one_shot": "no questions: the first hand-over of the best order",
+                "belief": [{"meaning": m, "p": round(p, 4)} for m, p in self.belief.top_meanings(5)]}
+        target = self.belief.table.names[v.first] if v.first >= 0 else None
+        plan = plan_for(observation.world, target, ROBOT_START) if target is not None else None
+        info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+        return Decision(plan.actions if plan is not None else [], target, info)
 
     # -- deciding -----------------------------------------------------------------------------------------------
     def _narrow(self, belief: Belief) -> None:
