@@ -133,3 +133,22 @@ def test_the_question_after_a_wrong_hand_over_is_weighed_again(world):
     first, nxt = lengths(6.0, 6.0)
     v = evaluate(b, first, nxt, budget=34)
     assert v.choice == TYPE
+
+
+def test_listener_belief_descriptions_match_their_extensions(world):
+    from symbolic_fiser.agents.asking.belief import listener_belief
+    from symbolic_fiser.language.listener import listen
+    from symbolic_fiser.language.semantics import literal_objects
+    from symbolic_fiser.language.utterance import Utterance
+    rewards = {"book#0": 1.0, "book#1": 1.0, "apple#0": 0.5}
+    result = listen("Hand me that.", world, [(1.0, rewards)], speakers="per-goal")
+    assert result.space is not None and len(result.space) == len(result.meaning_weights)
+    b = listener_belief(result, world)
+    assert b is not None and b.weights.sum() == pytest.approx(1.0)
+    for m, row in zip(b.table.meanings, b.table.extension):
+        held = {n for n, x in zip(b.table.names, row) if x}
+        assert held == set(literal_objects(Utterance.from_dict(m), world)) & set(b.table.names)
+    # the answers are the benchmark's for each description
+    q = TYPE
+    for i, m in enumerate(b.table.meanings):
+        assert b.table.texts[q][b.table.codes[q][i]] == clean(answer(q, m, world))

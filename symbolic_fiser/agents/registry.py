@@ -15,6 +15,8 @@ from typing import Any, Callable
 
 #: The agent `run`, `demo` and `explain` use unless told otherwise: the product's default.
 DEFAULT_AGENT = "fiser"
+#: The agent the game (`eval --game`, `play`) uses unless told otherwise: the asking robot (agents/ask.py).
+DEFAULT_GAME_AGENT = "fiser-ask"
 
 
 @dataclass
