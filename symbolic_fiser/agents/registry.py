@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 #: The agent `run`, `demo` and `explain` use unless told otherwise: the product's default.
 DEFAULT_AGENT = "fiser"
-#: The agent the game (`eval --game`, `play`) uses unless told otherwise: the asking robot (agents/ask.py).
+#: The agent `eval --game` and `play` use unless told otherwise: the asking robot (agents/ask.py).
 DEFAULT_GAME_AGENT = "fiser-ask"
 
 
