@@ -99,3 +99,15 @@ def test_one_shot_act_is_the_first_hand_over():
     path = next(f for f in dev_files() if f.name == "task-bring_me-2-0-2.json")
     d = get("fiser-ask").act(load_episode(path).observation)
     assert d.actions == ["move to bed", "pick up notebook 0", "move to human", "give notebook 0 to human"]
+
+
+@needs_dev
+def test_objects_seen_later_join_the_belief():
+    # the meant wreath lies in a closed package on the floor, where the robot starts: the opening's look does not
+    # show it; after the robot has moved, the look does, and the robot hears the sentence again with it
+    from symbolic_fiser.game.play import play as play_game
+    path = next(f for f in dev_files() if f.name == "task-bring_me-57-10007-3.json")
+    agent = get("fiser-ask")
+    dialogue = play_game(agent, GameEnv(path, fully=True, step_limit=40))
+    assert agent.refreshed > 0
+    assert dialogue.success and dialogue.turns[-1].action == "give wreath to human"

@@ -15,27 +15,21 @@ domain's data.
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import replace
 
 import numpy as np
 
 from ..actions.robot import HUMAN, ROBOT_START, Simulator
 from ..game import texts
+from ..game.play import Move
 from ..game.answers import is_question
+from ..game.reader import TextError, TextReader
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
 from .asking.value import DEPTH, INF, REWARD, evaluate
 from .fiser import FiserAgent
 from .registry import Decision, register
-
-try:  # the game's player loop defines the move (symbolic_fiser.game.play)
-    from ..game.play import Move
-except ImportError:  # pragma: no cover - until the game's play module is in this branch
-    @dataclass
-    class Move:
-        action: str
-        why: dict | None = None
 
 #: the benchmark's own evaluation plays 40 steps
 STEP_LIMIT = 40
@@ -59,14 +53,16 @@ class AskingAgent:
 
     # -- the step-wise protocol ---------------------------------------------------------------------------------
     def begin(self, opening: str, look: str, inv: str) -> None:
-        from ..game.reader import TextReader
         reader = TextReader(getattr(self.listener, "_domain", None))
         reader.read_opening(opening)
         reader.read_look(look)
+        reader.read_inventory(inv)
         self.start(reader.observation())
+        self.reader = reader
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
+        self.reader: TextReader | None = None  # `begin` keeps its reader: later looks may show more
         self.observation = observation
         world = observation.world
         result, _ = self.listener.hear(observation)
@@ -78,6 +74,7 @@ class AskingAgent:
         self.queue: list[str] = []
         self.target: str | None = None
         self.done = False
+        self.refreshed = 0
         self.listen_ms = round((time.perf_counter() - t0) * 1000, 2)
 
     def next_action(self) -> Move:
@@ -88,6 +85,8 @@ class AskingAgent:
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
         self.moves += 1
         self.done = done
+        if self.reader is not None and not done:
+            self._read(action, ob, look, inv)
         if is_question(action):
             self._narrow(self.belief.hear(action, ob))
             return
@@ -118,6 +117,37 @@ class AskingAgent:
         plan = plan_for(observation.world, target, ROBOT_START) if target is not None else None
         info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
         return Decision(plan.actions if plan is not None else [], target, info)
+
+    def _read(self, action: str, ob: str, look: str, inv: str) -> None:
+        """Read the step's texts; when they show objects the robot had not seen (fully observable, the contents
+        of a closed receptacle where the robot stood at the start are printed once it stands elsewhere), hear
+        the sentence again on the world with them and apply again what was heard and handed over."""
+        try:
+            self.reader.read_result(action, ob)
+            self.reader.read_look(look)
+            self.reader.read_inventory(inv)
+            seen = self.reader.observation(self.observation.episode_id).world
+        except TextError:
+            return
+        known = self.observation.world
+        new = [seen[n] for n in seen.objects if n not in known]
+        new = [o for o in new if o.container is not None and (o.container in known or o.container in seen)]
+        if not new:
+            return
+        self.observation = replace(self.observation, world=known.with_objects(new))
+        self.state = replace(self.state, world=self.state.world.with_objects(new))
+        result, _ = self.listener.hear(self.observation)
+        belief = listener_belief(result, self.observation.world)
+        old = self.belief
+        if belief is None:
+            belief = fallback_belief(self.observation.world, self.readings, old.heard, old.wrong)
+        else:
+            for q, a in old.heard:
+                belief = belief.hear(q, a)
+            for o in old.wrong:
+                belief = belief.handed_wrong(o)
+        self._narrow(belief)
+        self.refreshed = len(new)
 
     # -- deciding -----------------------------------------------------------------------------------------------
     def _narrow(self, belief: Belief) -> None:
