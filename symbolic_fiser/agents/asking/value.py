@@ -53,8 +53,8 @@ def act_values(W: np.ndarray, E: np.ndarray, first_len: np.ndarray, next_len: np
         ok = np.isfinite(lens)[None, :] & (mass > TOL) & alive[:, None]
         ok &= (used[:, None] + np.where(np.isfinite(lens), lens, 0)[None, :]) <= budget[:, None]
         score = np.where(ok, mass / np.where(np.isfinite(lens) & (lens > 0), lens, 1.0)[None, :], -1.0)
-        score = snap(score)  # near-equal ratios are ties: the first object (the table's world order) wins
-        pick = score.argmax(axis=1)
+        # ratios within `ranking.TOL` of the row's best are ties: the first object (the table's world order)
+        pick = (score >= score.max(axis=1, keepdims=True) - TOL).argmax(axis=1)
         has = ok[np.arange(B), pick]
         if k == 0:
             firsts = np.where(has, pick, -1)
@@ -79,7 +79,9 @@ def act_values(W: np.ndarray, E: np.ndarray, first_len: np.ndarray, next_len: np
 
 @dataclass
 class Node:
-    weights: np.ndarray
+    """A belief of the search: the root's meanings in `support` (the root's weights there, renormalised)."""
+
+    support: np.ndarray  # bool (M,)
     budget: int
     depth: int
     children: dict = field(default_factory=dict)  # question -> [(P(a), answer key, node)]
@@ -100,61 +102,79 @@ class Valuation:
         return max([self.act, *self.questions.values()])
 
 
-def informative(table, weights: np.ndarray, question: str) -> list[tuple[float, int]]:
-    """(P(a), code) of each answer with mass, if at least two answers have mass; else []."""
-    codes = table.codes[question]
-    p = np.bincount(codes, weights=weights, minlength=len(table.texts[question]))
-    answers = [(float(p[c]), int(c)) for c in np.flatnonzero(p > TOL)]
-    return answers if len(answers) > 1 else []
+def answer_mass(table, weights: np.ndarray) -> dict[str, list[tuple[float, int]]]:
+    """Per question, (P(a), code) of each answer with mass under `weights` (normalised), for the questions with
+    at least two such answers (the others teach nothing)."""
+    offsets, flat = _coded(table)
+    w = weights / weights.sum()
+    p = np.bincount(flat, weights=np.tile(w, len(table.questions)), minlength=offsets[-1])
+    out = {}
+    for k, q in enumerate(table.questions):
+        lo = offsets[k]
+        codes = np.flatnonzero(p[lo:offsets[k + 1]] > TOL)
+        if len(codes) > 1:
+            out[q] = [(float(p[lo + c]), int(c)) for c in codes]
+    return out
+
+
+def _coded(table):
+    """The table's answer codes of every question in one array (question k's codes shifted by offsets[k])."""
+    cached = getattr(table, "_coded", None)
+    if cached is None:
+        sizes = [len(table.texts[q]) for q in table.questions]
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        flat = np.concatenate([table.codes[q] + offsets[k] for k, q in enumerate(table.questions)]) \
+            if table.questions else np.zeros(0, dtype=np.int64)
+        cached = (offsets, flat)
+        table._coded = cached
+    return cached
 
 
 def evaluate(belief, first_len: np.ndarray, next_len: np.ndarray, budget: int, depth: int = DEPTH,
-             questions=None, reward: float = REWARD) -> Valuation:
+             reward: float = REWARD) -> Valuation:
     """Value acting now and every askable question (each answer followed by acting or asking again, down to
     `depth` questions), and choose: the question with the highest expected score if it beats acting now (by
-    more than `ranking.TOL`), else act."""
+    more than `ranking.TOL` on the probability scale), else act. Beliefs reached by different questions and
+    answers with the same meanings left are one node."""
     table = belief.table
-    qs = list(questions if questions is not None else table.questions)
-    root = Node(np.asarray(belief.weights, dtype=np.float64), budget, depth)
+    w0 = np.asarray(belief.weights, dtype=np.float64)
+    root = Node(w0 > 0, budget, depth)
     nodes = [root]
+    memo: dict[tuple, Node] = {}
     frontier = [root]
-    uninformative: list[str] = []
     while frontier:
         nxt = []
         for n in frontier:
             if n.depth <= 0 or n.budget <= 1:
                 continue
-            for q in qs:
-                ans = informative(table, n.weights, q)
-                if not ans:
-                    if n is root:
-                        uninformative.append(q)
-                    continue
-                kids = []
+            w = np.where(n.support, w0, 0.0)
+            for q, ans in answer_mass(table, w).items():
                 codes = table.codes[q]
+                kids = []
                 for p, c in ans:
-                    child = Node(np.where(codes == c, n.weights, 0.0) / p, n.budget - 1, n.depth - 1)
+                    support = n.support & (codes == c)
+                    key = (support.tobytes(), n.depth - 1)
+                    child = memo.get(key)
+                    if child is None:
+                        child = memo[key] = Node(support, n.budget - 1, n.depth - 1)
+                        nodes.append(child)
+                        nxt.append(child)
                     kids.append((p, table.texts[q][c], child))
-                    nodes.append(child)
-                    nxt.append(child)
                 n.children[q] = kids
         frontier = nxt
-    W = np.stack([n.weights for n in nodes])
+    W = np.where(np.stack([n.support for n in nodes]), w0[None, :], 0.0)
     budgets = np.array([n.budget for n in nodes], dtype=np.float64)
     acts, firsts = act_values(W, table.extension, first_len, next_len, budgets, reward)
     value = {}
-    qvalue: dict[int, dict[str, float]] = {}
-    for i in range(len(nodes) - 1, -1, -1):  # children come after their parent
+    for i in range(len(nodes) - 1, -1, -1):  # a node's children come after it
         n = nodes[i]
         best = acts[i]
-        qv = {}
         for q, kids in n.children.items():
-            v = -question_cost(q) + sum(p * value[id(child)] for p, _, child in kids)
-            qv[q] = v
-            best = max(best, v)
+            best = max(best, -question_cost(q) + sum(p * value[id(child)] for p, _, child in kids))
         value[id(n)] = best
-        qvalue[id(n)] = qv
-    qv = qvalue[id(root)]
+    qv = {q: -question_cost(q) + sum(p * value[id(child)] for p, _, child in kids)
+          for q, kids in root.children.items()}
+    uninformative = [q for q in table.questions if q not in qv]
     act = float(acts[0])
     choice = None
     if qv:
