@@ -111,3 +111,19 @@ def test_objects_seen_later_join_the_belief():
     dialogue = play_game(agent, GameEnv(path, fully=True, step_limit=40))
     assert agent.refreshed > 0
     assert dialogue.success and dialogue.turns[-1].action == "give wreath to human"
+
+
+def test_looks_before_giving_up_when_the_sentence_names_an_unseen_receptacle():
+    # a generated episode (seed 9191, episode 4586): "Hand me the thing in the small green package (package 0)",
+    # a closed package on the floor where the robot starts, whose contents the opening's look does not show;
+    # nothing it has seen fits, so it moves (the look then shows the floor's receptacles) and hands over
+    from symbolic_fiser.game.play import play as play_game
+    from symbolic_fiser.generation.pipeline import Generator, generate_episode
+    raw = generate_episode(Generator.load(), 9191, 4586)
+    assert "package (package 0)" in raw["task_description"]
+    dialogue = play_game(get("fiser-ask"), GameEnv(None, fully=True, step_limit=40, raw=raw))
+    assert dialogue.turns[0].action == "move to human" and dialogue.turns[0].why["chose"] == "look"
+    assert dialogue.success and dialogue.turns[-1].action == "give hardback 0 to human"
+    # partially observable the look shows only where the robot stands: no such move, it stops
+    dialogue = play_game(get("fiser-ask"), GameEnv(None, fully=False, step_limit=40, raw=raw))
+    assert [t.action for t in dialogue.turns] == ["stop"]

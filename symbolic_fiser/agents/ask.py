@@ -59,10 +59,12 @@ class AskingAgent:
         reader.read_inventory(inv)
         self.start(reader.observation())
         self.reader = reader
+        self.fully = "Human is currently holding " in " ".join(look.split())  # only the full look says so
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
         self.reader: TextReader | None = None  # `begin` keeps its reader: later looks may show more
+        self.fully = False
         self.observation = observation
         world = observation.world
         result, _ = self.listener.hear(observation)
@@ -117,6 +119,15 @@ class AskingAgent:
         plan = plan_for(observation.world, target, ROBOT_START) if target is not None else None
         info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
         return Decision(plan.actions if plan is not None else [], target, info)
+
+    def _hidden_here(self) -> list[str]:
+        """Fully observable, the receptacles at the robot's own location that the look left unseen (closed ones:
+        the benchmark prints the robot's place the partial way); standing elsewhere shows them."""
+        r = self.reader
+        if r is None or not self.fully or self.state.robot_at in (None, HUMAN):
+            return []
+        seen = r.observation(self.observation.episode_id).world
+        return sorted(n for n in r.unseen if n in seen and seen[n].container == self.state.robot_at)
 
     def _read(self, action: str, ob: str, look: str, inv: str) -> None:
         """Read the step's texts; when they show objects the robot had not seen (fully observable, the contents
@@ -193,6 +204,9 @@ class AskingAgent:
             return Move(v.choice, dict(why, chose="ask"))
         if v.first < 0:
             why["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+            hidden = self._hidden_here()
+            if hidden:  # nothing worth trying among what it has seen: first look at what it has not
+                return Move(f"move to {HUMAN}", dict(why, chose="look", unseen=hidden))
             return Move("stop", dict(why, chose="stop"))
         target = names[v.first]
         plan = plan_for(self.state.world, target, self.state.robot_at, self.state.holding)

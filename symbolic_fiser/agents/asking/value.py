@@ -138,6 +138,8 @@ def evaluate(belief, first_len: np.ndarray, next_len: np.ndarray, budget: int, d
     answers with the same meanings left are one node."""
     table = belief.table
     w0 = np.asarray(belief.weights, dtype=np.float64)
+    if not w0.sum() > 0:  # nothing held possible: nothing to hand over, nothing to learn
+        return Valuation(0.0, -1, {}, list(table.questions), None)
     root = Node(w0 > 0, budget, depth)
     nodes = [root]
     memo: dict[tuple, Node] = {}
