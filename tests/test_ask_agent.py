@@ -124,6 +124,8 @@ def test_looks_before_giving_up_when_the_sentence_names_an_unseen_receptacle():
     dialogue = play_game(get("fiser-ask"), GameEnv(None, fully=True, step_limit=40, raw=raw))
     assert dialogue.turns[0].action == "move to human" and dialogue.turns[0].why["chose"] == "look"
     assert dialogue.success and dialogue.turns[-1].action == "give hardback 0 to human"
-    # partially observable the look shows only where the robot stands: no such move, it stops
+    # partially observable the robot searches (fiser-explore's rule): the closed package where it stands is the
+    # likeliest place of a meant thing it has not seen, so it opens it first
     dialogue = play_game(get("fiser-ask"), GameEnv(None, fully=False, step_limit=40, raw=raw))
-    assert [t.action for t in dialogue.turns] == ["stop"]
+    assert [t.action for t in dialogue.turns] == ["open package 0", "pick up hardback 0 from package 0",
+                                                  "move to human", "give hardback 0 to human"]

@@ -6,7 +6,8 @@ start, after each answer, after each wrong hand-over) the robot weighs acting no
 expected score (`asking.value.evaluate`): it asks the best question while that beats acting now, else hands
 over the first object of the best order (the plan's actions, one per step), or stops when nothing is worth a
 step. Each answer and each wrong hand-over narrows the belief. It reads only the texts it is given and the
-domain's data.
+domain's data. In the partially observable game (the opening look shows only where the robot stands) it plays
+`fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py; no questions there yet).
 
 * `fiser-ask`: the rule above (questions weighed `value.DEPTH` deep).
 * `fiser-ask-never`: the same robot that never asks: it hands over in the best order and tries again after a
@@ -37,6 +38,11 @@ STEP_LIMIT = 40
 NOT_DONE = (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE)
 
 
+def _full_look(look: str) -> bool:
+    """Whether a look is the fully observable one: only it says what the human holds from afar."""
+    return "Human is currently holding " in " ".join(look.split())
+
+
 class AskingAgent:
     """The asking robot. `start(observation)` is `begin` for a robot given its `Observation` directly (the
     texts' reading is the only difference)."""
@@ -50,16 +56,27 @@ class AskingAgent:
         self.step_limit = step_limit
         self.listener = FiserAgent(domain=domain, **plan_config)
         self.sim = Simulator()
+        self.searcher = None  # the partially observable game's search (`fiser-explore`), made in `begin`
 
     # -- the step-wise protocol ---------------------------------------------------------------------------------
     def begin(self, opening: str, look: str, inv: str) -> None:
+        self.searcher = None
+        if not _full_look(look):
+            # Partially observable: the robot must look for what it cannot see. It plays `fiser-explore`'s
+            # search over the scene belief (docs/game.md, "Where to look"); questions are not among its
+            # options yet.
+            from .fiser_explore import FiserExploreAgent
+            self.searcher = FiserExploreAgent(domain=getattr(self.listener, "_domain", None),
+                                              step_limit=self.step_limit)
+            self.searcher.begin(opening, look, inv)
+            return
         reader = TextReader(getattr(self.listener, "_domain", None))
         reader.read_opening(opening)
         reader.read_look(look)
         reader.read_inventory(inv)
         self.start(reader.observation())
         self.reader = reader
-        self.fully = "Human is currently holding " in " ".join(look.split())  # only the full look says so
+        self.fully = True
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
@@ -80,11 +97,16 @@ class AskingAgent:
         self.listen_ms = round((time.perf_counter() - t0) * 1000, 2)
 
     def next_action(self) -> Move:
+        if self.searcher is not None:
+            return self.searcher.next_action()
         if self.queue:
             return Move(self.queue[0], None)
         return self._decide()
 
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
+        if self.searcher is not None:
+            self.searcher.observe(action, ob, reward, done, look, inv)
+            return
         self.moves += 1
         self.done = done
         if self.reader is not None and not done:
