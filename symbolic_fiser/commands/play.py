@@ -43,21 +43,54 @@ def _task_lines(opening: str) -> list[str]:
     return lines
 
 
+#: keys of a Move's why that `play` does not print (timings differ from run to run; the JSON keeps them)
+_NOT_SHOWN = ("ms",)
+
+
+def _meaning_text(m: dict) -> str:
+    return "{" + ", ".join(f"{k}={v}" for k, v in m.items()) + "}"
+
+
+def _option_text(o: dict) -> str:
+    """A search option of `fiser-explore`: what it would do, its chance and its cost in steps."""
+    return f"{o.get('kind')} {o.get('what')} (p {o.get('p', 0):.3g}, {o.get('cost')} steps)"
+
+
+def _belief_text(b) -> str:
+    """The belief a Move reports: the top meanings (`fiser-ask`), or the scene belief's digest (`fiser-explore`)."""
+    if isinstance(b, list):
+        return "; ".join(f"{r['p']:.3f} {_meaning_text(r['meaning'])}" for r in b[:3])
+    if isinstance(b, dict) and "known" in b:
+        known = ", ".join(f"{r['object']} {r['p']:.3g}" for r in b.get("known", [])[:3]) or "none"
+        where = ", ".join(f"{r['location']} {r['p']:.3g}" for r in b.get("unseen_at", [])[:3]) or "none"
+        return (f"{b.get('worlds')} worlds; P(meant) of known things: {known}; "
+                f"P(an unseen meant thing is at): {where}")
+    return json.dumps(b, separators=(",", ":"))
+
+
 def _why_text(why: dict) -> str:
-    """A Move's why, short: a one-shot plan as its target and actions; anything else as key=value pairs."""
+    """A Move's why, short: a one-shot plan as its target and actions; a question's expected score against acting
+    now; the belief and search options in words; anything else as key=value pairs."""
     if why.get("one_shot"):
         plan = why.get("plan") or []
         return (f"one-shot plan for {why.get('target')}: " + ", ".join(plan) if plan
                 else f"one-shot: no plan ({why.get('target')})")
     parts = []
-    why = dict(why)
+    why = {k: v for k, v in why.items() if k not in _NOT_SHOWN}
     if "act" in why and isinstance(why.get("questions"), dict):  # a question's expected score against acting now
-        qs = sorted(why.pop("questions").items(), key=lambda kv: -kv[1])
+        qs = sorted(why.pop("questions").items(), key=lambda kv: (-kv[1], kv[0]))
         act = why.pop("act")
         parts.append(f"expected score acting now {act:.3g}")
         if qs:
             parts.append("asking " + "; ".join(f"'{q}' {v:.3g}" for q, v in qs[:3])
                          + (f" (+{len(qs) - 3} more)" if len(qs) > 3 else ""))
+    if isinstance(why.get("option"), dict):
+        parts.append("chose " + _option_text(why.pop("option")))
+        others = why.pop("others", None) or []
+        if others:
+            parts.append("over " + "; ".join(_option_text(o) for o in others[:2]))
+    if "belief" in why:
+        parts.append("belief: " + _belief_text(why.pop("belief")))
     for k, v in why.items():
         if isinstance(v, float):
             v = f"{v:.3g}"
