@@ -242,8 +242,9 @@ class AskingAgent:
                                         plan_length=len(plan.actions)))
 
 
-@register("fiser-ask", description="the asking robot of the game: the fiser posterior over meanings; asks the "
-          "question whose expected score beats acting now, hands over in the best order, retries")
+@register("fiser-ask", description="the game's default agent, the asking robot: the fiser posterior over meanings; "
+          "asks the question whose expected score beats acting now, hands over in the best order, retries; "
+          "partially observable, fiser-explore's search")
 class FiserAskAgent(AskingAgent):
     name = "fiser-ask"
 
