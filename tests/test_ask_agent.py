@@ -127,3 +127,19 @@ def test_looks_before_giving_up_when_the_sentence_names_an_unseen_receptacle():
     # partially observable the look shows only where the robot stands: no such move, it stops
     dialogue = play_game(get("fiser-ask"), GameEnv(None, fully=False, step_limit=40, raw=raw))
     assert [t.action for t in dialogue.turns] == ["stop"]
+
+
+def test_falls_back_when_every_meaning_held_possible_is_out_of_reach():
+    # a generated episode (seed 9393, episode 1200): "Bring me that." The listener holds the open box likely, then
+    # what lies in it, then the notebooks; the box goes first (with its contents, out of reach in the human's
+    # hands), then notebook 0; the meant notebook 1 (not dusty) is no meaning the listener held possible. With
+    # nothing left in reach it falls back to every meaning of the scene, asks, and hands over notebook 1.
+    from symbolic_fiser.game.play import play as play_game
+    from symbolic_fiser.generation.pipeline import Generator, generate_episode
+    raw = generate_episode(Generator.load(), 9393, 1200)
+    agent = get("fiser-ask")
+    dialogue = play_game(agent, GameEnv(None, fully=True, step_limit=40, raw=raw))
+    gives = [t.action for t in dialogue.turns if t.action.startswith("give ")]
+    assert gives[:2] == ["give box 1 to human", "give notebook 0 to human"]
+    assert dialogue.success and gives[-1] == "give notebook 1 to human"
+    assert agent.belief.fallback and dialogue.questions >= 1

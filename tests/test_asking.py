@@ -152,3 +152,44 @@ def test_listener_belief_descriptions_match_their_extensions(world):
     q = TYPE
     for i, m in enumerate(b.table.meanings):
         assert b.table.texts[q][b.table.codes[q][i]] == clean(answer(q, m, world))
+
+
+def test_fallback_meanings_fit_the_sentence_through_the_taxonomy(world):
+    from symbolic_fiser.agents.asking.belief import fallback_table
+    table = fallback_table(world, [{"class": "TOOL", "inside": "cabinet"}])
+    meanings = table.meanings
+    assert {"type": "lamp"} in meanings and {"inside": "cabinet", "type": "knife"} in meanings
+    assert {"class": "TOOL"} not in meanings  # the sponge on the countertop is a tool too
+    assert not any(m.get("type") == "carrot" for m in meanings)
+    assert set(table.names) == {"lamp#0", "knife#0"}
+
+
+def test_one_meaning_rows_are_valued_as_the_greedy_order_values_them():
+    from symbolic_fiser.agents.asking.value import _act_dense
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        M, N = 6, 5
+        E = rng.random((M, N)) < 0.4
+        W = np.where(rng.random((12, M)) < 0.3, rng.random((12, M)), 0.0)
+        W[:6] = 0.0
+        W[np.arange(6), rng.integers(0, M, 6)] = 0.7  # six rows of one meaning
+        first = rng.integers(3, 8, N).astype(float)
+        first[rng.random(N) < 0.2] = np.inf
+        nxt = rng.integers(3, 6, N).astype(float)
+        budget = rng.integers(2, 12, 12).astype(float)
+        v, f = act_values(W, E, first, nxt, budget)
+        vd, fd = _act_dense(W, E, first, nxt, budget, 100.0)
+        assert np.allclose(v, vd) and (f == fd).all()
+
+
+def test_a_broad_belief_is_searched_one_question_deep(world, monkeypatch):
+    import symbolic_fiser.agents.asking.value as V
+    keys = ["apple", "carrot", "lamp", "sponge", "knife", "tray", "book", "book-in-box"]
+    b = belief(world, {k: 1.0 for k in keys})
+    first, nxt = lengths(6.0, 6.0)
+    deep = evaluate(b, first, nxt, budget=40)
+    monkeypatch.setattr(V, "MAX_NODES", 2)
+    shallow = evaluate(b, first, nxt, budget=40)
+    assert shallow.choice == deep.choice == TYPE
+    assert set(shallow.questions) == set(deep.questions)
+    assert all(shallow.questions[q] <= deep.questions[q] + 1e-9 for q in deep.questions)

@@ -187,6 +187,12 @@ class AskingAgent:
         return (np.array([first.get(n, INF) for n in names], dtype=np.float64),
                 np.array([nxt.get(n, INF) for n in names], dtype=np.float64))
 
+    def _reachable_mass(self) -> float:
+        """P(some object of A(m) can still be handed over): the belief's mass on meanings with a planned object."""
+        first, _ = self.lengths()
+        ok = self.belief.table.extension[:, np.isfinite(first)].any(axis=1)
+        return float(self.belief.weights[ok].sum())
+
     def valuation(self):
         first, nxt = self.lengths()
         budget = self.step_limit - self.moves
@@ -194,6 +200,10 @@ class AskingAgent:
 
     def _decide(self) -> Move:
         t0 = time.perf_counter()
+        if not self.belief.fallback and not self._reachable_mass() > 0:
+            # every meaning still held possible is out of reach (handed over inside a receptacle): every meaning
+            b = self.belief
+            self.belief = fallback_belief(self.observation.world, self.readings, b.heard, b.wrong)
         v = self.valuation()
         names = self.belief.table.names
         why = {"act": round(v.act, 3), "questions": {q: round(x, 3) for q, x in sorted(v.questions.items())},

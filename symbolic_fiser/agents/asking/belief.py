@@ -144,18 +144,22 @@ def listener_belief(result, world: World, min_share: float = 0.0) -> Belief | No
 
 def fallback_table(world: World, readings: Sequence[Mapping[str, object]]) -> MeaningTable:
     """Every meaning of the scene (no location in its extension) that one of the sentence's `readings` (each a
-    {attr: value} dict; {} for "that") literally fits: the reading's constraints are among the meaning's."""
+    {attr: value} dict; {} for "that") literally fits: every object the meaning holds is one the reading is true
+    of (A(m) ⊆ A(u), so a type fits the class word above it)."""
+    from ...language.semantics import literal_objects
+    from ...language.utterance import Utterance
     space = MeaningSpace(world)
-    fx = space.features
-    ok = np.zeros(len(space), dtype=bool)
+    fits = np.zeros(len(space.names), dtype=bool)
+    index = {n: j for j, n in enumerate(space.names)}
     for r in readings:
-        ids = fx.row_of(r)
-        if ids is None:
+        try:
+            fits[[index[n] for n in literal_objects(Utterance.from_dict(dict(r)), world) if n in index]] = True
+        except (ValueError, KeyError):
             continue
-        ok |= np.isin(space.rows, ids).sum(axis=1) == len(ids)
-    ok &= ~space.touches_location & space.extension.any(axis=1)
+    ext = space.extension
+    ok = ext.any(axis=1) & ~(ext & ~fits[None, :]).any(axis=1) & ~space.touches_location
     rows = np.flatnonzero(ok)
-    ext = space.extension[rows]
+    ext = ext[rows]
     cols = np.flatnonzero(ext.any(axis=0))
     return MeaningTable(tuple(space.names[j] for j in cols), ext[:, cols],
                         [space.attributes(int(i)) for i in rows], world)

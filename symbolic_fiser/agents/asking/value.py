@@ -28,6 +28,10 @@ from ...ranking import TOL, snap
 REWARD = 100.0
 #: questions asked in a row before acting, in the valuation (the robot re-decides after each answer)
 DEPTH = 2
+#: the search's size: a level of questions is not expanded when it would bring the beliefs holding more than one
+#: meaning past this many (no belief of the choice set came near: at most 51 at the start; only the broad
+#: fallback belief, thousands of meanings, is cut to one question)
+MAX_NODES = 1000
 INF = float("inf")
 
 
@@ -35,8 +39,31 @@ def act_values(W: np.ndarray, E: np.ndarray, first_len: np.ndarray, next_len: np
                budget: np.ndarray, reward: float = REWARD) -> tuple[np.ndarray, np.ndarray]:
     """Expected score of handing over now, per belief row: `W` (B × M weights, any scale), `E` (M × N: o ∈ A(m)),
     plan lengths per object of the first try (`first_len`) and of the later ones (`next_len`; inf: no plan),
-    the steps left per row (`budget`). Returns (values (B,), the first object per row (B,), −1 for "stop")."""
+    the steps left per row (`budget`). Returns (values (B,), the first object per row (B,), −1 for "stop").
+    A row with one meaning is valued directly (its shortest hand-over: what the greedy order gives)."""
     W = np.asarray(W, dtype=np.float64)
+    B = W.shape[0]
+    budget = np.asarray(budget, dtype=np.float64).reshape(-1) * np.ones(B)
+    held = W > 0
+    one = held.sum(axis=1) == 1
+    U, first = np.zeros(B), np.full(B, -1)
+    if one.any():
+        m = held[one].argmax(axis=1)
+        lens = np.where(np.asarray(E, dtype=bool)[m], first_len[None, :], INF)  # rows × N
+        lens = np.where(lens <= budget[one][:, None], lens, INF)
+        best = lens.argmin(axis=1)  # the shortest: the first object among equals
+        ell = lens[np.arange(len(m)), best]
+        go = np.isfinite(ell) & (reward - np.where(np.isfinite(ell), ell, 0) > TOL * reward)
+        U[one] = np.where(go, reward - np.where(go, ell, 0), 0.0)
+        first[one] = np.where(go, best, -1)
+    rest = ~one
+    if rest.any():
+        U[rest], first[rest] = _act_dense(W[rest], E, first_len, next_len, budget[rest], reward)
+    return U, first
+
+
+def _act_dense(W, E, first_len, next_len, budget, reward):
+    """`act_values` by the greedy order on every row at once (rows × meanings × objects)."""
     B, M = W.shape
     total = W.sum(axis=1)
     live = total > 0
@@ -103,11 +130,14 @@ class Valuation:
 
 
 def answer_mass(table, weights: np.ndarray) -> dict[str, list[tuple[float, int]]]:
-    """Per question, (P(a), code) of each answer with mass under `weights` (normalised), for the questions with
+    """Per question, (P(a), code) of each answer with mass under `weights` (any scale), for the questions with
     at least two such answers (the others teach nothing)."""
-    offsets, flat = _coded(table)
-    w = weights / weights.sum()
-    p = np.bincount(flat, weights=np.tile(w, len(table.questions)), minlength=offsets[-1])
+    idx = np.flatnonzero(weights > 0)
+    if len(idx) < 2:
+        return {}
+    offsets, coded = _coded(table)
+    w = weights[idx] / weights[idx].sum()
+    p = np.bincount(coded[:, idx].ravel(), weights=np.tile(w, len(table.questions)), minlength=offsets[-1])
     out = {}
     for k, q in enumerate(table.questions):
         lo = offsets[k]
@@ -118,14 +148,14 @@ def answer_mass(table, weights: np.ndarray) -> dict[str, list[tuple[float, int]]
 
 
 def _coded(table):
-    """The table's answer codes of every question in one array (question k's codes shifted by offsets[k])."""
+    """The table's answer codes, questions × meanings, question k's shifted by offsets[k] (one bincount)."""
     cached = getattr(table, "_coded", None)
     if cached is None:
         sizes = [len(table.texts[q]) for q in table.questions]
         offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-        flat = np.concatenate([table.codes[q] + offsets[k] for k, q in enumerate(table.questions)]) \
-            if table.questions else np.zeros(0, dtype=np.int64)
-        cached = (offsets, flat)
+        coded = np.stack([table.codes[q] + offsets[k] for k, q in enumerate(table.questions)]) \
+            if table.questions else np.zeros((0, len(table)), dtype=np.int64)
+        cached = (offsets, coded)
         table._coded = cached
     return cached
 
@@ -144,10 +174,13 @@ def evaluate(belief, first_len: np.ndarray, next_len: np.ndarray, budget: int, d
     nodes = [root]
     memo: dict[tuple, Node] = {}
     frontier = [root]
+    many = 0  # beliefs of the search holding more than one meaning
     while frontier:
         nxt = []
+        before = (len(nodes), dict(memo), many)
+        cut = False
         for n in frontier:
-            if n.depth <= 0 or n.budget <= 1:
+            if cut or n.depth <= 0 or n.budget <= 1:
                 continue
             w = np.where(n.support, w0, 0.0)
             for q, ans in answer_mass(table, w).items():
@@ -161,8 +194,17 @@ def evaluate(belief, first_len: np.ndarray, next_len: np.ndarray, budget: int, d
                         child = memo[key] = Node(support, n.budget - 1, n.depth - 1)
                         nodes.append(child)
                         nxt.append(child)
+                        many += int(support.sum()) > 1
                     kids.append((p, table.texts[q][c], child))
                 n.children[q] = kids
+            if many > MAX_NODES and n is not root:
+                cut = True
+        if cut:  # too many beliefs: the frontier's beliefs act instead of asking again
+            del nodes[before[0]:]
+            memo, many = before[1], before[2]
+            for n in frontier:
+                n.children = {}
+            break
         frontier = nxt
     W = np.where(np.stack([n.support for n in nodes]), w0[None, :], 0.0)
     budgets = np.array([n.budget for n in nodes], dtype=np.float64)
