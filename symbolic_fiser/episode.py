@@ -84,17 +84,21 @@ class Episode:
         return self.observation.episode_id
 
 
-def load_episode(path: str | os.PathLike) -> Episode:
-    """Read one v2 episode file. Raises EpisodeError naming the file and the field."""
+def read_episode_json(path: str | os.PathLike) -> Any:
+    """The parsed JSON of an episode file. Raises EpisodeError naming the file when it cannot be read or parsed."""
     path = Path(path)
     try:
         with open(path, "rb") as fh:
-            raw = json.loads(fh.read())
+            return json.loads(fh.read())
     except OSError as e:
         raise EpisodeError(path, "<file>", f"cannot read: {e.strerror or e}") from None
     except (json.JSONDecodeError, UnicodeDecodeError) as e:
         raise EpisodeError(path, "<json>", f"not valid JSON: {e}") from None
-    return episode_from_dict(raw, path=path)
+
+
+def load_episode(path: str | os.PathLike) -> Episode:
+    """Read one v2 episode file. Raises EpisodeError naming the file and the field."""
+    return episode_from_dict(read_episode_json(path), path=Path(path))
 
 
 def episode_from_dict(raw: Any, path: str | os.PathLike | None = None, episode_id: str | None = None) -> Episode:

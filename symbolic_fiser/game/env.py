@@ -21,13 +21,12 @@ is inside it. A robot must not read it (docs/game.md).
 from __future__ import annotations
 
 import copy
-import json
 import os
 from bisect import insort
 from collections import Counter
 from pathlib import Path
 
-from ..episode import episode_from_dict, EpisodeError
+from ..episode import EpisodeError, episode_from_dict, read_episode_json
 from . import texts as T
 from .answers import answer
 
@@ -48,13 +47,7 @@ class GameEnv:
         if raw is None:
             if path is None:
                 raise ValueError("GameEnv needs an episode file (or raw=, its parsed JSON)")
-            try:
-                with open(path, "rb") as fh:
-                    raw = json.loads(fh.read())
-            except OSError as e:
-                raise EpisodeError(path, "<file>", f"cannot read: {e.strerror or e}") from None
-            except (json.JSONDecodeError, UnicodeDecodeError) as e:
-                raise EpisodeError(path, "<json>", f"not valid JSON: {e}") from None
+            raw = read_episode_json(path)
         episode = episode_from_dict(raw, path=path)
         self.path = str(path) if path is not None else episode.id
         self.episode_id = episode.id
@@ -556,31 +549,27 @@ class GameEnv:
         self._holding = o
         return T.RESULTS["take"].format(x=self._w(o))
 
-    def _open(self, o: str, want: bool) -> str:
+    def _switch(self, o: str, ability: str, state: str, want: bool, result: str) -> str:
+        """Open/close or toggle on/off: `o` has the ability, is not already so, and is where the robot stands (a
+        location) or within its reach."""
         loc = self._at
-        if "openable" not in self._abil[o] or self._is_open(o) == want:
+        current = self._is_open(o) if state == "open" else self._state(o, state)
+        if ability not in self._abil[o] or current == want:
             return T.NOT_ABLE
         if self._cls[o] == _LOC:
             if loc != o:
                 return T.NOT_ABLE
         elif not self._reachable(o, loc):
             return T.NOT_ABLE
-        self._set(o, "open", want)
+        self._set(o, state, want)
         self._changed(o)
-        return T.RESULTS["open" if want else "close"].format(x=self._w(o))
+        return T.RESULTS[result].format(x=self._w(o))
+
+    def _open(self, o: str, want: bool) -> str:
+        return self._switch(o, "openable", "open", want, "open" if want else "close")
 
     def _toggle(self, o: str, on: bool) -> str:
-        loc = self._at
-        if "toggleable" not in self._abil[o] or self._state(o, "toggled") == on:
-            return T.NOT_ABLE
-        if self._cls[o] == _LOC:
-            if loc != o:
-                return T.NOT_ABLE
-        elif not self._reachable(o, loc):
-            return T.NOT_ABLE
-        self._set(o, "toggled", on)
-        self._changed(o)
-        return T.RESULTS["toggle_on" if on else "toggle_off"].format(x=self._w(o))
+        return self._switch(o, "toggleable", "toggled", on, "toggle_on" if on else "toggle_off")
 
     def _heat(self, o: str) -> str:
         loc = self._at
