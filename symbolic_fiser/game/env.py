@@ -508,11 +508,16 @@ class GameEnv:
         self._changed()
         return T.RESULTS["pick_rec"].format(x=self._w(o), r=self._w(rec), l=self._w(loc))
 
+    def _accepts(self, container: str, rel: str) -> bool:
+        """Whether a thing can be put `rel` (inside / onto) `container`: it has that side, and an inside is open
+        if it opens."""
+        a = self._abil[container]
+        if rel == "inside":
+            return "has-inside" in a and ("openable" not in a or self._is_open(container))
+        return "has-ontop" in a
+
     def _put_loc(self, o: str, loc: str, rel: str) -> str:
-        a = self._abil[loc]
-        ok = (self._at == loc and self._holding == o and self._movable(o)
-              and (("has-inside" in a and ("openable" not in a or self._is_open(loc))) if rel == "inside"
-                   else "has-ontop" in a))
+        ok = self._at == loc and self._holding == o and self._movable(o) and self._accepts(loc, rel)
         if not ok:
             return T.NOT_ABLE
         self._holding = None
@@ -521,12 +526,10 @@ class GameEnv:
         return T.RESULTS["put_in_loc" if rel == "inside" else "put_on_loc"].format(x=self._w(o), l=self._w(loc))
 
     def _put_rec(self, o: str, rec: str, rel: str) -> str:
-        loc, a = self._at, self._abil[rec]
+        loc = self._at
         ok = (self._holding == o and self._reachable(rec, loc) and loc != H and not self._movable(loc)
               and self._movable(rec) and self._movable(o) and self._receptacle_kind(loc)
-              and self._receptacle_kind(rec) and not self._receptacle_kind(o)
-              and (("has-inside" in a and ("openable" not in a or self._is_open(rec))) if rel == "inside"
-                   else "has-ontop" in a))
+              and self._receptacle_kind(rec) and not self._receptacle_kind(o) and self._accepts(rec, rel))
         if not ok:
             return T.NOT_ABLE
         self._holding = None
