@@ -37,6 +37,7 @@ def test_everything_seen_and_opened_gives_the_fully_observable_decision(generate
         world = ep.observation.world
         env = GameEnv(None, fully=False, raw=raw, step_limit=None)
         agent = get("fiser-explore")
+        agent.step_limit = 10 ** 6  # the env has no step limit, and the walk below takes more than 40 steps
         ob, info = env.reset()
         agent.begin(ob, info["look"], info["inv"])
         for loc in world.locations:  # the test walks the robot everywhere and opens everything

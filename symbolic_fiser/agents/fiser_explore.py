@@ -9,7 +9,8 @@ x, and P(a meant object it has not seen lies in/on container c) for each place a
 The rule (docs/game.md, "Where to look", fixed before its figure): each option is a place to search, with p its
 probability of holding a meant object and c the steps it costs to find out and finish there; take the option with
 the largest p / c (the index rule of optimal search, which minimises the expected steps to success when each
-search settles its place), and stop when every option has 100 p < c (it cannot pay for its steps). The options:
+search settles its place), and stop when every option has 100 p < c (it cannot pay for its steps) or needs more
+steps than the game has left (the step limit is the game's, `step_limit`). The options:
 
 * hand over a known thing x it can reach: p = P(x), c = the steps to fetch and give it (move there unless there,
   pick up, move to the human, give);
@@ -127,6 +128,8 @@ class FiserExploreAgent(_TextAgent):
             target = self.fiser.act(self._certain_observation(listening)).target
             if target is not None and target in world and self._reachable(world, target):
                 steps = self._fetch_steps(world, target)
+                if len(steps) > left:
+                    return []
                 return [{"kind": "hand over", "what": target, "p": listening.p(target), "cost": len(steps),
                          "steps": steps, "rule": "fully known: fiser's decision"}]
         for name, p in listening.ranked_known():
@@ -155,7 +158,7 @@ class FiserExploreAgent(_TextAgent):
             closed = o is not None and o.openable and not o.is_open and loc not in seen
             out.append({"kind": "look", "what": loc, "p": p, "cost": 1 + int(closed) + FETCH,
                         "steps": [f"move to {loc}"]})
-        return [o for o in out if o["cost"] <= left] or out
+        return [o for o in out if o["cost"] <= left]  # one that cannot finish within the game cannot pay
 
     def _certain_observation(self, listening):
         from ..episode import Observation

@@ -118,7 +118,7 @@ def run(args) -> int:
     view = "partially" if args.partial else "fully"
     priv = " [privileged: reads ground truth]" if getattr(agent, "privileged", False) else ""
     print(f"{episode.id}: the game, {view} observable, step limit {args.steps}; agent {name}{priv}")
-    player = player_for(agent, episode)
+    player = player_for(agent, episode, args.steps)
     out = sys.stdout
 
     def show(turn, score):

@@ -24,14 +24,17 @@ from .loop import STEP_LIMIT, EpisodeRecord
 GAME_METRICS = ("success", "score", "steps", "questions", "first_handover")
 
 
-def player_for(agent, episode):
+def player_for(agent, episode, step_limit: int | None = None):
     """The step-wise player of `agent` for `episode`: the agent itself when it is step-wise, else its one-shot
-    adapter. Privileged agents get the truth here (and only here)."""
+    adapter. Privileged agents get the truth here (and only here). `step_limit`: the game's, told to a step-wise
+    agent that plans within one (its ``step_limit`` attribute: the game's rules, not a hidden fact)."""
     from ..game.play import OneShotPlayer
     privileged = bool(getattr(agent, "privileged", False))
     if hasattr(agent, "next_action"):
         if privileged:
             agent.truth = episode.truth
+        if step_limit is not None and hasattr(agent, "step_limit"):
+            agent.step_limit = step_limit
         return agent
     return OneShotPlayer(agent, truth=episode.truth if privileged else None, episode_id=episode.id)
 
@@ -67,7 +70,7 @@ class GameEpisode:
         turns: list = []
         player = None
         try:
-            player = player_for(agent, episode)
+            player = player_for(agent, episode, self.step_limit)
             dialogue = play(player, env, callback=lambda turn, score: turns.append(turn), episode=name)
         except Exception as e:  # the agent's (or its reader's) failure is this episode's, not the run's
             errors.append(f"agent {getattr(agent, 'name', '?')}: {type(e).__name__}: {e}")
