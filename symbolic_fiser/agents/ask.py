@@ -7,7 +7,8 @@ expected score (`asking.value.evaluate`): it asks the best question while that b
 over the first object of the best order (the plan's actions, one per step), or stops when nothing is worth a
 step. Each answer and each wrong hand-over narrows the belief. It reads only the texts it is given and the
 domain's data. In the partially observable game (the opening look shows only where the robot stands) it plays
-`fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py; no questions there yet).
+`fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py). It does not ask there: by
+`benchmarks/asking_bound.py` no question strategy could add more than 1.7 points on any level (docs/game.md).
 
 * `fiser-ask`: the rule above (questions weighed `value.DEPTH` deep).
 * `fiser-ask-never`: the same robot that never asks: it hands over in the best order and tries again after a
@@ -64,7 +65,7 @@ class AskingAgent:
         if not _full_look(look):
             # Partially observable: the robot must look for what it cannot see. It plays `fiser-explore`'s
             # search over the scene belief (docs/game.md, "Where to look"); questions are not among its
-            # options yet.
+            # options (docs/game.md, "Would questions pay here?").
             from .fiser_explore import FiserExploreAgent
             self.searcher = FiserExploreAgent(domain=getattr(self.listener, "_domain", None),
                                               step_limit=self.step_limit)
