@@ -216,12 +216,11 @@ def test_play_command_prints_the_dialogue(capsys):
 @pytest.mark.parametrize("fully", [True, False])
 def test_the_game_step_limit_reaches_the_asking_robot(fully):
     """`eval --game --steps N`: the robot plans within the game's N steps. Three steps cannot fetch anything (the
-    shortest hand-over is move, pick up, move, give), so it never starts a hand-over it cannot finish."""
+    shortest hand-over is move, pick up, move, give), so it stops at once."""
     from symbolic_fiser.evaluation.game import GameEpisode
     agent = get("fiser-ask")
     record = GameEpisode(fully=fully, step_limit=3)(agent, dev_files()[0])
     assert agent.step_limit == 3
-    assert not any(a.startswith("pick up ") for a in record.actions)
-    assert record.actions[-1] == "stop"
+    assert record.actions == ["stop"]  # not even a move: nothing could follow it
     record = GameEpisode(fully=fully, step_limit=40)(agent, dev_files()[0])
     assert agent.step_limit == 40 and record.metrics["success"] == 1.0

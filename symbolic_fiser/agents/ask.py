@@ -35,6 +35,8 @@ from .registry import Decision, register
 
 #: the benchmark's own evaluation plays 40 steps
 STEP_LIMIT = 40
+#: the shortest hand-over from beside the human: move there, pick up, move to the human, give
+SHORTEST_FETCH = 4
 #: results of an action the game did not carry out
 NOT_DONE = (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE)
 
@@ -238,7 +240,9 @@ class AskingAgent:
         if v.first < 0:
             why["ms"] = round((time.perf_counter() - t0) * 1000, 2)
             hidden = self._hidden_here()
-            if hidden:  # nothing worth trying among what it has seen: first look at what it has not
+            if hidden and self.step_limit - self.moves >= 1 + SHORTEST_FETCH:
+                # nothing worth trying among what it has seen: first look at what it has not (when a hand-over
+                # can still follow the look)
                 return Move(f"move to {HUMAN}", dict(why, chose="look", unseen=hidden))
             return Move("stop", dict(why, chose="stop"))
         target = names[v.first]
