@@ -207,12 +207,25 @@ class ListenerAgent:
         component) or None, and per component the objects serving its goal (None: no mask)."""
         post = self.posterior(observation)
         keep, info = self.select_goals(post, truth)
-        mixture, owner = context_components(post, keep)
+        mixture, owner, serving = self.components(post, keep)
+        return mixture, info, (post, keep, owner), serving
+
+    def components(self, posterior, keep: Sequence[int]) -> tuple[list, list[int], list | None]:
+        """The context mixture of the goals `keep`: [(weight, rewards)], the goal (index into `keep`) of each
+        component, and per component the objects serving its goal (None: no mask)."""
+        mixture, owner = context_components(posterior, keep)
         serving = None
         if self.mask_serving:
-            serve = [serving_objects(post.model, post.goals[i]) for i in keep]
+            serve = [serving_objects(posterior.model, posterior.goals[i]) for i in keep]
             serving = [serve[k] for k in owner]
-        return mixture, info, (post, keep, owner), serving
+        return mixture, owner, serving
+
+    def listen(self, observation, mixture, serving):
+        """The listener on the observation in a context mixture (`components`), with this agent's speakers,
+        reader and serving mask."""
+        extra = {"serving": serving} if serving is not None and self.speakers == "per-goal" else {}
+        return listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
+                                  lenient=self.lenient, **extra)
 
     def posterior(self, observation):
         """P(goal | the human's actions): plan recognition (`inference.infer_goals`); an agent may replace it."""
@@ -233,9 +246,7 @@ class ListenerAgent:
         """The listener's reading of the observation in its context: (`ListenerResult`, the decision's info so
         far). `act` decides from it; the asking agent (agents/ask.py) takes its meaning posterior as its belief."""
         mixture, info, context, serving = self.context(observation, truth)
-        extra = {"serving": serving} if serving is not None and self.speakers == "per-goal" else {}
-        result = listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
-                                    lenient=self.lenient, **extra)
+        result = self.listen(observation, mixture, serving)
         scores = getattr(result, self.which)
         info["listener"] = result.to_info()
         info["listener"]["decided_by"] = self.which

@@ -2,8 +2,8 @@
 unknown.
 
 `listen_over_belief(agent, observation, belief, n_worlds, rng)` draws complete worlds from the belief, runs the
-agent's own plan recognition and listener (`ListenerAgent.context`, `listen_observation`: the same code as in the
-fully observable game) on each, and averages, each world weighted by how well it explains the human's actions
+agent's own plan recognition and listener (`ListenerAgent.components`, `ListenerAgent.listen`: the same code as in
+the fully observable game) on each, and averages, each world weighted by how well it explains the human's actions
 (its plan-recognition evidence, log Σ_g P(g) P(actions | g, world): the belief takes the actions as facts, the
 planner's choices are evidence too) or equally (`weigh="equal"`). Objects keep their names across worlds (a name
 is one real object, wherever each world puts it), so P(x) averages by name; what the robot has not seen is summed
@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..episode import Observation
-from ..language import listen_observation
 from ..world import World
 from .model import SceneBelief
 
@@ -103,16 +102,12 @@ def _context(agent, obs):
     """The agent's listener context on one world: (mixture, (posterior, goals kept, owner) or None, serving).
     For a `ListenerAgent` that keeps fiser's own goal selection, its pieces without the plan digest `act` adds to
     its info (a sixth of the time); any other agent through its own `context`."""
-    from ..agents.fiser import ListenerAgent, context_components, context_goals, serving_objects
+    from ..agents.fiser import ListenerAgent, context_goals
     cls = type(agent)
     if cls.context is ListenerAgent.context and cls.select_goals is ListenerAgent.select_goals:
         post = agent.posterior(obs)
         keep = context_goals(post)
-        mixture, owner = context_components(post, keep)
-        serving = None
-        if agent.mask_serving:
-            serve = [serving_objects(post.model, post.goals[i]) for i in keep]
-            serving = [serve[k] for k in owner]
+        mixture, owner, serving = agent.components(post, keep)
         return mixture, (post, keep, owner), serving
     mixture, _info, context, serving = agent.context(obs, None)
     return mixture, context, serving
@@ -143,7 +138,6 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
     `max_draws` × `n_worlds` draws (`draws` says how many it took)."""
     if weigh not in ("actions", "equal"):
         raise ValueError(f"weigh must be 'actions' or 'equal', not {weigh!r}")
-    from ..agents.fiser import LISTENER_MAX_GOALS
     rng = rng if rng is not None else np.random.default_rng(0)
     excluded = set(excluded)
     certain = belief.is_certain()
@@ -160,9 +154,7 @@ def listen_over_belief(agent, observation: Observation, belief: SceneBelief, n_w
             continue  # cheap: the sentence fits nothing here but what was ruled out
         obs = Observation(observation.episode_id, spoken, observation.actions, observation.sentence)
         mixture, context, serving = _context(agent, obs)
-        extra = {"serving": serving} if serving is not None and agent.speakers == "per-goal" else {}
-        res = listen_observation(obs, mixture, speakers=agent.speakers, max_goals=LISTENER_MAX_GOALS,
-                                 lenient=agent.lenient, **extra)
+        res = agent.listen(obs, mixture, serving)
         if not certain and not _possible(res, excluded, agent.which):
             continue  # the human meant something there that is not ruled out: a world without one is impossible
         worlds.append(w)
