@@ -30,7 +30,6 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from symbolic_fiser.belief import SceneBelief, SceneModel, partial_view  # noqa: E402
-from symbolic_fiser.belief.evidence import index_of, type_of  # noqa: E402
 from symbolic_fiser.episode import load_episode  # noqa: E402
 from symbolic_fiser.world import World  # noqa: E402
 

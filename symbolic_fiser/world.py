@@ -16,6 +16,17 @@ BOOLEAN_STATES = ("dusty", "stained", "open", "toggled", "cooked", "frozen", "sl
 STATIC_STATES = ("color", "size")
 
 
+def type_of(name: str) -> str:
+    """The type of a ``type#k`` name (a location's name is its type)."""
+    return name.partition("#")[0]
+
+
+def index_of(name: str) -> int | None:
+    """The k of a ``type#k`` name (None for a location's name)."""
+    _, sep, k = name.partition("#")
+    return int(k) if sep and k.isdigit() else None
+
+
 @dataclass(frozen=True, slots=True)
 class Obj:
     """One object of the scene. Locations have no container; a held object has none either."""
@@ -63,8 +74,7 @@ class Obj:
     @property
     def index(self) -> int | None:
         """The k of a ``type#k`` name (None for locations)."""
-        _, sep, k = self.name.partition("#")
-        return int(k) if sep and k.isdigit() else None
+        return index_of(self.name)
 
     def with_state(self, key: str, value: bool | str) -> "Obj":
         states = dict(self.states)

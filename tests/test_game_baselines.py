@@ -1,7 +1,6 @@
 """The partially observable game's baselines (agents/game_baselines.py): they play through `game.play` from the
 texts alone (never info['valid']), the sweep explores in the opening's order, opens what is closed, hands over what
 the sentence fits of a type the human handled and goes on after a wrong hand-over; random-game is reproducible."""
-import numpy as np
 import pytest
 
 from symbolic_fiser.agents.registry import get

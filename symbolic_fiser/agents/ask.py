@@ -29,14 +29,15 @@ from ..game.reader import TextError, TextReader
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
-from .asking.value import DEPTH, INF, REWARD, evaluate
+from .asking.value import DEPTH, INF, evaluate
 from .fiser import FiserAgent
+from .fiser_explore import FETCH, FiserExploreAgent
 from .registry import Decision, register
 
 #: the benchmark's own evaluation plays 40 steps
 STEP_LIMIT = 40
-#: the shortest hand-over from beside the human: move there, pick up, move to the human, give
-SHORTEST_FETCH = 4
+#: the shortest hand-over from beside the human: move there, then pick up, move to the human, give
+SHORTEST_FETCH = 1 + FETCH
 #: results of an action the game did not carry out
 NOT_DONE = (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE)
 
@@ -68,7 +69,6 @@ class AskingAgent:
             # Partially observable: the robot must look for what it cannot see. It plays `fiser-explore`'s
             # search over the scene belief (docs/game.md, "Where to look"); questions are not among its
             # options (docs/game.md, "Would questions pay here?").
-            from .fiser_explore import FiserExploreAgent
             self.searcher = FiserExploreAgent(domain=getattr(self.listener, "_domain", None),
                                               step_limit=self.step_limit)
             self.searcher.begin(opening, look, inv)

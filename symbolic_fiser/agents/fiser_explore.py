@@ -26,7 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..ranking import order
-from .game_baselines import _TextAgent, _name, _say
+from ..game.reader import name_of
+from .game_baselines import _TextAgent, _say
 from .registry import register
 
 FETCH = 3  # pick up, move to the human, give
@@ -66,7 +67,7 @@ class FiserExploreAgent(_TextAgent):
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str, inv: str) -> None:
         world = self.world()
         if action.startswith("pick up ") and ob.startswith("You pick up the "):
-            name = _name(action[len("pick up "):].split(" from ")[0])
+            name = name_of(action[len("pick up "):].split(" from ")[0])
             if name in world and name not in self.picked_from:
                 self.picked_from[name] = (world[name].relation, world[name].container)
         super().observe(action, ob, reward, done, look, inv)
@@ -75,8 +76,7 @@ class FiserExploreAgent(_TextAgent):
     # -- the belief and the listener ----------------------------------------------------------------------------
     def as_spoken(self, world):
         """The world as the human left it: the robot's own opens undone, what it picked up back in place."""
-        changed = [world[n].with_state("open", False) for n in self.robot_opened if n in world]
-        w = world.with_objects(changed) if changed else world
+        w = self.spoken_world(world)
         back = [w[n].placed(*where) for n, where in self.picked_from.items() if n in w and where[1] in w]
         if back:
             w = w.with_objects(back)
@@ -92,7 +92,6 @@ class FiserExploreAgent(_TextAgent):
         if key != self._key:
             belief = SceneBelief.from_view(obs.world, self.reader.seen, obs.actions, self._model,
                                            unknown_states=self.reader.unknown_states)
-            self._belief = belief
             self._listening = listen_over_belief(self.fiser, obs, belief, self.n_worlds, self.rng, self.weigh,
                                                  excluded=self.handed, as_spoken=self.as_spoken)
             self._key = key
@@ -107,10 +106,8 @@ class FiserExploreAgent(_TextAgent):
         loc = world.location_of(name)
         steps = [f"move to {loc}"] if self.here() != loc else []
         c = world[name].container
-        if c in world and not world[c].is_location and world[c].openable and world[c].states.get("open") is False:
-            steps.append(f"open {_say(c)}")
-        elif c in world and world[c].is_location and world[c].openable and world[c].states.get("open") is False:
-            steps.append(f"open {c}")
+        if c in world and world[c].openable and world[c].states.get("open") is False:
+            steps.append(f"open {_say(c)}")  # a location's name reads as it is
         return steps + [self.pick_action(world, name), "move to human", f"give {_say(name)} to human"]
 
     def _reachable(self, world, name: str) -> bool:

@@ -19,13 +19,8 @@ from __future__ import annotations
 import random
 import zlib
 
+from ..game.reader import name_of
 from .registry import register
-
-
-def _name(said: str) -> str:
-    """ "box 0" -> "box#0" (a location's name stays as it is)."""
-    t, _, k = said.strip().partition(" ")
-    return f"{t}#{k}" if k.isdigit() else said.strip()
 
 
 def _say(name: str) -> str:
@@ -62,7 +57,7 @@ class _TextAgent:
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str, inv: str) -> None:
         r = self.reader
         if action.split()[:1] == ["open"] and ob.startswith("You open the "):
-            self.robot_opened.add(_name(" ".join(action.split()[1:])))
+            self.robot_opened.add(name_of(" ".join(action.split()[1:])))
         r.read_result(action, ob)
         if look and not done:
             r.read_look(look)
@@ -77,11 +72,12 @@ class _TextAgent:
     def world(self):
         return self.reader.observation().world
 
-    def spoken_world(self):
-        """The seen world as the human left it when speaking: what the robot opened itself shown closed again
-        (the sentence describes states before the robot acted: "the closed one in the cabinet")."""
-        w = self.world()
-        return w.with_objects(w[n].with_state("open", False) for n in self.robot_opened if n in w)
+    def spoken_world(self, world=None):
+        """The seen world (or `world`) as the human left it when speaking: what the robot opened itself shown
+        closed again (the sentence describes states before the robot acted: "the closed one in the cabinet")."""
+        w = self.world() if world is None else world
+        changed = [w[n].with_state("open", False) for n in self.robot_opened if n in w]
+        return w.with_objects(changed) if changed else w
 
     def here(self) -> str | None:
         return self.reader.robot_at

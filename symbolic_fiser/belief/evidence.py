@@ -14,17 +14,7 @@ from dataclasses import dataclass
 from typing import Iterable, Mapping
 
 from ..actions.human import HumanAction
-from ..world import Obj, World
-
-
-def type_of(name: str) -> str:
-    """The type of a ``type#k`` name (a location's name is its type)."""
-    return name.partition("#")[0]
-
-
-def index_of(name: str) -> int | None:
-    _, sep, k = name.partition("#")
-    return int(k) if sep and k.isdigit() else None
+from ..world import Obj, World, index_of
 
 
 @dataclass(frozen=True)

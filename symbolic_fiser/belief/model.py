@@ -28,8 +28,8 @@ import numpy as np
 from ..actions.human import HumanAction
 from ..generation.placement import Placement, load_placement
 from ..generation.scene import _states as sample_states
-from ..world import Obj, World
-from .evidence import Evidence, index_of, type_of
+from ..world import Obj, World, index_of, type_of
+from .evidence import Evidence
 
 
 class SceneModelError(ValueError):
@@ -491,7 +491,6 @@ class SceneBelief:
         domain's order (class, subclass, type, index)."""
         model, ev, p = self.model, self.evidence, self.model.placement
         objects: dict[str, Obj] = {}
-        order: dict[str, tuple] = {}
         rank = {t: (ci, si, ti) for ci, cls in enumerate(p.classes)
                 for si, (sub, ts) in enumerate(p.hierarchy[cls].items()) for ti, t in enumerate(ts)}
         for loc in model.locations:

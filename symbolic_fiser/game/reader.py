@@ -176,8 +176,9 @@ _RESULTS = [(re.compile(p + r"$"), kind) for p, kind in (
 GOAL_REACHED = "You reach the goal!"
 
 
-def _name(text: str) -> str:
-    """ "notebook 0" -> "notebook#0"; a location's name stays as it is."""
+def name_of(text: str) -> str:
+    """An object as the texts write it, as its name: "notebook 0" -> "notebook#0"; a location's name stays as it
+    is."""
     t, _, k = text.partition(" ")
     return object_name(t, k) if k else t
 
@@ -286,7 +287,7 @@ class TextReader:
                 continue
             m = re.match(r"^(?P<p>On|In) (?P<c>[a-z_]+(?: \d+)?) you can see (?P<items>.*)$", s)
             if m:
-                c = _name(m.group("c"))
+                c = name_of(m.group("c"))
                 relation = "inside" if m.group("p") == "In" else "ontop"
                 if block is None:
                     raise TextError("contents before any 'You see L.'", s)
@@ -558,7 +559,7 @@ class TextReader:
         return word
 
     def _obj(self, text: str, sentence: str) -> str:
-        name = _name(text)
+        name = name_of(text)
         self._new_object(name, name.partition("#")[0], sentence)
         return name
 

@@ -18,6 +18,7 @@ equally weighted (`fallback_table`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -64,6 +65,16 @@ class MeaningTable:
 
     def __len__(self) -> int:
         return len(self.meanings)
+
+    @cached_property
+    def stacked_codes(self) -> tuple[np.ndarray, np.ndarray]:
+        """(offsets, codes): every question's answer codes, questions × meanings, question k's shifted by
+        offsets[k] (so one bincount counts the answers of all questions)."""
+        sizes = [len(self.texts[q]) for q in self.questions]
+        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        coded = np.stack([self.codes[q] + offsets[k] for k, q in enumerate(self.questions)]) \
+            if self.questions else np.zeros((0, len(self)), dtype=np.int64)
+        return offsets, coded
 
     def mask_for(self, question: str, heard: str) -> np.ndarray:
         """The meanings whose answer to `question` is `heard` (an answer as the game sends it)."""

@@ -135,7 +135,7 @@ def answer_mass(table, weights: np.ndarray) -> dict[str, list[tuple[float, int]]
     idx = np.flatnonzero(weights > 0)
     if len(idx) < 2:
         return {}
-    offsets, coded = _coded(table)
+    offsets, coded = table.stacked_codes
     w = weights[idx] / weights[idx].sum()
     p = np.bincount(coded[:, idx].ravel(), weights=np.tile(w, len(table.questions)), minlength=offsets[-1])
     out = {}
@@ -145,19 +145,6 @@ def answer_mass(table, weights: np.ndarray) -> dict[str, list[tuple[float, int]]
         if len(codes) > 1:
             out[q] = [(float(p[lo + c]), int(c)) for c in codes]
     return out
-
-
-def _coded(table):
-    """The table's answer codes, questions × meanings, question k's shifted by offsets[k] (one bincount)."""
-    cached = getattr(table, "_coded", None)
-    if cached is None:
-        sizes = [len(table.texts[q]) for q in table.questions]
-        offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
-        coded = np.stack([table.codes[q] + offsets[k] for k, q in enumerate(table.questions)]) \
-            if table.questions else np.zeros((0, len(table)), dtype=np.int64)
-        cached = (offsets, coded)
-        table._coded = cached
-    return cached
 
 
 def evaluate(belief, first_len: np.ndarray, next_len: np.ndarray, budget: int, depth: int = DEPTH,
