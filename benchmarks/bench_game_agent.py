@@ -18,6 +18,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from symbolic_fiser.agents.registry import DEFAULT_GAME_AGENT, get  # noqa: E402
+from symbolic_fiser.episode import load_episode  # noqa: E402
+from symbolic_fiser.evaluation.game import player_for  # noqa: E402
 from symbolic_fiser.game import GameEnv, play  # noqa: E402
 
 TARGET_S = 2.0
@@ -38,10 +40,10 @@ def main(argv=None) -> int:
     files = files[:: max(1, len(files) // args.n)][: args.n]
     wall, cpu, won = [], [], 0
     for f in files:
-        agent = get(args.agent)
+        player = player_for(get(args.agent), load_episode(f), args.steps)  # as `eval --game` runs it
         env = GameEnv(f, fully=not args.partial, step_limit=args.steps)
         w0, c0 = time.perf_counter(), time.process_time()
-        dialogue = play(agent, env)
+        dialogue = play(player, env)
         wall.append(time.perf_counter() - w0)
         cpu.append(time.process_time() - c0)
         won += dialogue.success
