@@ -57,7 +57,7 @@ class GroundTruth:
     level: int | None
     goal: str | None  # PDDL-style `_goal`
     subgoal: str | None  # `_subgoal`
-    meaning: Any  # `_meaning`: ["bring_me", {attr: value}, null]
+    meaning: Any  # `_meaning`: [kind, {attr: value}, argument]  (kind: bring_me | move_to | change_state)
     utterance: Any  # structured form of the sentence
     rsa_meaning: Any
     meant: tuple[str, ...]  # A(m): the success set
@@ -67,10 +67,23 @@ class GroundTruth:
     demo_actions: tuple[str, ...]
     possible_solution: tuple[HumanAction, ...]
     initial_objects: Mapping[str, Mapping] = field(repr=False, default_factory=dict)
+    #: A(m) as (object, argument) pairs: the argument is None (bring_me), the destination (move_to) or the verb
+    #: (change_state)
+    meant_pairs: tuple[tuple[str, str | None], ...] = ()
 
     @cached_property
     def initial_world(self) -> World:
         return world_from_dict(self.initial_objects)
+
+    @property
+    def kind(self) -> str | None:
+        """The meant task's kind (``bring_me``, ``move_to``, ``change_state``), None if the file has no meaning."""
+        return self.meaning[0] if isinstance(self.meaning, list) and self.meaning else None
+
+    @property
+    def argument(self) -> str | None:
+        """The meant task's argument: None, the destination or the verb."""
+        return self.meaning[2] if isinstance(self.meaning, list) and len(self.meaning) > 2 else None
 
 
 @dataclass(frozen=True)
@@ -97,7 +110,7 @@ def read_episode_json(path: str | os.PathLike) -> Any:
 
 
 def load_episode(path: str | os.PathLike) -> Episode:
-    """Read one v2 episode file. Raises EpisodeError naming the file and the field."""
+    """Read one episode file (v2, or any kind of the whole benchmark). Raises EpisodeError naming the file and the field."""
     return episode_from_dict(read_episode_json(path), path=Path(path))
 
 
@@ -248,6 +261,36 @@ def _names(raw: Mapping, key: str, path) -> tuple[str, ...]:
     return tuple(out)
 
 
+def _pairs(raw: Mapping, key: str, path) -> tuple[tuple[str, str | None], ...]:
+    out = []
+    for i, item in enumerate(raw.get(key) or ()):
+        if isinstance(item, list) and len(item) >= 2 and isinstance(item[0], str) and (
+                item[1] is None or isinstance(item[1], str)):
+            out.append((item[0], item[1]))
+        elif isinstance(item, str):
+            out.append((item, None))
+        else:
+            raise EpisodeError(path, f"{key}[{i}]", "expected [name, argument]")
+    return tuple(out)
+
+
+#: the task kinds an episode's meaning may have (spec section 10)
+KINDS = ("bring_me", "move_to", "change_state")
+
+
+def _meaning(raw: Mapping, key: str, path):
+    value = raw.get(key)
+    if value is None:
+        return None
+    if not (isinstance(value, list) and len(value) in (2, 3) and isinstance(value[1], dict)):
+        raise EpisodeError(path, key, "expected [kind, {attribute: value}, argument]")
+    if value[0] not in KINDS:
+        raise EpisodeError(path, key, f"unknown task kind {value[0]!r} (one of {', '.join(KINDS)})")
+    if len(value) == 3 and value[2] is not None and not isinstance(value[2], str):
+        raise EpisodeError(path, key, f"the argument is a name or a verb, got {value[2]!r}")
+    return value
+
+
 def _opt(raw: Mapping, key: str, typ, path):
     if key not in raw or raw[key] is None:
         return None
@@ -270,9 +313,9 @@ def _truth(raw: Mapping, path) -> GroundTruth:
         level=_opt(raw, "level", int, path),
         goal=_opt(raw, "_goal", str, path),
         subgoal=_opt(raw, "_subgoal", str, path),
-        meaning=raw.get("_meaning"),
-        utterance=raw.get("utterance"),
-        rsa_meaning=raw.get("_rsa_meaning"),
+        meaning=_meaning(raw, "_meaning", path),
+        utterance=_meaning(raw, "utterance", path),
+        rsa_meaning=_meaning(raw, "_rsa_meaning", path),
         meant=_names(raw, "_objects_in_meaning", path),
         in_utterance=_names(raw, "_objects_in_utterance", path),
         useful=_names(raw, "_useful_objects", path),
@@ -280,4 +323,5 @@ def _truth(raw: Mapping, path) -> GroundTruth:
         demo_actions=tuple(demo),
         possible_solution=_actions(solution, path, "_possible_solution"),
         initial_objects=initial,
+        meant_pairs=_pairs(raw, "_objects_in_meaning", path),
     )

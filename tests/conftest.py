@@ -14,6 +14,16 @@ def dev_files():
 
 needs_dev = pytest.mark.skipif(not dev_files(), reason="../shared/data/hmt-v2-dev not present")
 
+#: real episodes of every kind and goal of the whole benchmark (spec section 10)
+FULL_DEV = SHARED / "data" / "hmt-full-dev"
+
+
+def full_dev_files():
+    return sorted(FULL_DEV.glob("*.json")) if FULL_DEV.is_dir() else []
+
+
+needs_full_dev = pytest.mark.skipif(not full_dev_files(), reason="../shared/data/hmt-full-dev not present")
+
 
 @pytest.fixture(scope="session")
 def dev_episodes():

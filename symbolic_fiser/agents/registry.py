@@ -21,14 +21,17 @@ DEFAULT_GAME_AGENT = "fiser-ask"
 
 @dataclass
 class Decision:
-    """What an agent chose: the robot's action texts, the object it means to hand over, and JSON-able details."""
+    """What an agent chose: the robot's action texts, the object it means to act on, the task's argument (None
+    for a hand-over, the destination of a move_to, the verb of a change_state), and JSON-able details."""
 
     actions: list[str]
     target: str | None
     info: dict[str, Any] = field(default_factory=dict)
+    argument: str | None = None
 
     def to_dict(self) -> dict:
-        return {"actions": list(self.actions), "target": self.target, "info": self.info}
+        return {"actions": list(self.actions), "target": self.target, "argument": self.argument,
+                "info": self.info}
 
 
 @dataclass(frozen=True)
