@@ -220,6 +220,16 @@ def prior_pairs(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]]
     A meaning is possible for g when every object it matches is useful for g: counting, for each goal, the
     useful objects inside each meaning (through the meanings that contain each object) and comparing with the
     meaning's size needs work only in proportion to the useful objects, not goals × meanings × objects."""
+    gi, mi, logit = possible_logits(space, rewards_list, beta, key_cost)
+    if len(gi) == 0:
+        return gi, mi, logit
+    return normalise_pairs(gi, mi, logit, threshold)
+
+
+def possible_logits(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]], beta: float = BETA,
+                    key_cost: float = KEY_COST):
+    """The possible (goal, meaning) pairs of `prior_pairs`, sorted, with their logits
+    β · (mean reward − key_cost · (keys − 1)), not yet normalised."""
     M, G = len(space), len(rewards_list)
     empty = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
     if M == 0 or G == 0:
@@ -244,6 +254,12 @@ def prior_pairs(space: MeaningSpace, rewards_list: Sequence[Mapping[str, float]]
     if len(pair) == 0:
         return empty
     logit = beta * (reward[pair] / count[mi] - key_cost * (space.n_keys[mi] - 1))
+    return gi, mi, logit
+
+
+def normalise_pairs(gi: np.ndarray, mi: np.ndarray, logit: np.ndarray, threshold: float = THRESHOLD):
+    """Softmax of the logits within each goal (`gi` sorted), the benchmark's cut at `threshold`, renormalised:
+    the nonzero (goal, meaning, p)."""
     _, starts, pos = np.unique(gi, return_index=True, return_inverse=True)
     p = np.exp(logit - np.maximum.reduceat(logit, starts)[pos])
     p /= np.add.reduceat(p, starts)[pos]
@@ -294,3 +310,65 @@ def mixture_from_pairs(weights: Sequence[float], pairs, n_meanings: int) -> np.n
     if w.sum() <= 0:
         return np.zeros(n_meanings)
     return np.bincount(mi, weights=(w / w.sum())[gi] * p, minlength=n_meanings)
+
+
+class TaskMeanings:
+    """The meanings of one task kind: (description, argument) pairs over a description space.
+
+    Meaning k is description ``row[k] = k % M`` of `space` (M descriptions) with argument
+    ``arguments[arg[k] = k // M]``; its extension A(m) is the description's objects paired with that argument.
+    `generators`: the (object, argument) pairs useful for some goal (a meaning with prior mass matches the
+    object it was made from, so descriptions made from other objects always get 0)."""
+
+    def __init__(self, world: World, kind, generators: Iterable[tuple[str, str | None]],
+                 features: WorldFeatures | None = None):
+        from .kinds import kind_of
+        self.kind = kind_of(kind)
+        pairs = list(dict.fromkeys(generators))
+        self.arguments: tuple = tuple(sorted({a for _, a in pairs}, key=lambda a: (a is None, str(a))))
+        self.argument_index = {a: j for j, a in enumerate(self.arguments)}
+        self.space = MeaningSpace(world, generators={o for o, _ in pairs}, features=features)
+
+    def __len__(self) -> int:
+        return len(self.space) * len(self.arguments)
+
+    def row(self, k) -> np.ndarray:
+        return np.asarray(k) % max(len(self.space), 1)
+
+    def argument(self, k: int):
+        return self.arguments[int(k) // len(self.space)]
+
+    def describe(self, k: int) -> str:
+        a = self.argument(k)
+        return f"{self.space.description(int(self.row(k)))}" + ("" if a is None else f" -> {a}")
+
+
+def task_prior_pairs(tm: TaskMeanings, rewards_list: Sequence[Mapping[tuple[str, str | None], float]],
+                     beta: float = BETA, key_cost: float = KEY_COST, threshold: float = THRESHOLD):
+    """P(m | g) over a kind's (description, argument) meanings for several goals (rewards per (object,
+    argument)), as the benchmark's `prob_m_given_g` + `reformat_meanings`: a meaning is possible when every
+    object its description matches is useful with its argument; one softmax per goal over all its meanings
+    (every argument), cut at `threshold` and renormalised. Sparse (goal, meaning index of `tm`, p), by goal."""
+    M, A, G = len(tm.space), len(tm.arguments), len(rewards_list)
+    empty = (np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64), np.zeros(0))
+    if M == 0 or A == 0 or G == 0:
+        return empty
+    per = [dict() for _ in range(G * A)]  # (goal, argument) -> {object: reward}
+    for g, rewards in enumerate(rewards_list):
+        for (name, arg), r in rewards.items():
+            j = tm.argument_index.get(arg)
+            if j is not None:
+                per[g * A + j][name] = r
+    gi, mi, logit = possible_logits(tm.space, per, beta, key_cost)
+    if not tm.kind.subclass_meanings and len(gi):
+        keep = tm.space.level[mi] != SUBCLASS
+        gi, mi, logit = gi[keep], mi[keep], logit[keep]
+    if len(gi) == 0:
+        return empty
+    goal, arg = gi // A, gi % A
+    return normalise_pairs(goal, arg * M + mi, logit, threshold)
+
+
+def task_mixture(weights: Sequence[float], pairs, n_meanings: int) -> np.ndarray:
+    """Σ_g w_g · P(m | g) over a kind's meanings, from `task_prior_pairs` (as `mixture_from_pairs`)."""
+    return mixture_from_pairs(weights, pairs, n_meanings)

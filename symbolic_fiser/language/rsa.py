@@ -319,3 +319,77 @@ def sample_meaning(space: MeaningSpace, prior: np.ndarray, rng: np.random.Genera
     """A meaning index drawn from a prior over the space."""
     p = np.asarray(prior, dtype=np.float64)
     return int(rng.choice(len(p), p=p / p.sum()))
+
+
+class TaskPragmatics:
+    """The RSA context of one prior over a task kind's (description, argument) meanings (`TaskMeanings`).
+
+    Utterances are (relaxation, argument) pairs: each relaxation of a kept meaning's description with the
+    meaning's argument said (if the kind says it, cost + `argument_cost`) and unsaid (if the kind may leave it
+    out: true of every argument), as the benchmark's `get_utterances_under_meaning`. Columns come in blocks of
+    the description utterances (`utterances`, over the kept descriptions): one block per said argument (in the
+    order of `said`), then the unsaid block."""
+
+    def __init__(self, tm, prior: np.ndarray, alpha: float = ALPHA, depth: int = DEPTH,
+                 known: "dict[bytes, UtteranceSet] | None" = None):
+        self.tm = tm
+        self.alpha = alpha
+        self.depth = depth
+        prior = np.asarray(prior, dtype=np.float64)
+        self.kept = np.flatnonzero(prior > 0)
+        p = prior[self.kept]
+        self.prior = p / p.sum() if p.sum() > 0 else p
+        M = max(len(tm.space), 1)
+        rows, self.args = self.kept % M, self.kept // M
+        urows, pos = np.unique(rows, return_inverse=True)
+        key = urows.tobytes()
+        us = known.get(key) if known is not None else None
+        if us is None:
+            us = UtteranceSet(tm.space, urows)
+            if known is not None:
+                known[key] = us
+        self.utterances = us
+        kind = tm.kind
+        self.said = [int(a) for a in np.unique(self.args)] if kind.said_argument else []
+        self.blocks: list[int | None] = list(self.said) + ([None] if kind.unsaid_argument else [])
+        U0 = len(us)
+        T = us.truth[pos]  # kept meanings × description utterances
+        truth = np.zeros((len(self.kept), U0 * len(self.blocks)), dtype=bool)
+        costs = []
+        for b, a in enumerate(self.blocks):
+            if a is None:
+                truth[:, b * U0:(b + 1) * U0] = T
+                costs.append(us.costs)
+            else:
+                sel = self.args == a
+                truth[sel, b * U0:(b + 1) * U0] = T[sel]
+                costs.append(us.costs + kind.argument_cost)
+        self.truth = truth
+        self.costs = np.concatenate(costs) if costs else np.zeros(0)
+
+    @cached_property
+    def tables(self) -> RSATables:
+        return rsa_tables(self.prior, self.truth, self.costs, self.alpha, self.depth)
+
+    def columns(self, readings, argument=...) -> list[int]:
+        """The columns of a said text: its description `readings` (Utterances) with `argument` said (an
+        argument value; `...` = unsaid). Empty when the kind never says it so or no reading is a relaxation."""
+        if argument is ...:
+            block = self.blocks.index(None) if None in self.blocks else None
+        else:
+            j = self.tm.argument_index.get(argument)
+            block = self.blocks.index(j) if j is not None and j in self.said else None
+        if block is None:
+            return []
+        U0 = len(self.utterances)
+        out: list[int] = []
+        for r in readings:
+            u = self.utterances.index(r)
+            if u is not None and block * U0 + u not in out:
+                out.append(block * U0 + u)
+        return out
+
+    def literal_at(self, columns) -> np.ndarray:
+        P = self.prior
+        S0 = self.truth.astype(np.float64) * (P > 0)[:, None]
+        return RSATables(P, S0, 0).listener_at(columns, pragmatic=False)
