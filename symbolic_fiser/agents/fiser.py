@@ -25,10 +25,14 @@ from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
 from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
+from ..language.task_listener import listen_task
+from ..language.task_reading import read_task
 from ..planning.bfs import plan_lengths, plan_handover
 from ..planning.cost import CostModel
 from ..ranking import at_least, order, snap
 from .registry import Decision, register
+from .task_plan import plan_task
+from .task_rewards import TASK_REWARDS
 
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
 CONTEXT_MASS = 0.999
@@ -168,6 +172,63 @@ def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, score
                            "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in heard.top(k) if p > 0]}
 
 
+def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: bool = True):
+    """[(P(g | obs) · P(table | g), {(object, argument): reward})] over the goals `keep`, from the kind's reward
+    function (`task_rewards.TASK_REWARDS`; a kind without one gives an empty context: the listener then falls
+    back to the words), and per component the objects serving its goal (None: no mask)."""
+    fn = TASK_REWARDS.get(kind)
+    total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    mixture, owner = [], []
+    if fn is not None:
+        for k, i in enumerate(keep):
+            wg = float(posterior.probs[i]) / total
+            heavy = wg >= FEW_ORDERS_BELOW
+            samples = ORDER_SAMPLES if heavy else 2
+            for wc, rewards in fn(posterior, posterior.goals[i], samples, heavy).components:
+                if rewards:
+                    mixture.append((wg * wc, dict(rewards)))
+                    owner.append(k)
+    serving = None
+    if mask_serving and mixture:
+        serve = {k: serving_objects(posterior.model, posterior.goals[keep[k]]) for k in set(owner)}
+        serving = [serve[k] for k in owner]
+    return mixture, serving
+
+
+def choose_task(result, world, min_share: float = 1e-4):
+    """The (object, argument) pair most likely to succeed within the step limit (the expert's plan for a random
+    member of A(m)), as `choose_expected` for hand-overs: E(p) = Σ_m L(m | u) · [p ∈ A(m)] · |{x ∈ A(m):
+    len(x) ≥ len(p)}| / |A(m)|; ties: the shorter plan, the higher listener score, the pair's name. Returns
+    ((object, argument), actions) or None, and the decision's info."""
+    pairs = result.pairs
+    if not pairs:
+        return None, {"rule": "expected-success", "near_ties": []}
+    plans = {p: plan_task(world, result.kind.name, p[0], p[1]) for p in pairs}
+    big = 10**6
+    L = np.array([len(plans[p]) if plans[p] is not None else big for p in pairs], dtype=np.float64)
+    pr = result.meaning_weights
+    if pr is not None and result.extension is not None and np.sum(pr) > 0:
+        pr = np.asarray(pr, dtype=np.float64)
+        rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
+        E_ = np.asarray(result.extension[rows], dtype=np.float64)
+        ge = (L[:, None] >= L[None, :]).astype(np.float64)
+        frac = (E_ @ ge) / np.maximum(E_.sum(axis=1, keepdims=True), 1)
+        w = pr[rows] / pr[rows].sum()
+        value = (w[:, None] * E_ * frac).sum(axis=0)
+    else:
+        value = np.asarray(result.pragmatic, dtype=np.float64).copy()
+    value[L >= big] = 0.0
+    if not value.max() > 0:
+        return None, {"rule": "expected-success", "near_ties": []}
+    keys = [f"{o}|{a}" for o, a in pairs]
+    ranked = order(value, keys, L, -snap(np.asarray(result.pragmatic, dtype=np.float64)))
+    best = pairs[ranked[0]]
+    return (best, plans[best]), {"rule": "expected-success", "near_ties": [
+        {"object": pairs[k][0], "argument": pairs[k][1], "value": float(value[k]),
+         "score": float(result.pragmatic[k]), "plan_length": None if L[k] >= big else int(L[k])}
+        for k in ranked[:8]]}
+
+
 def _finish(world, target: str | None, info: dict, t0: float) -> Decision:
     info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
     if target is None:
@@ -237,10 +298,36 @@ class ListenerAgent:
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
+        task = read_task(observation.sentence, observation.world, self.lenient)
+        if task is not None:  # a move_to or change_state sentence; bring-me sentences take the path below
+            return self.act_task(observation, truth, task, t0)
         result, info = self.hear(observation, truth)
         target, why = choose_expected(result, observation.world, self.which, self.near_tie)
         info["decision"] = why
         return _finish(observation.world, target, info, t0)
+
+    def task_context(self, observation, truth, kind: str) -> tuple[list, dict, list | None]:
+        """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
+        and per component the objects serving its goal (None: no mask)."""
+        post = self.posterior(observation)
+        keep, info = self.select_goals(post, truth)
+        mixture, serving = task_components(post, keep, kind, self.mask_serving)
+        return mixture, info, serving
+
+    def act_task(self, observation, truth, task, t0: float) -> Decision:
+        """Decide a move_to / change_state task: the listener over (description, argument) meanings in the goal
+        context, the (object, argument) pair most likely to succeed, its plan."""
+        world = observation.world
+        mixture, info, serving = self.task_context(observation, truth, task.kind.name)
+        result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
+        info["listener"] = result.to_info()
+        pick, why = choose_task(result, world)
+        info["decision"] = why
+        info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+        if pick is None:
+            return Decision([], None, dict(info, reason="no candidate object"))
+        (obj, arg), actions = pick
+        return Decision(actions, obj, info, argument=arg)
 
     def hear(self, observation, truth=None):
         """The listener's reading of the observation in its context: (`ListenerResult`, the decision's info so
@@ -326,6 +413,9 @@ class FiserNoGoalAgent(ListenerAgent):
         world = observation.world
         return [(1.0, {n: 0.0 for n in world.movables})], {}, None, None
 
+    def task_context(self, observation, truth, kind):
+        return [], {}, None  # no goal: the listener falls back to the words
+
 
 @register("goal-oracle", privileged=True,
           description="the fiser listener given the TRUE goal instead of the posterior (measures the listener)")
@@ -345,6 +435,15 @@ class GoalOracleAgent(ListenerAgent):
         serve = serving_objects(post.model, goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
+
+    def task_context(self, observation, truth, kind):
+        if truth is None or truth.goal is None:
+            raise ValueError("the goal-oracle agent needs the episode's true goal")
+        from ..logic import read_benchmark_goal
+        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
+        post = infer_goals(observation, goals=[goal], **self.plan_config)
+        mixture, serving = task_components(post, [0], kind, self.mask_serving)
+        return mixture, {}, serving
 
 
 @register("goal-oracle-equal-orders", privileged=True,
