@@ -1,10 +1,12 @@
-"""Two reference agents: `random` (hand over any movable object) and `oracle` (privileged: plans for the true A(m))."""
+"""Two reference agents: `random` (hand over any movable object) and `oracle` (privileged: plans for the true A(m)
+of any task kind: the shortest plan over its (object, argument) pairs, planning/tasks.py)."""
 from __future__ import annotations
 
 import random as _random
 import zlib
 
 from ..planning.bfs import plan_handover
+from ..planning.tasks import pairs_of, plan_task
 from .registry import Decision, register
 
 
@@ -35,7 +37,9 @@ class OracleAgent:
     def act(self, observation, truth=None) -> Decision:
         if truth is None:
             raise ValueError("the oracle agent needs the episode's ground truth")
-        plan = plan_handover(observation.world, truth.meant)
+        info = {"meant": list(truth.meant)}
+        # a file without a meaning: a hand-over of A(m)
+        plan = plan_task(observation.world, truth.kind or "bring_me", pairs_of(truth))
         if plan is None:
-            return Decision([], None, {"meant": list(truth.meant), "reason": "no plan"})
-        return Decision(plan.actions, plan.target, {"meant": list(truth.meant)})
+            return Decision([], None, {**info, "reason": "no plan"})
+        return Decision(plan.actions, plan.target, info, argument=plan.argument)
