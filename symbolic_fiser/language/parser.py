@@ -1,4 +1,8 @@
-"""Sentence → `Utterance`: a lark grammar of the benchmark's surface language, plus checks against the scene.
+"""Sentence → `Reading` / `Utterance`: a lark grammar of the benchmark's surface language, plus scene checks.
+
+`parse_task` reads a request of any kind (spec section 10: bring_me, move_to, change_state) into a
+`task.Reading` (kind, description, argument); `parse_sentence` reads a bring-me request into its description
+(a request of another kind is a `SentenceError` there: its argument would be lost).
 
 ``parse_sentence("Please give me the dusty one in the large red box (box 1).", world)`` gives
 ``Utterance(states=(("dusty", True),), relation="inside", container="box#1")``. The opening words (politeness,
@@ -20,6 +24,7 @@ from lark import Lark, Token, Tree
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..world import World
+from .task import Reading, task_domain
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
 #: the benchmark's state words as written → (state key, value)
@@ -91,14 +96,33 @@ def _readable(names) -> tuple[str, ...]:
 
 
 def parse_sentence(text: str, world: World | None = None, taxonomy: Taxonomy | None = None) -> Utterance:
-    """Read a bring-me sentence. Raises `SentenceError` (column, expected) if it cannot be read."""
+    """Read a bring-me sentence into its description. Raises `SentenceError` (column, expected) if it cannot be
+    read, or if it is a request of another kind (`parse_task` reads those)."""
+    reading = parse_task(text, world, taxonomy)
+    if reading.kind.argument != "none":
+        raise SentenceError(text, None, f"a {reading.kind} request, not a bring-me one (parse_task reads it)")
+    return reading.description
+
+
+def parse_task(text: str, world: World | None = None, taxonomy: Taxonomy | None = None) -> Reading:
+    """Read a request of any kind: (kind, description, argument). Raises `SentenceError` if it cannot be read.
+    With a world the destination of a move_to is checked as a container is (it must exist and hold things);
+    without one it is the name as written (``box#1``, or the bare type: `resolve_reading` resolves it)."""
     if not isinstance(text, str):
         raise TypeError(f"a sentence is a string, got {type(text).__name__}")
     if taxonomy is None and world is not None:
         taxonomy = Taxonomy.from_world(world)
+    tree = _tree(text)
+    try:
+        return _build_task(tree.children[0], text, world, taxonomy)
+    except UtteranceError as e:
+        raise SentenceError(text, None, str(e)) from None
+
+
+def _tree(text: str) -> Tree:
     low = text.lower()
     try:
-        tree = _lark().parse(low)
+        return _lark().parse(low)
     except UnexpectedCharacters as e:
         raise SentenceError(text, e.pos_in_stream, f"unexpected character {low[e.pos_in_stream]!r}",
                             _expected(e, e.allowed)) from None
@@ -113,10 +137,25 @@ def parse_sentence(text: str, world: World | None = None, taxonomy: Taxonomy | N
         raise SentenceError(text, getattr(e, "pos_in_stream", None), str(e).splitlines()[0]) from None
     except LarkError as e:
         raise SentenceError(text, None, str(e).splitlines()[0]) from None
-    try:
-        return _build(tree, text, world, taxonomy)
-    except UtteranceError as e:
-        raise SentenceError(text, None, str(e)) from None
+
+
+#: the grammar's request rules (sentence.lark) -> the task kind they read
+_RULE_KIND = {"bring": "bring_me", "move_unsaid": "move_to", "move_said": "move_to", "change": "change_state"}
+
+
+def _build_task(request: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Reading:
+    tasks = task_domain()
+    kind = tasks.kind(_RULE_KIND[request.data])
+    description = next(t for t in request.iter_subtrees_topdown() if t.data in ("that", "the", "it"))
+    argument = None
+    for part in request.children:
+        if not isinstance(part, Tree):
+            continue
+        if part.data == "destination":
+            argument = _container_name(part.children[0], text, world, None)
+        elif part.data == "change_body" or part.data in tasks.verbs:
+            argument = part.data  # the grammar names each verb's rule by the verb (sentence.lark)
+    return Reading(kind, _build(description, text, world, taxonomy), argument)
 
 
 def _start(tok: Token) -> int | None:
@@ -135,9 +174,8 @@ def _check_word(word: str, text: str, tok: Token, what: str) -> None:
         raise SentenceError(text, _start(tok), f"{word!r} cannot be {what}")
 
 
-def _build(tree: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Utterance:
-    description = next(c for c in tree.children if isinstance(c, Tree) and c.data in ("that", "the"))
-    if description.data == "that":
+def _build(description: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Utterance:
+    if description.data in ("that", "it"):
         return Utterance()
     states: dict[str, bool | str] = {}
     category = level = None
@@ -195,6 +233,12 @@ def _position(part: Tree, text: str, world: World | None) -> tuple[str, str]:
     prep = part.children[0]
     relation = "inside" if prep.type == "IN" else "ontop"
     cont = next(c for c in part.children if isinstance(c, Tree) and c.data == "container")
+    return relation, _container_name(cont, text, world, relation)
+
+
+def _container_name(cont: Tree, text: str, world: World | None, relation: str | None) -> str:
+    """The object a container phrase names (checked against `world` if given: it must exist, have the size
+    and colour said and hold things, by `relation` if that is not None)."""
     size = color = None
     word_tok = None
     label = None
@@ -218,12 +262,12 @@ def _position(part: Tree, text: str, world: World | None) -> tuple[str, str]:
             raise SentenceError(text, _start(ltype), f"the id ({ltype} {lnum}) does not name a {ctype}")
         name = f"{ctype}#{int(str(lnum))}"
     if world is None:
-        return relation, name
-    return relation, _resolve_container(world, text, word_tok, ctype, name, label is not None, relation, size, color)
+        return name
+    return _resolve_container(world, text, word_tok, ctype, name, label is not None, relation, size, color)
 
 
 def _resolve_container(world: World, text: str, tok: Token, ctype: str, name: str, has_label: bool,
-                       relation: str, size: str | None, color: str | None) -> str:
+                       relation: str | None, size: str | None, color: str | None) -> str:
     pos = _start(tok)
     if has_label or name in world:
         if name not in world:
@@ -245,7 +289,7 @@ def _resolve_container(world: World, text: str, tok: Token, ctype: str, name: st
     holds = obj.child_relation
     if holds is None:
         raise SentenceError(text, pos, f"{obj.name} is not a container")
-    if holds != relation:
+    if relation is not None and holds != relation:
         have, said = ("in" if holds == "inside" else "on"), ("in" if relation == "inside" else "on")
         raise SentenceError(text, pos, f"things are {have} the {ctype}, not {said} it")
     return obj.name
@@ -266,3 +310,14 @@ def resolve(utterance: Utterance, world: World) -> Utterance:
             raise SentenceError(str(utterance), None, f"container {container!r} does not name one object")
         container = found[0]
     return Utterance(category, level, utterance.relation, container, utterance.states, other)
+
+
+def resolve_reading(reading: Reading, world: World) -> Reading:
+    """`resolve` of the description, and a move_to destination named by its bare type resolved in `world`."""
+    argument = reading.argument
+    if reading.kind.argument == "destination" and argument is not None and argument not in world:
+        found = world.of_type(argument)
+        if len(found) != 1:
+            raise SentenceError(str(reading), None, f"destination {argument!r} does not name one object")
+        argument = found[0]
+    return Reading(reading.kind, resolve(reading.description, world), argument)

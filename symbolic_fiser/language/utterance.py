@@ -140,11 +140,16 @@ class Utterance:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, bool | str] | list | tuple) -> "Utterance":
-        """From the benchmark's dict, or its ``["bring_me", {...}, null]`` triple."""
+        """From the benchmark's dict, or its ``["bring_me", {...}, null]`` triple. A triple is read as a task
+        (`task.Reading.from_benchmark`); only a bring-me one is a description alone (a move_to or change_state
+        triple has an argument this type does not keep: read it as a `Reading`)."""
         if isinstance(d, (list, tuple)):
-            if len(d) != 3 or d[0] != "bring_me" or not isinstance(d[1], Mapping):
-                raise UtteranceError(f"expected ['bring_me', {{...}}, null], got {d!r}")
-            d = d[1]
+            from .task import Reading
+            reading = Reading.from_benchmark(d)
+            if reading.kind.argument != "none":
+                raise UtteranceError(f"a {reading.kind} triple is a task, not a description: read it with "
+                                     f"Reading.from_benchmark, got {d!r}")
+            return reading.description
         category = level = relation = container = None
         states = []
         for key, value in d.items():
