@@ -76,8 +76,6 @@ RESULTS = {
     "clean": "You clean up the {x} with the {t}.",
 }
 
-#: tools the benchmark's valid-action list offers for cleaning, and the knife for slicing (by name stem)
-CLEANING_TOOLS = frozenset(("rag", "dishtowel", "hand_towel", "scrub_brush", "vacuum", "broom"))
 ARTICLE_AN = frozenset(("oven", "apparel", "earphone"))
 HUMAN = "h"  # the human's name in the benchmark's state (the robot's place when it stands before the human)
 
