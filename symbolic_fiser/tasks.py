@@ -37,6 +37,8 @@ class Task:
     """What every task kind has: the success set and its argument."""
 
     kind: ClassVar[str] = ""
+    #: whether the argument is where the object goes (the human's answer to "where do you want to place it")
+    has_destination: ClassVar[bool] = False
     meant: tuple[str, ...]
     argument: str | None = None
 
@@ -63,6 +65,7 @@ class BringMe(Task):
 @dataclass(frozen=True)
 class MoveTo(Task):
     kind: ClassVar[str] = "move_to"
+    has_destination: ClassVar[bool] = True
 
     def achieved(self, state: GoalState) -> bool:
         places = (("inside", self.argument), ("ontop", self.argument))
@@ -81,6 +84,15 @@ class ChangeState(Task):
 
 
 KINDS: dict[str, type[Task]] = {k.kind: k for k in (BringMe, MoveTo, ChangeState)}
+
+
+def destination(meaning) -> str | None:
+    """Where the meant task puts its object (a `MoveTo`'s argument), None for the other kinds (and for a meaning
+    that names no kind)."""
+    kind = KINDS.get(meaning[0]) if isinstance(meaning, (list, tuple)) and meaning else None
+    if kind is None or not kind.has_destination or len(meaning) < 3:
+        return None
+    return meaning[2]
 
 
 def task_states(path: str | Path | None = None) -> Mapping[str, tuple[tuple[str, bool], ...]]:

@@ -2,6 +2,8 @@ import pytest
 
 from symbolic_fiser.actions.robot import (RobotActionError, Simulator, parse_robot_action)
 from conftest import needs_dev
+
+NOT_ABLE = "You are not able to do so."
 from scenes import tiny_world
 
 
@@ -73,17 +75,22 @@ def test_robot_starts_on_the_floor_with_empty_hand():
     r = run(["pick up notebook 1", "pick up pen from box 1", "move to floor", "move to human",
              "give pen to human"], targets=["pen#0"])
     assert [s.applied for s in r.steps] == [False, True, True, True, True]
-    assert "not directly in/on the floor" in r.steps[0].message and r.success_step == 5
+    assert r.steps[0].message == NOT_ABLE and r.success_step == 5
+    assert [s.message for s in r.steps[1:]] == ["You pick up the pen from the small red box (box 1) at the floor.",
+                                                "You move from the floor to the floor.",
+                                                "You move from the floor to the human.", "You give the pen to human."]
     nowhere = Simulator().start(tiny_world(), robot_at=None)
     r = Simulator().step(nowhere, "pick up pen from box 1")
-    assert not r.applied and "not at a location" in r.message
+    assert not r.applied and r.message == NOT_ABLE
+    r = Simulator().step(nowhere, "move to bed")
+    assert r.applied and r.message == "You move to the bed." and r.state.robot_at == "bed"
 
 
 def test_closed_location_allows_only_opening_it():
     r = run(["move to cabinet", "pick up apple", "open box 0", "open cabinet", "pick up apple",
              "move to human", "give apple to human"])
     assert [s.applied for s in r.steps] == [True, False, False, True, True, True, True]
-    assert "closed" in r.steps[1].message
+    assert r.steps[1].message == NOT_ABLE
     assert r.success_step == 7 and r.final.world.human_holding == "apple#0"
 
 
@@ -126,7 +133,7 @@ def test_receptacles_do_not_nest():
     r = run(["move to cabinet", "open cabinet", "pick up box 0", "move to floor", "put box 0 into box 1",
              "put box 0 onto floor", "pick up box 0 from floor", "pick up box 0"], targets=[])
     assert [s.applied for s in r.steps] == [True, True, True, True, False, True, False, True]
-    assert "receptacle cannot go" in r.steps[4].message
+    assert r.steps[4].message == NOT_ABLE
 
 
 def test_success_is_any_member_of_the_target_set():

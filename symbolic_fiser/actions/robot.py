@@ -27,7 +27,7 @@ the benchmark's robot domain (its ``robot_domain.pddl``), restricted to what bri
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from ..world import World
 
@@ -144,12 +144,12 @@ def parse_robot_action(text: str) -> RobotAction:
     raise RobotActionError(text, f"unknown verb {first!r}; expected one of: {known}")
 
 
-# -- simulation ------------------------------------------------------------------------------------------------
+# -- simulation: a thin wrapper of the engine over a `World` ------------------------------------------------------
 @dataclass(frozen=True, slots=True)
 class SimState:
     """The world plus the robot: where it is (a location name, ``"human"`` or None) and what it holds, and what
     the human holds. The benchmark's human can be handed several things (``human-holding`` is a predicate per
-    object); ``world.human_holding`` is the last of them."""
+    object); ``world.human_holding`` is the last of them. The world's states are the engine's planning state."""
 
     world: World
     robot_at: str | None = ROBOT_START
@@ -161,7 +161,7 @@ class SimState:
 class StepResult:
     text: str
     applied: bool  # False: unreadable or not applicable (a wasted step)
-    message: str  # the simulator's feedback, or why nothing happened
+    message: str  # the engine's result text (the benchmark's, cleaned)
     state: SimState
 
 
@@ -181,21 +181,70 @@ class Rollout:
 
 
 class Simulator:
-    """Applies robot actions to a `SimState`. Stateless: every call returns a new state."""
+    """The engine's rules (`symbolic_fiser.engine.Rules`) on a `SimState`, for callers that keep a `World` (the
+    planner's view, e.g. the asking robot's model of the game). Stateless: every call returns a new state. The
+    rules are the game's, byte for byte; only the state's form differs (one `World`, the planning state)."""
+
+    def __init__(self):
+        self._rules: dict[tuple, object] = {}
 
     def start(self, world: World, robot_at: str | None = ROBOT_START) -> SimState:
         held = (world.human_holding,) if world.human_holding is not None else ()
         return SimState(world, robot_at, None, held)
 
+    def rules(self, world: World):
+        """The engine's rules for the scene's objects (their names, classes, types and abilities do not change as
+        things move, so one `Rules` serves every state of a scene)."""
+        from ..engine import Rules
+        key = tuple(world.objects)
+        r = self._rules.get(key)
+        if r is None:
+            if len(self._rules) > 64:
+                self._rules.clear()
+            r = self._rules[key] = Rules(world)
+        return r
+
     def step(self, state: SimState, text: str) -> StepResult:
-        try:
-            action = parse_robot_action(text)
-            new, message = self._apply(state, action)
-        except RobotActionError as e:
-            return StepResult(text, False, e.message, state)
-        except _NotApplicable as e:
-            return StepResult(text, False, str(e), state)
-        return StepResult(text, True, message, new)
+        from ..engine import H, NOT_DONE, State
+        from ..game.texts import clean
+        if not isinstance(text, str):
+            return StepResult(repr(text), False, "I cannot understand.", state)
+        rules = self.rules(state.world)
+        w = state.world
+        shown = {o.name: o.states for o in w}
+        where = {o.name: (o.relation, o.container) for o in w if o.relation is not None}
+        kids: dict = {}
+        for n, rel in where.items():
+            kids.setdefault(rel, []).append(n)
+        at = H if state.robot_at == HUMAN else state.robot_at
+        nowhere = at is None  # the expert's start: only a move can apply
+        s = State(shown, where, kids, "floor" if nowhere else at, state.holding, list(state.human_holds))
+        words = text.split()
+        if nowhere and words[:1] != ["move"]:
+            return StepResult(text, False, "You are not able to do so.", state)
+        result = rules.apply(s, text)
+        message = clean(result.text)
+        if nowhere and result.applied:
+            message = message.replace("You move from the floor to", "You move to", 1)
+        if result.text in NOT_DONE:
+            return StepResult(text, False, message, state)
+        moved = {state.holding, s.holding} | set(result.changed or ()) | {o for o, _ in s.diverged}
+        changed = []
+        for o in moved - {None, H}:
+            obj = w[o]
+            rel = s.where_.get(o)
+            states = {k: s.has(o, k) if isinstance(v, bool) else v for k, v in s.shown[o].items()}
+            obj = obj.placed(*(rel if rel is not None else (None, None)))
+            if states != dict(obj.states):
+                obj = replace(obj, states=states)
+            changed.append(obj)
+        if changed:
+            w = w.with_objects(changed)
+        human = tuple(s.human)
+        if human != state.human_holds:
+            w = w.with_human(holding=human[-1] if human else None)
+        robot_at = HUMAN if s.at == H else s.at
+        return StepResult(text, True, message, SimState(w, robot_at, s.holding, human))
 
     def run(self, state: SimState, actions, targets=(), limit: int | None = None) -> Rollout:
         """Execute `actions` in order (at most `limit` of them); record when the human first holds a target."""
@@ -210,94 +259,3 @@ class Simulator:
             if out.success_step is None and not targets.isdisjoint(state.human_holds):
                 out.success_step = i + 1
         return out
-
-    # -- semantics --------------------------------------------------------------------------------------------
-    def _apply(self, s: SimState, a: RobotAction) -> tuple[SimState, str]:
-        w = s.world
-        if a.verb == "move":
-            frm = f"from the {s.robot_at} " if s.robot_at else ""
-            if a.obj is None:
-                return SimState(w, HUMAN, s.holding, s.human_holds), f"You move {frm}to the human."
-            dest = a.obj.resolve(w, a.text)
-            if not w[dest].is_location:
-                raise _NotApplicable(f"{a.obj} is not a location")
-            return SimState(w, dest, s.holding, s.human_holds), f"You move {frm}to the {dest}."
-        if a.verb in OTHER_VERBS:
-            raise _NotApplicable(f"{a.verb!r} does nothing in a bring-me task")
-        if a.verb == "give":
-            x = a.obj.resolve(w, a.text)
-            if s.robot_at != HUMAN:
-                raise _NotApplicable("you are not at the human (move to human first)")
-            if s.holding != x:
-                raise _NotApplicable(f"you are not holding {a.obj}")
-            return (SimState(w.with_human(holding=x), s.robot_at, None, s.human_holds + (x,)),
-                    f"You give the {a.obj} to the human.")
-        if a.verb == "take":
-            x = a.obj.resolve(w, a.text)
-            if s.robot_at != HUMAN or x not in s.human_holds or s.holding is not None:
-                raise _NotApplicable(f"you cannot take {a.obj} from the human")
-            rest = tuple(h for h in s.human_holds if h != x)
-            return (SimState(w.with_human(holding=rest[-1] if rest else None), s.robot_at, x, rest),
-                    f"You take the {a.obj} from the human.")
-        # object actions at a location
-        here = s.robot_at
-        if here is None or here == HUMAN:
-            raise _NotApplicable("you are not at a location")
-        loc = w[here]
-        x = a.obj.resolve(w, a.text)
-        if loc.openable and not loc.is_open and not (a.verb == "open" and x == here):
-            raise _NotApplicable(f"the {here} is closed (open {here} first)")
-        if a.verb in ("open", "close"):
-            o = w[x]
-            if not o.openable:
-                raise _NotApplicable(f"{a.obj} cannot be opened or closed")
-            if x != here and not (o.container == here and o.is_receptacle):
-                raise _NotApplicable(f"{a.obj} is not at the {here}")
-            want = a.verb == "open"
-            if o.is_open == want:
-                raise _NotApplicable(f"{a.obj} is already {'open' if want else 'closed'}")
-            return (SimState(w.with_object(o.with_state("open", want)), here, s.holding, s.human_holds),
-                    f"You {a.verb} the {a.obj}.")
-        if a.verb == "pick":
-            if s.holding is not None:
-                raise _NotApplicable("your hand is full")
-            o = w[x]
-            if not o.movable:
-                raise _NotApplicable(f"{a.obj} cannot be picked up")
-            if a.source is None:
-                if o.container != here:
-                    raise _NotApplicable(f"{a.obj} is not directly in/on the {here}")
-            else:
-                r = a.source.resolve(w, a.text)
-                if o.is_receptacle:
-                    raise _NotApplicable(f"a receptacle is picked up from the location: 'pick up {a.obj}'")
-                if o.container != r:
-                    raise _NotApplicable(f"{a.obj} is not in/on {a.source}")
-                ro = w[r]
-                if ro.container != here:
-                    raise _NotApplicable(f"{a.source} is not at the {here}")
-                if ro.openable and not ro.is_open:
-                    raise _NotApplicable(f"{a.source} is closed")
-            return (SimState(w.with_object(o.placed(None, None)), here, x, s.human_holds),
-                    f"You pick up the {a.obj} from the {a.source or here}.")
-        if a.verb == "put":
-            if s.holding != x:
-                raise _NotApplicable(f"you are not holding {a.obj}")
-            r = a.dest.resolve(w, a.text)
-            ro = w[r]
-            if r != here and ro.container != here:
-                raise _NotApplicable(f"{a.dest} is not at the {here}")
-            if ro.child_relation != a.relation:
-                raise _NotApplicable(f"you cannot put things {'into' if a.relation == 'inside' else 'onto'} {a.dest}")
-            if r != here and ro.openable and not ro.is_open:
-                raise _NotApplicable(f"{a.dest} is closed")
-            if r != here and w[x].is_receptacle:
-                raise _NotApplicable("a receptacle cannot go into or onto another receptacle")
-            prep = "into" if a.relation == "inside" else "onto"
-            return (SimState(w.with_object(w[x].placed(a.relation, r)), here, None, s.human_holds),
-                    f"You put the {a.obj} {prep} the {a.dest}.")
-        raise _NotApplicable(f"unsupported verb {a.verb!r}")  # pragma: no cover (parser only makes known verbs)
-
-
-class _NotApplicable(Exception):
-    """A readable action whose preconditions do not hold."""

@@ -39,6 +39,7 @@ def run(args) -> int:
     from ..demo import demo_episodes
     from ..episode import EpisodeError, load_episode
     from ..evaluation.loop import decide, simulate
+    from ..game.texts import clean
 
     try:
         agent = registry.get(args.agent)
@@ -73,7 +74,7 @@ def run(args) -> int:
         print("did:")
         for i, step in enumerate(outcome.rollout.steps, 1):
             mark = "" if step.applied else "   [no effect]"
-            print(f"    {i}. {step.text:<40} {step.message}{mark}")
+            print(f"    {i}. {step.action:<40} {clean(step.text)}{mark}")
         ok = outcome.success_at_demo
         solved += ok
         limit = outcome.demo_length

@@ -1,8 +1,9 @@
-"""The evaluation loop: episodes → agent → simulator → metrics → per-level summary.
+"""The evaluation loop: episodes → agent → engine → metrics → per-level summary.
 
 Each episode is loaded, given to the agent (the `Observation` only; privileged agents also get the `GroundTruth`),
-and the agent's actions are replayed in the `Simulator`: success within the demo length (the primary metric) and
-within 40 steps. A file that cannot be loaded is recorded in ``failures`` and the run goes on; an agent that
+and the agent's actions are replayed through the engine (`engine.replay`: the game's rules, stopping where the game
+would) against the episode's task (`tasks.task_of`): success is the first step at which the task's goal holds,
+within the demo length (the primary metric) and within 40 steps. A file that cannot be loaded is recorded in ``failures`` and the run goes on; an agent that
 raises is recorded there too and its episode counts as not solved. With ``jobs > 1`` episodes are spread over
 processes; results come back in input order, so the output does not depend on ``jobs``.
 """
@@ -16,10 +17,12 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from ..actions.robot import Rollout, Simulator
+from .. import engine
+from ..engine import Replay
 from ..agents import registry
 from ..agents.registry import Decision
 from ..episode import Episode, EpisodeError, load_episode
+from ..tasks import task_of
 from . import metrics as metrics_mod
 from .progress import Progress
 
@@ -29,14 +32,14 @@ LEVELS = ("1", "2", "3", "4")
 
 @dataclass
 class Outcome:
-    """What the agent's actions did in the simulator."""
+    """What the agent's actions did in the engine."""
 
     demo_length: int
-    steps_run: int  # actions executed (at most STEP_LIMIT)
-    success_step: int | None  # 1-based step at which the human first held an object of A(m)
-    wasted_steps: int  # unreadable or not applicable
+    steps_run: int  # actions executed (at most STEP_LIMIT; the run ends at the goal or at "stop", as the game)
+    success_step: int | None  # 1-based step at which the task's goal first held
+    wasted_steps: int  # unreadable or not applicable (also look, questions and the like)
     handed: list[str]  # what the robot gave the human and the human still holds at the end
-    rollout: Rollout = field(repr=False, default_factory=Rollout)
+    rollout: Replay | None = field(repr=False, default=None)  # every step (`engine.Step`) and the final state
 
     @property
     def success_at_demo(self) -> bool:
@@ -69,14 +72,15 @@ class EpisodeRecord:
         return row
 
 
-def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
-    sim = Simulator()
-    rollout = sim.run(sim.start(episode.observation.world), actions, episode.truth.meant, limit=limit)
-    final = rollout.final
-    return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(rollout.steps),
-                   success_step=rollout.success_step,
-                   wasted_steps=sum(not s.applied for s in rollout.steps),
-                   handed=list(final.human_holds) if final else [], rollout=rollout)
+def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT, rules: engine.Rules | None = None,
+             task=None) -> Outcome:
+    """Replay `actions` through the engine from the episode's start; the outcome of the episode's task."""
+    rules = rules if rules is not None else engine.Rules(episode.observation.world)
+    task = task if task is not None else task_of(episode.truth)
+    run = engine.replay(rules, task, actions, limit=limit)
+    return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(run.steps),
+                   success_step=run.success_step, wasted_steps=sum(not s.applied for s in run.steps),
+                   handed=list(run.final.human), rollout=run)
 
 
 def decide(agent, episode: Episode) -> Decision:

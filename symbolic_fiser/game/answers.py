@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from typing import Mapping, Sequence
 
+from ..tasks import destination
 from ..world import World
 
 #: the state keys the benchmark's "do you want a S one" question accepts
@@ -114,10 +115,11 @@ def describe(meaning: Mapping[str, object], world: World) -> str:
 def answer(question: str, meaning: Mapping[str, object] | Sequence, world: World) -> str:
     """The benchmark's answer to `question` when the human meant `meaning`, exactly (before the environment's
     text cleaning). `meaning` is the {attr: value} dict of `_meaning[1]` (a bring-me task), or the whole
-    `_meaning` triple ``[task, {attr: value}, target]``."""
-    task, target = "bring_me", None
+    `_meaning` triple ``[task, {attr: value}, argument]`` (only a task with a destination, `tasks.MoveTo`, says
+    where to place it)."""
+    target = None
     if not isinstance(meaning, Mapping):
-        task, meaning, target = meaning[0], meaning[1], meaning[2]
+        target, meaning = destination(meaning), meaning[1]
     q = question.lower()
     if "can you say it clearly" in q:
         return f"I mean {describe(meaning, world)}."
@@ -147,7 +149,7 @@ def answer(question: str, meaning: Mapping[str, object] | Sequence, world: World
             return f"Yes, I mean the {attr} one." if meaning[attr] else f"No, I mean the not {attr} one."
         return CANNOT
     if "where do you want to place it" in q:
-        if task != "move_to":
+        if target is None:
             return CANNOT
         return f"Put it at the {display_name(target, world)}."
     return CANNOT

@@ -99,7 +99,7 @@ class GameEnv:
         elif meta == "inventory":
             result = self._inventory_raw()
         elif meta == "question":
-            result = answer(action, self._meaning[1], self._world)
+            result = answer(action, self._meaning, self._world)
             reward = -10
             self._question_cost += 10
             if "can you say it clearly" in action.lower():
