@@ -28,10 +28,10 @@ from ..language import listen_observation
 from ..language.task_listener import listen_task
 from ..language.task_reading import read_task
 from ..planning.bfs import plan_lengths, plan_handover
+from ..planning.tasks import plan_task
 from ..planning.cost import CostModel
 from ..ranking import at_least, order, snap
 from .registry import Decision, register
-from .task_plan import plan_task
 from .task_rewards import TASK_REWARDS
 
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
@@ -195,6 +195,11 @@ def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: boo
     return mixture, serving
 
 
+def _task_actions(world, kind: str, pair) -> list[str] | None:
+    plan = plan_task(world, kind, [pair])
+    return None if plan is None else plan.actions
+
+
 def choose_task(result, world, min_share: float = 1e-4):
     """The (object, argument) pair most likely to succeed within the step limit (the expert's plan for a random
     member of A(m)), as `choose_expected` for hand-overs: E(p) = Σ_m L(m | u) · [p ∈ A(m)] · |{x ∈ A(m):
@@ -203,7 +208,7 @@ def choose_task(result, world, min_share: float = 1e-4):
     pairs = result.pairs
     if not pairs:
         return None, {"rule": "expected-success", "near_ties": []}
-    plans = {p: plan_task(world, result.kind.name, p[0], p[1]) for p in pairs}
+    plans = {p: _task_actions(world, result.kind.name, p) for p in pairs}
     big = 10**6
     L = np.array([len(plans[p]) if plans[p] is not None else big for p in pairs], dtype=np.float64)
     pr = result.meaning_weights

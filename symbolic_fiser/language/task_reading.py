@@ -1,6 +1,7 @@
 """A sentence as a task reading (kind, description, argument), for the kinds of the whole benchmark (spec
-section 10): an interim adapter over the bring-me reader until the sentence reader for every kind (branch
-`lang`) lands; the listener needs only `TaskReading`.
+section 10): the grammar's `parse_task` (language/task.py's `Reading`), and for a sentence it cannot read the
+templates' shapes below with the bring-me reading path for the description; the listener needs only
+`TaskReading`.
 
 The benchmark's templates (prefix "", "please " or "can you "; capitalised):
   move_to, destination unsaid: "put " + ("it" | description) + " over there."
@@ -58,7 +59,23 @@ def _destination(text: str, world) -> str | None:
 
 
 def read_task(sentence: str, world, lenient: bool | None = None) -> TaskReading | None:
-    """The task reading of a move_to or change_state sentence; None for any other sentence (bring-me)."""
+    """The task reading of a move_to or change_state sentence; None for any other sentence (bring-me). The
+    grammar of every kind (`parser.parse_task`) first; when it cannot read the sentence, the shapes above with
+    the bring-me reading path (and its lenient fallback) for the description."""
+    from .kinds import KINDS
+    from .parser import SentenceError, parse_task
+    try:
+        reading = parse_task(sentence, world)
+    except SentenceError:
+        reading = None
+    if reading is not None:
+        if reading.kind.argument == "none":
+            return None
+        return TaskReading(KINDS[reading.kind.name], reading.description, reading.argument)
+    return _read_shapes(sentence, world, lenient)
+
+
+def _read_shapes(sentence: str, world, lenient: bool | None = None) -> TaskReading | None:
     s = " ".join(sentence.strip().lower().split())
     m = _MOVE_UNSAID.match(s)
     if m:
