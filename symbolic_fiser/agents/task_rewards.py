@@ -71,14 +71,29 @@ def move_operators(world: World, subgoals) -> list[tuple[str, str, str, bool]]:
     return out
 
 
+def _can_matter(world: World, subgoals) -> set[str]:
+    """The objects whose place the goal's relaxed cost reads: the sub-goals' subjects, their containers, and
+    the candidate targets."""
+    out: set[str] = set()
+    for sg in subgoals:
+        for x in world.of_type(sg.subject_type):
+            out.add(x)
+            out.update(world.chain(x))
+        out.update(sg.candidate_targets(world))
+    return out
+
+
 def move_rewards(world: World, subgoals, remaining: int, order=None) -> dict[tuple[str, str], float]:
     """{(object, destination): reward} of the useful move_to pairs under one location order; `remaining`: the
     human's remaining plan length (the reward of the operators the benchmark does not score)."""
     h_now = goal_cost(world, subgoals, order=order)
     out: dict[tuple[str, str], float] = {}
+    moving = _can_matter(world, subgoals)
     for o, d, rel, scored in move_operators(world, subgoals):
         if not scored:
             r = -remaining
+        elif o not in moving:
+            continue  # the goal's relaxed cost does not read where it rests: it stays h_now, not useful
         else:
             after = world.with_object(world[o].placed(rel, d))
             h = goal_cost(after, subgoals, order=order)
