@@ -205,32 +205,38 @@ def choose_task(result, world, min_share: float = 1e-4):
     member of A(m)), as `choose_expected` for hand-overs: E(p) = Σ_m L(m | u) · [p ∈ A(m)] · |{x ∈ A(m):
     len(x) ≥ len(p)}| / |A(m)|; ties: the shorter plan, the higher listener score, the pair's name. Returns
     ((object, argument), actions) or None, and the decision's info."""
-    pairs = result.pairs
+    pr = result.meaning_weights
+    by_meaning = pr is not None and result.extension is not None and np.sum(pr) > 0
+    if by_meaning:  # the pairs of the meanings holding the listener's mass
+        pr = np.asarray(pr, dtype=np.float64)
+        rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
+        cols = np.flatnonzero(np.asarray(result.extension[rows], dtype=bool).any(axis=0))
+    else:
+        cols = np.flatnonzero(np.asarray(result.pragmatic) > 0)
+    pairs = [result.pairs[j] for j in cols]
     if not pairs:
         return None, {"rule": "expected-success", "near_ties": []}
     plans = {p: _task_actions(world, result.kind.name, p) for p in pairs}
     big = 10**6
     L = np.array([len(plans[p]) if plans[p] is not None else big for p in pairs], dtype=np.float64)
-    pr = result.meaning_weights
-    if pr is not None and result.extension is not None and np.sum(pr) > 0:
-        pr = np.asarray(pr, dtype=np.float64)
-        rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
-        E_ = np.asarray(result.extension[rows], dtype=np.float64)
+    score = np.asarray(result.pragmatic, dtype=np.float64)[cols]
+    if by_meaning:
+        E_ = np.asarray(result.extension[rows][:, cols], dtype=np.float64)
         ge = (L[:, None] >= L[None, :]).astype(np.float64)
         frac = (E_ @ ge) / np.maximum(E_.sum(axis=1, keepdims=True), 1)
         w = pr[rows] / pr[rows].sum()
         value = (w[:, None] * E_ * frac).sum(axis=0)
     else:
-        value = np.asarray(result.pragmatic, dtype=np.float64).copy()
+        value = score.copy()
     value[L >= big] = 0.0
     if not value.max() > 0:
         return None, {"rule": "expected-success", "near_ties": []}
     keys = [f"{o}|{a}" for o, a in pairs]
-    ranked = order(value, keys, L, -snap(np.asarray(result.pragmatic, dtype=np.float64)))
+    ranked = order(value, keys, L, -snap(score))
     best = pairs[ranked[0]]
     return (best, plans[best]), {"rule": "expected-success", "near_ties": [
         {"object": pairs[k][0], "argument": pairs[k][1], "value": float(value[k]),
-         "score": float(result.pragmatic[k]), "plan_length": None if L[k] >= big else int(L[k])}
+         "score": float(score[k]), "plan_length": None if L[k] >= big else int(L[k])}
         for k in ranked[:8]]}
 
 

@@ -56,11 +56,12 @@ def move_operators(world: World, subgoals) -> list[tuple[str, str, str, bool]]:
         if world[x].is_receptacle:
             places.add(x)
     targets = set(dests)
+    ordered = [p.name for p in world if p.name in places]
     out = []
     for o in world:
         if o.name not in objs or o.is_location or o.container is None:
             continue
-        for d in (p.name for p in world if p.name in places):
+        for d in ordered:
             D = world[d]
             rel = _relation(D)
             if d == o.name or rel is None or not (D.is_location or D.is_receptacle):

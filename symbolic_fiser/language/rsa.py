@@ -390,6 +390,7 @@ class TaskPragmatics:
         return out
 
     def literal_at(self, columns) -> np.ndarray:
-        P = self.prior
-        S0 = self.truth.astype(np.float64) * (P > 0)[:, None]
-        return RSATables(P, S0, 0).listener_at(columns, pragmatic=False)
+        """L_0(m | said) over the kept meanings: ∝ P(m) · Σ_columns [u ⊨ m] (the said columns only)."""
+        v = self.prior * self.truth[:, list(columns)].sum(axis=1)
+        total = v.sum()
+        return v / total if total > 0 else v
