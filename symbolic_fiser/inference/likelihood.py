@@ -26,8 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..actions.human import replay
-from ..planning.cost import CostModel, type_index
+from ..actions.human import STATE_EFFECTS, replay
+from ..planning.cost import CostModel, has_states, type_index
+from .state_evidence import state_act, state_close, state_pick, state_put, state_walk
 
 
 @dataclass(frozen=True)
@@ -102,6 +103,11 @@ class Trajectory:
         self.hand_empty = [not h for h in holding]
         puts = [i for i, a in enumerate(self.actions) if a.verb == "put"]
         self.last_put = puts[-1] if puts else -1
+        acts = [i for i, a in enumerate(self.actions) if a.verb in STATE_EFFECTS]
+        # where the trailing walk starts: after the last put or state action (a state action is not a walk)
+        self.last_step = max([self.last_put] + acts)
+        # the noise floor's choices for a state action: any object that has a state, any state verb
+        self.n_state_options = max(1, sum(1 for o in w0 if o.states) * len(STATE_EFFECTS))
         # chunk starts: the state index where each fetch begins (after the previous put)
         self.chunk_start: dict[int, int] = {}
         start_i = 0
@@ -258,6 +264,16 @@ def _opens_fit(opened: frozenset, model: CostModel, part, cfg: ModelConfig):
     return lambda x: ok
 
 
+def _split(part) -> tuple[float, float]:
+    """(share of a pick that fetches for the placement, share that serves the states) for a sub-goal: a sub-goal
+    with both left splits its picks evenly; a pick-and-place one gives the placement all of it."""
+    if not part.states:
+        return 1.0, 0.0
+    if not part.candidates:
+        return 0.0, 1.0
+    return 0.5, 0.5
+
+
 def _current(parts, active) -> dict[int, float]:
     unsat = [j for j, p in enumerate(parts) if not p.satisfied]
     if active is not None and active in unsat:
@@ -292,11 +308,18 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 p = parts[j]
                 soft = _choose_next(m0, p, at, cfg)
                 keep, carry = _carry_pick(subs[j], m0, at, a.target, cfg)
+                share, sshare = _split(p)
                 if a.target in soft:
-                    pick_mass[(j, "fetch")] = pj * soft[a.target] * keep
+                    pick_mass[(j, "fetch")] = pj * soft[a.target] * keep * share if p.states else \
+                        pj * soft[a.target] * keep
                 if carry > 0:
                     pick_mass[(j, "carry")] = pj * carry
                     carry_from[j] = (p, m0)
+                if sshare > 0:
+                    qs = state_pick(p, m0, a.target, at, cfg.beta)
+                    if qs > 0:
+                        pick_mass[(j, "state")] = pj * qs * sshare
+                        carry_from[j] = (p, m0)
             pick_total = sum(pick_mass.values())
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
             out[i] = math.log(p_pick)
@@ -309,6 +332,9 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 if kind == "carry":
                     part0, model0 = carry_from[j]
                     pp = _carry_put(part0, model0, a.container, traj.states[i][a.container].is_location, cfg)
+                elif kind == "state":
+                    part0, model0 = carry_from[j]
+                    pp = state_put(part0, model0, a, traj.states[i], cfg.put_slip)
                 else:
                     pp = _put_prob(sub, a, traj.states[i], m_before, cfg)
                 joint[(j, kind)] = mass * pp
@@ -321,7 +347,10 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 (jbest, kind), best = max(joint.items(), key=lambda kv: kv[1])
                 if (1 - eta) * best > eta * traj.noise_chunk():
                     parts_a = m_after.parts(goal)
-                    if kind == "carry":
+                    if kind == "state":  # a tool or an object carried for its state: that sub-goal goes on
+                        if not parts_a[jbest].satisfied:
+                            active = jbest
+                    elif kind == "carry":
                         active = jbest
                     elif parts_a[jbest].satisfied:
                         active = None
@@ -332,8 +361,12 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         elif a.verb == "close":
             parts = traj.models[i].parts(goal)
             ok = any(subs[j].target_closed and p.target == a.target and not p.needed
-                     for j, p in enumerate(parts))
+                     for j, p in enumerate(parts)) or any(state_close(p, a) for p in parts if not p.satisfied)
             out[i] = math.log((1 - eta) * ok + eta / traj.n_openable)
+        elif a.verb in STATE_EFFECTS:
+            m = traj.models[i]
+            q = max([state_act(p, m, a) for p in m.parts(goal) if not p.satisfied], default=0.0)
+            out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
     if n == 0:
         return out
     final_model = traj.models[-1]
@@ -342,7 +375,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     if all(p.satisfied for p in parts_f):
         end += math.log(cfg.done_floor)
     else:
-        k = traj.last_put
+        k = traj.last_step
         trailing = k < n - 1
         if trailing:  # a trailing walk / opens with an empty hand: the start of the next fetch
             s0 = k + 1
@@ -357,7 +390,11 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 soft = _choose_next(m0, parts[j], at, cfg)
                 keep = _fetch_share(subs[j], m0, at, cfg)
                 fits = _opens_fit(opened, m0, parts[j], cfg)
-                p += pj * keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
+                pf = keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
+                if parts[j].states:
+                    share, sshare = _split(parts[j])
+                    pf = share * pf + sshare * state_walk(parts[j], m0, dest)
+                p += pj * pf
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
             unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
@@ -380,7 +417,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
 def _walked_to_next(traj: "Trajectory", parts_f, goal) -> bool:
     """Did the trailing walk end where an object still to place for one of the goal's unfinished sub-goals lies
     (at the start of the walk)?"""
-    s0 = traj.last_put + 1
+    s0 = traj.last_step + 1
     m0 = traj.models[s0]
     dest = traj.states[-1].human_at
     parts0 = m0.parts(goal)
@@ -468,6 +505,9 @@ class GoalIndex:
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])
+        # sub-goals that ask for states: their facts read tools and appliances anywhere, so every action
+        # touches them (see SubgoalStates), and every pick and state action is scored against them
+        self.stateful = frozenset(sid for sid, s in enumerate(self.subgoals) if has_states(s))
         # sub-goal ids by the types (subject or target) and the target names they mention
         self.by_type: dict[str, set[int]] = {}
         self.by_target: dict[str, set[int]] = {}
@@ -527,7 +567,7 @@ class SubgoalStates:
                 sat = np.array([c.satisfied for c in costs] or [True])
             else:
                 costs, sat = self._costs[j - 1], self._sat[j - 1]
-                touched = self.index.mentioning(*changes)
+                touched = self.index.mentioning(*changes) | self.index.stateful
                 if touched:
                     costs, sat = list(costs), sat.copy()
                     for sid in touched:
@@ -574,21 +614,34 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             at = w0.human_at
             ff = np.zeros(len(subs))
             fc = np.zeros(len(subs))
+            fs = np.zeros(len(subs)) if idx.stateful else None
             costs = states.costs(s0)
             carry_from = {}
             # only sub-goals that mention the object's type or the object can have it as a candidate or target
-            for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,))):
+            # (or, for the sub-goals with states, as a tool or an object to carry to an appliance)
+            for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,)) | idx.stateful):
                 s, c = subs[sid], costs[sid]
                 keep, carry = _carry_pick(s, m0, at, a.target, cfg)
+                share, sshare = _split(c)
                 if a.target in c.candidates:
-                    ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * keep
+                    ff[sid] = _choose_next(m0, c, at, cfg)[a.target] * keep * share if c.states else \
+                        _choose_next(m0, c, at, cfg)[a.target] * keep
                 if carry > 0:
                     fc[sid] = carry
                     carry_from[sid] = (c, m0)
+                if sshare > 0:
+                    qs = state_pick(c, m0, a.target, at, cfg.beta)
+                    if qs > 0:
+                        fs[sid] = qs * sshare
+                        carry_from[sid] = (c, m0)
             unsat = idx.valid & ~idx.gather(states.sat(s0), True)
             w_pick = _weights(unsat, active)
             f_fetch, f_carry = idx.gather(ff), idx.gather(fc)
-            pick_total = (w_pick * (f_fetch + f_carry)).sum(axis=1)
+            f_state = idx.gather(fs) if fs is not None and fs.any() else None
+            if f_state is None:
+                pick_total = (w_pick * (f_fetch + f_carry)).sum(axis=1)
+            else:
+                pick_total = (w_pick * (f_fetch + f_carry + f_state)).sum(axis=1)
             out[i] = np.log((1 - eta) * pick_total + eta / traj.n_movable)
         elif a.verb == "put":
             if w_pick is None:
@@ -600,19 +653,39 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             pc = np.zeros(len(subs))
             is_loc = w_b[a.container].is_location
             for sid, (c0, model0) in carry_from.items():
-                pc[sid] = _carry_put(c0, model0, a.container, is_loc, cfg)
+                if fc[sid] > 0:
+                    pc[sid] = _carry_put(c0, model0, a.container, is_loc, cfg)
             jf = w_pick * f_fetch * idx.gather(pf)
             jc = w_pick * f_carry * idx.gather(pc)
-            chunk = (jf + jc).sum(axis=1)
+            if f_state is None:
+                chunk = (jf + jc).sum(axis=1)
+            else:
+                ps = np.zeros(len(subs))
+                for sid in np.flatnonzero(fs).tolist():
+                    c0, model0 = carry_from[sid]
+                    ps[sid] = state_put(c0, model0, a, w_b, cfg.put_slip)
+                js = w_pick * f_state * idx.gather(ps)
+                chunk = (jf + jc + js).sum(axis=1)
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
             out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
             bf, bc = jf.max(axis=1), jc.max(axis=1)
             jbf, jbc = jf.argmax(axis=1), jc.argmax(axis=1)
-            explained = (1 - eta) * np.maximum(bf, bc) > eta * traj.noise_chunk()
-            carry = bc > bf
             sat_after = idx.gather(states.sat(i + 1), True)
-            done_f = sat_after[rows, jbf]
-            new_active = np.where(carry, jbc, np.where(done_f, -1, jbf))
+            if f_state is None:
+                explained = (1 - eta) * np.maximum(bf, bc) > eta * traj.noise_chunk()
+                carry = bc > bf
+                done_f = sat_after[rows, jbf]
+                new_active = np.where(carry, jbc, np.where(done_f, -1, jbf))
+            else:  # the best kind, in the reference's order on ties: fetch, carry, state
+                bs, jbs = js.max(axis=1), js.argmax(axis=1)
+                explained = (1 - eta) * np.maximum(np.maximum(bf, bc), bs) > eta * traj.noise_chunk()
+                carry = (bc > bf) & (bc >= bs)
+                state = (bs > bf) & (bs > bc)
+                done_f = sat_after[rows, jbf]
+                done_s = sat_after[rows, jbs]
+                new_active = np.where(carry, jbc, np.where(state, np.where(done_s, active, jbs),
+                                                           np.where(done_f, -1, jbf)))
+                carry = carry | state
             active = np.where(explained, new_active, active)
             completed = explained & ~carry & done_f
             w_pick = None
@@ -620,13 +693,25 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             costs = states.costs(i)
             ok_s = np.array([s.target_closed and c.target == a.target and not c.needed
                              for s, c in zip(subs, costs)])
+            if idx.stateful:
+                for sid in idx.stateful:
+                    ok_s[sid] = ok_s[sid] or (not costs[sid].satisfied and state_close(costs[sid], a))
             ok = idx.gather(ok_s, False).any(axis=1)
             out[i] = np.log((1 - eta) * ok + eta / traj.n_openable)
+        elif a.verb in STATE_EFFECTS:
+            q = np.zeros(len(subs))
+            if idx.stateful:
+                costs, m = states.costs(i), traj.models[i]
+                for sid in idx.stateful:
+                    if not costs[sid].satisfied:
+                        q[sid] = state_act(costs[sid], m, a)
+            best = idx.gather(q, 0.0).max(axis=1)
+            out[i] = np.log((1 - eta) * best + eta / traj.n_state_options)
     sat_f = idx.gather(states.sat(n), True)
     unsat_f = idx.valid & ~sat_f
     all_done = ~unsat_f.any(axis=1)
     end = np.zeros(ng)
-    k = traj.last_put
+    k = traj.last_step
     if k < n - 1:
         s0 = k + 1
         m0 = traj.models[s0]
@@ -641,6 +726,9 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 keep = _fetch_share(subs[sid], m0, at, cfg)
                 fits = _opens_fit(opened, m0, c, cfg)
                 tr[sid] = keep * sum(v for x, v in soft.items() if m0.fetch(x).location == dest and fits(x))
+            if c.states:
+                share, sshare = _split(c)
+                tr[sid] = share * tr[sid] + sshare * state_walk(c, m0, dest)
         unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
         p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)

@@ -22,6 +22,7 @@ from typing import NamedTuple
 
 from ..logic.subgoal import Subgoal
 from ..world import World
+from .state_needs import StateNeed, load_state_means
 
 
 class Fetch(NamedTuple):
@@ -45,6 +46,20 @@ class SubgoalCost(NamedTuple):
     plan: int  # sequential plan estimate for this sub-goal alone (each fetch from the target's location)
     candidates: tuple[str, ...] = ()  # objects the human may fetch next for it (∃x: any of the type)
     exists_type: str | None = None  # for an unfinished ∃x sub-goal: the subject type (any one object will do)
+    states: tuple[StateNeed, ...] = ()  # objects still to bring to a state (sliced, soaked, not dusty, ...)
+
+
+def state_spec(sub) -> tuple[tuple, tuple, str | None]:
+    """(states every subject must have, states the target must have, the concrete subject or None) of a
+    sub-goal: ((state, value), ...) pairs. A sub-goal without `relation` (None) asks for states only. The one
+    place that reads the goal language's state fields, so a sub-goal without them is pick-and-place."""
+    return (tuple(getattr(sub, "subject_states", ()) or ()), tuple(getattr(sub, "target_states", ()) or ()),
+            getattr(sub, "subject", None))
+
+
+def has_states(sub) -> bool:
+    s, t, _ = state_spec(sub)
+    return bool(s or t) or sub.relation is None
 
 
 class CostModel:
@@ -76,7 +91,7 @@ class CostModel:
         return self._changed_types, self._changed
 
     def _inherits(self, sub: Subgoal) -> bool:
-        if self._parent is None:
+        if self._parent is None or has_states(sub):
             return False
         ct = self._changed_types
         return not (sub.subject_type in ct or sub.target_type in ct or sub.target in self._changed)
@@ -178,6 +193,8 @@ class CostModel:
         return [sub.target] if sub.target is not None else self.of_type(sub.target_type)
 
     def _subgoal(self, sub: Subgoal) -> SubgoalCost:
+        if has_states(sub):
+            return self._state_subgoal(sub)
         subjects = self.of_type(sub.subject_type)
         targets = self.candidate_targets(sub)
         if not targets or not subjects:
@@ -195,6 +212,238 @@ class CostModel:
         if not options:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
         return min(options, key=lambda c: (not c.satisfied, c.plan, len(c.needed)))
+
+    # -- sub-goals with states (sliced, soaked, not dusty, ...) ------------------------------------------------
+    def _state_subgoal(self, sub) -> SubgoalCost:
+        """A sub-goal that asks for states: its placement part as for pick-and-place (none when `relation` is
+        None), plus the objects still to bring to their states (`SubgoalCost.states`, costed in `plan`)."""
+        s_states, t_states, concrete = state_spec(sub)
+        subjects = [concrete] if concrete is not None else self.of_type(sub.subject_type)
+        if not subjects:
+            return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
+        per = {x: self.state_needs(x, s_states) for x in subjects}
+        if sub.relation is None:  # states only
+            if sub.quantifier == "exists":
+                if any(not n for n in per.values()):
+                    return SubgoalCost(True, None, None, (), frozenset(), 0, 0)
+                best = min(subjects, key=lambda x: (self.state_plan(per[x]), x))
+                needs = per[best]
+            else:
+                needs = tuple(n for x in subjects for n in per[x])
+            if not needs:
+                return SubgoalCost(True, None, None, (), frozenset(), 0, 0)
+            return SubgoalCost(False, None, None, (), frozenset(), 0, self.state_plan(needs), states=needs)
+        options = []
+        for t in self.candidate_targets(sub):
+            if t in subjects:
+                continue
+            tneeds = self.state_needs(t, t_states)
+            if sub.quantifier == "exists":
+                loc, tclosed = self.access(t)
+                done = [x for x in subjects if self.placed(x, sub, t)]
+                if any(not per[x] for x in done) and not tneeds:
+                    options.append(SubgoalCost(True, t, loc, (), frozenset(), 0, 0))
+                    continue
+
+                def cost(x):
+                    place = 0 if x in done else self._plan((x,), loc, tclosed)
+                    return (place + self.state_plan(per[x]), x)
+                best = min(subjects, key=cost)
+                needs = per[best] + tneeds
+                if best in done:
+                    options.append(SubgoalCost(False, t, loc, (), frozenset(), 0, self.state_plan(needs), (),
+                                               None, needs))
+                else:
+                    options.append(SubgoalCost(False, t, loc, (best,), tclosed, 0, cost(best)[0] + self.state_plan(tneeds),
+                                               tuple(x for x in subjects if x not in done), sub.subject_type,
+                                               needs))
+                continue
+            c = self._for_target(sub, t, subjects)
+            needs = tuple(n for x in subjects for n in per[x]) + tneeds
+            if not needs:
+                options.append(c)
+                continue
+            plan = (0 if c.satisfied else c.plan) + self.state_plan(needs)
+            options.append(c._replace(satisfied=False, plan=plan, states=needs))
+        if not options:
+            return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
+        return min(options, key=lambda c: (not c.satisfied, c.plan, len(c.needed), len(c.states)))
+
+    def state_needs(self, name: str, states) -> tuple[StateNeed, ...]:
+        """The (state, value) pairs of `states` that object `name` does not have yet, with the verb that gives
+        each. A state the object lacks counts as False (``not dusty`` holds of an object that cannot be dusty)."""
+        if not states:
+            return ()
+        means = load_state_means()
+        have = self.world[name].states
+        return tuple(StateNeed(name, k, v, means.human_verb(k, v) or "")
+                     for k, v in states if bool(have.get(k, False)) != bool(v))
+
+    def where(self, name: str) -> tuple[str | None, frozenset[str]]:
+        """(location, closed containers in the way) of an object to act on; a location is its own place."""
+        o = self.world[name]
+        if o.is_location:
+            return name, frozenset()
+        f = self.fetch(name)
+        return f.location, f.closed
+
+    def appliance(self, verb: str) -> str | None:
+        """The appliance (a location) the human would use for `verb` (soak, heat, cool): the first present one,
+        switched on and open ones first (the data's order otherwise)."""
+        app = load_state_means().appliances.get(verb)
+        if app is None:
+            return None
+        w = self.world
+        present = [t for t in app.types if t in w]
+        if not present:
+            return None
+        return min(present, key=lambda t: (app.switch_on and not w[t].states.get("toggled", False),
+                                           w[t].openable and not w[t].is_open, app.types.index(t)))
+
+    def in_appliance(self, name: str, verb: str) -> bool:
+        app = load_state_means().appliances.get(verb)
+        o = self.world[name]
+        if app is None or o.container is None:
+            return False
+        if app.relation != "any" and o.relation != app.relation:
+            return False
+        return self.world[o.container].type in app.types
+
+    def tool_for(self, types: tuple[str, ...], holding: str | None = None) -> str | None:
+        """The tool of one of `types` the human would use: the one in `holding` if it fits, else the cheapest to
+        fetch (soaked ones first)."""
+        w = self.world
+        if holding is not None and w[holding].type in types:
+            return holding
+        tools = [x for t in types for x in self.of_type(t)]
+        if not tools:
+            return None
+        at = self.human_at
+        return min(tools, key=lambda x: (self.fetch_cost(x, at) + 4 * _needs_soak(w[x]), x))
+
+    def state_plan(self, needs) -> int:
+        """Sequential estimate of the human's actions to reach the states `needs` (each object: walk there, the
+        act, and the steps its verb needs; each tool: fetch it, soak it if it must be, put it down at the end)."""
+        if not needs:
+            return 0
+        means = load_state_means()
+        w = self.world
+        total = 0
+        tools = set()
+        for n in needs:
+            _, closed = self.where(n.obj)
+            total += 2 + len(closed)  # walk there, act; opens on the way
+            app = means.appliances.get(n.verb)
+            if app is not None:
+                if not self.in_appliance(n.obj, n.verb):
+                    a = self.appliance(n.verb)
+                    total += 3 + int(a is not None and w[a].openable and not w[a].is_open)  # pick, walk, put
+                total += int(app.switch_on)  # switch it on (heating and soaking switch it off again)
+            if n.verb in means.on_location and not _on_location(w, n.obj):
+                total += 2  # pick it up and put it on a location first
+            tt = means.tool_types(n.verb, w[n.obj])
+            if tt:
+                tools.add(tt)
+        for tt in sorted(tools):
+            t = self.tool_for(tt, w.human_holding)
+            if t is None:
+                total += 10**3  # no tool of the kind in the scene
+                continue
+            if t != w.human_holding:
+                total += 2 + len(self.fetch(t).closed)  # walk, opens, pick
+            total += 1 + 5 * _needs_soak(w[t])  # put it down at the end; walk to the sink, switch, put, soak, pick
+        return total
+
+    def must_move(self, need: StateNeed) -> bool:
+        """Must the object be carried somewhere before its verb (into the sink, the fridge, an appliance, onto
+        a location to slice it)?"""
+        means = load_state_means()
+        if need.verb in means.appliances and not self.in_appliance(need.obj, need.verb):
+            return True
+        return need.verb in means.on_location and not _on_location(self.world, need.obj)
+
+    def state_tools(self, needs) -> tuple[str, ...]:
+        """Every tool in the scene that could serve one of `needs` (knives to slice, the fitting cleaning tools)."""
+        means = load_state_means()
+        w = self.world
+        kinds = {means.tool_types(n.verb, w[n.obj]) for n in needs} - {None, ()}
+        return tuple(sorted({x for tt in kinds for t in tt for x in self.of_type(t)}))
+
+    def state_handovers(self, part: SubgoalCost) -> tuple[str, ...]:
+        """Movable objects whose hand-over may shorten the states a sub-goal still needs: the objects to carry to
+        an appliance or to slice or clean, and the tools."""
+        w = self.world
+        objs = [n.obj for n in part.states if w[n.obj].movable]
+        return tuple(dict.fromkeys(objs + list(self.state_tools(part.states))))
+
+    def state_relaxed(self, needs, holding: str | None, locations: set, opens: set) -> tuple[int, bool]:
+        """The delete-relaxed count of the states `needs` (the benchmark's FF heuristic: nothing is undone, so an
+        appliance is switched on once and a tool fetched once), adding the places to visit and containers to open
+        to `locations` and `opens`. `holding`: an object the human holds (a hand-over). Returns (actions,
+        whether `holding` was used)."""
+        means = load_state_means()
+        w = self.world
+        acts = 0
+        used = False
+        switches: set[str] = set()
+        tools = set()
+        for n in needs:
+            loc, closed = self.where(n.obj)
+            acts += 1
+            moved = False
+            app = means.appliances.get(n.verb)
+            if app is not None:
+                a = self.appliance(n.verb)
+                if not self.in_appliance(n.obj, n.verb):
+                    moved = True
+                    if a is not None:
+                        locations.add(a)
+                        if w[a].openable and not w[a].is_open:
+                            opens.add(a)
+                if a is not None and app.switch_on and not w[a].states.get("toggled", False):
+                    switches.add(a)
+            if n.verb in means.on_location and not _on_location(w, n.obj):
+                moved = True
+            if moved:
+                if n.obj == holding:
+                    used = True
+                    acts += 1  # put
+                else:
+                    acts += 2  # pick, put
+                    if loc is not None:
+                        locations.add(loc)
+                    opens |= closed
+            else:
+                if n.obj == holding:
+                    acts += 1  # put it back where it can be acted on
+                    used = True
+                if loc is not None:
+                    locations.add(loc)
+                opens |= closed
+            tt = means.tool_types(n.verb, w[n.obj])
+            if tt:
+                tools.add(tt)
+        for tt in sorted(tools):
+            t = self.tool_for(tt, holding)
+            if t is None:
+                acts += 10**3
+                continue
+            if t == holding:
+                used = True
+            elif t != w.human_holding:
+                acts += 1
+                f = self.fetch(t)
+                if f.location is not None:
+                    locations.add(f.location)
+                opens |= f.closed
+            if _needs_soak(w[t]):
+                acts += 3  # put into the sink, soak, pick up
+                sink = self.appliance("soak")
+                if sink is not None:
+                    locations.add(sink)
+                    if not w[sink].states.get("toggled", False):
+                        switches.add(sink)
+        return acts + len(switches), used
 
     # -- goals -----------------------------------------------------------------------------------------------
     def parts(self, goal) -> list[SubgoalCost]:
@@ -218,7 +467,7 @@ class CostModel:
         before = _relaxed(self, parts, None)
         out: dict[str, int] = {}
         for p in parts:
-            for x in p.candidates:
+            for x in p.candidates + (self.state_handovers(p) if p.states else ()):
                 if x in out:
                     continue
                 after = _relaxed(self, parts, x)
@@ -268,6 +517,16 @@ class CostModel:
         return out
 
 
+def _needs_soak(obj) -> bool:
+    """A soakable tool must be soaked before it cleans (domain.pddl: (or (not (soakable ?tool)) (soaked ?tool)))."""
+    return "soakable" in obj.abilities and not obj.states.get("soaked", False)
+
+
+def _on_location(world: World, name: str) -> bool:
+    o = world[name]
+    return o.is_location or (o.container is not None and world[o.container].is_location and o.relation == "ontop")
+
+
 def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) -> int:
     """Delete-relaxed count: the human never leaves a location, and one pick of an object serves every ∃x
     sub-goal of its type (the relaxation keeps it "held" while it is put in each place)."""
@@ -308,6 +567,11 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         if best.location is not None:
             locations.add(best.location)
         opens |= best.closed
+    needs = [n for p in parts for n in p.states]
+    if needs:
+        extra, used_s = model.state_relaxed(needs, holding, locations, opens)
+        acts += extra
+        used = used or used_s
     if holding is not None and not used:
         acts += 1  # the human must put the handed object down first
     locations.discard(at)

@@ -1,0 +1,146 @@
+"""The human's state actions as plan-recognition evidence, on tiny hand-made worlds.
+
+A sub-goal that asks for states (sliced, soaked, not dusty, ...) is written here as `StateSub`, a stand-in with
+the fields planning/cost.py reads (`state_spec`): the goal language's own `Subgoal` grows them on branch goals."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from symbolic_fiser.inference import infer_goals
+from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
+from symbolic_fiser.planning.cost import CostModel
+from symbolic_fiser.world import Obj
+
+from inference_helpers import act, goal, loc, move, observe, pick, put_in, scene
+
+
+@dataclass(frozen=True)
+class StateSub:
+    quantifier: str
+    subject_type: str
+    relation: str | None
+    target: str | None
+    target_type: str
+    target_closed: bool = False
+    subject_states: tuple = ()
+    target_states: tuple = ()
+    subject: str | None = None
+
+    @property
+    def qsvo(self):
+        return (self.quantifier, self.subject_type, self.relation, self.target_type)
+
+    def candidate_targets(self, world):
+        return [self.target] if self.target is not None else world.of_type(self.target_type)
+
+
+def sliced(t):
+    return StateSub("forall", t, None, None, "", subject_states=(("sliced", True),))
+
+
+def soaked(t):
+    return StateSub("forall", t, None, None, "", subject_states=(("soaked", True),))
+
+
+def onto(t, where):
+    return StateSub("forall", t, "ontop", where, where)
+
+
+def _food(name, where):
+    return Obj(name, "FOOD", "fruit", name.split("#")[0], ("cookable", "freezable", "sliceable"), relation="ontop",
+               container=where, states={"cooked": False, "frozen": False, "sliced": False})
+
+
+def _tool(name, where, abilities=()):
+    states = {"soaked": False} if "soakable" in abilities else {}
+    return Obj(name, "TOOL", "misc", name.split("#")[0], abilities, relation="ontop", container=where,
+               states=states)
+
+
+def _kitchen():
+    sink = Obj("sink", "LOCATION", "inside", "sink", ("has-inside", "toggleable"), states={"toggled": False})
+    return scene(loc("table"), loc("countertop"), sink,
+                 _food("melon#0", "table"), _food("melon#1", "table"), _food("apple#0", "table"),
+                 _food("apple#1", "countertop"), _tool("knife#0", "countertop"),
+                 _tool("rag#0", "countertop", ("soakable",)), _tool("pen#0", "countertop"))
+
+
+GOALS = [goal(1, sliced("melon")), goal(2, sliced("apple")), goal(3, onto("melon", "countertop")),
+         goal(4, soaked("rag")), goal(5, onto("pen", "table"))]
+
+
+def _posterior(actions):
+    obs = observe(_kitchen().with_human(at=actions[0].location), actions)
+    return infer_goals(obs, goals=GOALS), obs
+
+
+def _p(post, tid):
+    return float(sum(p for g, p in zip(post.goals, post.probs) if g.template_id == tid))
+
+
+def _slice(x, knife, at):
+    return act("human-slice-obj", x, knife, at)
+
+
+def test_slicing_a_melon_moves_the_posterior_to_the_goal_that_needs_it():
+    base = [pick("knife#0", "countertop"), move("countertop", "table")]
+    before, _ = _posterior(base)
+    after, _ = _posterior(base + [_slice("melon#0", "knife#0", "table")])
+    assert _p(after, 1) > _p(before, 1)
+    assert _p(after, 1) > 0.8 and _p(after, 1) > 20 * _p(after, 2)
+    # picking up the knife already points at the slicing goals, not at the placement goals
+    assert _p(before, 1) + _p(before, 2) > 0.8
+
+
+def test_switching_the_sink_on_points_at_soaking():
+    actions = [pick("rag#0", "countertop"), move("countertop", "sink"), act("human-toggle-on-location", "sink")]
+    post, _ = _posterior(actions)
+    assert post.top(1)[0][0].template_id == 4
+    # the same walk without the toggle does not single the soaking goal out as strongly
+    post2, _ = _posterior(actions[:2])
+    assert _p(post, 4) > _p(post2, 4)
+
+
+def test_a_state_action_no_goal_needs_gets_the_noise_floor_under_every_goal():
+    actions = [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+               move("table", "countertop")]
+    obs = observe(_kitchen().with_human(at="countertop"), actions)
+    traj = Trajectory(obs)
+    m = loglik_matrix_fast(GOALS, traj, ModelConfig())
+    slice_row = m[2]  # not the last row (that one carries the end-of-trajectory terms)
+    assert slice_row[0] > slice_row[1] + 3  # sliced(melon) explains it, sliced(apple) does not
+    assert slice_row[1] == slice_row[2] == slice_row[3] == slice_row[4]  # the floor, the same for all others
+
+
+def test_the_fast_likelihood_equals_the_reference_on_state_actions():
+    runs = [
+        [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+         _slice("melon#1", "knife#0", "table"), act("human-put-ontop-location", "knife#0", "table")],
+        [pick("rag#0", "countertop"), move("countertop", "sink"), act("human-toggle-on-location", "sink"),
+         put_in("rag#0", "sink"), act("human-soak-obj", "rag#0", "sink"), move("sink", "table")],
+    ]
+    for actions in runs:
+        obs = observe(_kitchen().with_human(at=actions[0].location), actions)
+        traj = Trajectory(obs)
+        cfg = ModelConfig()
+        np.testing.assert_allclose(loglik_matrix_fast(GOALS, traj, cfg), loglik_matrix(GOALS, traj, cfg),
+                                   rtol=0, atol=1e-9)
+
+
+def test_cost_to_go_of_a_state_sub_goal_falls_with_progress_and_is_zero_when_done():
+    w = _kitchen().with_human(at="countertop")
+    g = goal(1, sliced("melon"))
+    plans = [CostModel(w).plan_cost(g)]
+    for a in [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+              _slice("melon#1", "knife#0", "table")]:
+        w = a.apply(w)
+        plans.append(CostModel(w).plan_cost(g))
+    assert plans[0] > plans[1] > plans[3] > plans[4] == 0, plans
+    assert CostModel(w).parts(g)[0].satisfied
+    # the knife is useful to hand over while slices are still to do; the relaxed cost counts its fetch
+    m0 = CostModel(_kitchen().with_human(at="table"))
+    assert "knife#0" in m0.handover(g)
+    # two slices, the knife's pick, the walk to the countertop (delete-relaxed: the human never leaves the table)
+    assert m0.relaxed_cost(g) == 2 + 1 + 1
