@@ -144,3 +144,39 @@ def test_cost_to_go_of_a_state_sub_goal_falls_with_progress_and_is_zero_when_don
     assert "knife#0" in m0.handover(g)
     # two slices, the knife's pick, the walk to the countertop (delete-relaxed: the human never leaves the table)
     assert m0.relaxed_cost(g) == 2 + 1 + 1
+
+
+def test_useful_pairs_per_kind():
+    from symbolic_fiser.inference.pair_rewards import pair_rewards
+
+    m = CostModel(_kitchen().with_human(at="table"))
+    cs = pair_rewards(m, goal(1, sliced("melon")), "change_state")
+    assert set(cs.rewards) == {("melon#0", "slice"), ("melon#1", "slice")}
+    assert all(r > cs.default for r in cs.rewards.values())
+    mv = pair_rewards(m, goal(3, onto("melon", "countertop")), "move_to")
+    assert set(mv.rewards) == {("melon#0", "countertop"), ("melon#1", "countertop")}
+    # moving a melon to where the goal does not want it, or an apple anywhere, is not useful
+    assert mv.reward(("apple#0", "countertop")) == mv.default
+    bm = pair_rewards(m, goal(1, sliced("melon")), "bring_me")
+    assert ("knife#0", None) in bm.rewards
+    soak = pair_rewards(CostModel(_kitchen().with_human(at="table")), goal(4, soaked("rag")), "change_state")
+    assert set(soak.rewards) == {("rag#0", "soak")}
+
+
+def test_a_trajectory_with_state_actions_keeps_order_evidence_and_exact_replay_sound():
+    from symbolic_fiser.inference.exact_replay import exact_posterior
+    from symbolic_fiser.inference.order_evidence import OrderEvidence
+
+    actions = [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+               act("human-put-ontop-location", "knife#0", "table")]
+    post, _ = _posterior(actions)
+    ex = exact_posterior(post)
+    assert ex.fallback and np.allclose(ex.probs, post.probs)  # not replayable: the fast posterior, no false zero
+    for g in post.goals:  # the reward mixture of a goal with states comes from the cost model (no crash)
+        post.reward_mixture(g)
+    from symbolic_fiser.logic.subgoal import Subgoal
+
+    # a pick-and-place goal on this trajectory: the chunk with the slice is scored up to its first step that
+    # is not the planner's (the walk), and nothing crashes
+    ev = OrderEvidence(post.trajectory, (Subgoal("forall", "melon", "ontop", "countertop", "countertop"),))
+    assert np.isfinite(ev({}))

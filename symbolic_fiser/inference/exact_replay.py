@@ -37,7 +37,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..actions.human import STATE_EFFECTS
 from ..generation.cutoff import MIN_DONE, MIN_LEFT
+from ..planning.cost import has_states
 from ..generation.human_planner import NoPlan, SubgoalSearch, apply_plan
 from ..generation.relaxed import TracedOrder, _first_ranked, location_order
 
@@ -419,18 +421,32 @@ class ExactPosterior:
     stats: ReplayStats
 
 
+def replayable(traj, subgoals) -> bool:
+    """Can the exact replay score this trajectory and goal? Only pick-and-place: no state action among the
+    human's actions (toggle, heat, cool, slice, soak, clean) and no sub-goal beyond v2's shapes."""
+    return not any(a.verb in STATE_EFFECTS for a in traj.actions) and not any(has_states(s) for s in subgoals)
+
+
 def exact_posterior(post, config: ReplayConfig = ReplayConfig(), max_goals: int | None = None) -> ExactPosterior:
     """The posterior with `post`'s prior (and goals) and the exact-replay likelihood. `post`: a fast
     `GoalPosterior` (its trajectory and prior are used; its probabilities only to order the candidates when more
     than `max_goals` pass the sound rule, and as the fallback when none can be replayed)."""
     traj = post.trajectory
+    rep = ExactReplay(traj, config)
+    if not replayable(traj, ()):  # state actions: the project's generator never makes them
+        return ExactPosterior(np.asarray(post.probs, dtype=np.float64), np.zeros(len(post.goals)), [], 0.0, True,
+                              rep.stats)
     cands = sound_candidates(post.goals, traj)
     dropped = 0.0
     if max_goals is not None and len(cands) > max_goals:
         cands = sorted(cands, key=lambda i: (-float(post.probs[i]), i))
         dropped = float(np.sum(post.probs[cands[max_goals:]]))
         cands = sorted(cands[:max_goals])
-    rep = ExactReplay(traj, config)
+    if not all(replayable(traj, post.goals[i].subgoals) for i in cands):
+        # a goal with states (or a concrete subject, a target per subject) is beyond the generator this replay
+        # runs; giving it likelihood 0 would be wrong evidence, so the fast posterior is kept
+        return ExactPosterior(np.asarray(post.probs, dtype=np.float64), np.zeros(len(post.goals)), cands, dropped,
+                              True, rep.stats)
     lik = np.zeros(len(post.goals))  # 0 off the candidates (the sound rule, or not replayed beyond the cap)
     for i in cands:
         lik[i] = rep.likelihood(post.goals[i].subgoals)

@@ -8,10 +8,11 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..generation.relaxed import HandoverMemo
-from ..planning.cost import CostModel
+from ..planning.cost import CostModel, has_states
 from ..ranking import at_least, order
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .order_evidence import OrderEvidence
+from .pair_rewards import pair_rewards
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
@@ -114,7 +115,9 @@ class GoalPosterior:
         evidence = bool(evidence and self.config.order_evidence and self.trajectory is not None)
         key = ("m", id(goal), samples, evidence)
         if key not in self._cache:
-            if self.initial_world is None:
+            if self.initial_world is None or any(has_states(s) for s in goal.subgoals):
+                # the generator's relaxed cost (generation/relaxed.py) is pick-and-place only: a goal with
+                # states is scored by the cost model's own relaxed count (planning/cost.py)
                 self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
             else:
                 memo = self._cache.get("handover-memo")
@@ -126,6 +129,15 @@ class GoalPosterior:
                 self._cache[key] = generator_rewards(self.model.world, self.initial_world, goal.subgoals,
                                                      self.model.plan_cost(goal), samples=samples, memo=memo,
                                                      evidence=ev)
+        return self._cache[key]
+
+    def pair_rewards(self, goal, kind: str = "bring_me"):
+        """The useful (object, argument) pairs of `goal` for a task kind, with their rewards
+        (`inference.pair_rewards.PairRewards`: ``.rewards[(name, argument)]``, ``.default`` for any other pair).
+        The argument is None (bring_me), the destination (move_to) or the verb (change_state)."""
+        key = ("p", id(goal), kind)
+        if key not in self._cache:
+            self._cache[key] = pair_rewards(self.model, goal, kind)
         return self._cache[key]
 
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:

@@ -58,8 +58,10 @@ def state_spec(sub) -> tuple[tuple, tuple, str | None]:
 
 
 def has_states(sub) -> bool:
-    s, t, _ = state_spec(sub)
-    return bool(s or t) or sub.relation is None
+    """Does the sub-goal need more than v2's pick-and-place facts (states, a concrete subject, a target per
+    subject)? Those sub-goals are costed by `CostModel._state_subgoal`."""
+    s, t, x = state_spec(sub)
+    return bool(s or t) or sub.relation is None or x is not None or bool(getattr(sub, "target_each", False))
 
 
 class CostModel:
@@ -233,6 +235,8 @@ class CostModel:
             if not needs:
                 return SubgoalCost(True, None, None, (), frozenset(), 0, 0)
             return SubgoalCost(False, None, None, (), frozenset(), 0, self.state_plan(needs), states=needs)
+        if getattr(sub, "target_each", False):
+            return self._each_target(sub, subjects, per)
         options = []
         for t in self.candidate_targets(sub):
             if t in subjects:
@@ -268,6 +272,27 @@ class CostModel:
         if not options:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
         return min(options, key=lambda c: (not c.satisfied, c.plan, len(c.needed), len(c.states)))
+
+    def _each_target(self, sub, subjects, per) -> SubgoalCost:
+        """forall x exists y (goal 5): every subject in or on some target of the type, each its own; the objects
+        still to place go to the cheapest target to reach (its states, if any, are asked of that one)."""
+        targets = [t for t in self.candidate_targets(sub) if t not in subjects]
+        if not targets:
+            return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
+        _, t_states, _ = state_spec(sub)
+        ok = [t for t in targets if not self.state_needs(t, t_states)]
+        objects, rel = self.world.objects, sub.relation
+        needed = tuple(x for x in subjects if not ((o := objects[x]).container in ok and o.relation == rel))
+        needs = tuple(n for x in subjects for n in per[x])
+        if not needed and not needs:
+            return SubgoalCost(True, None, None, (), frozenset(), 0, 0)
+        best = min(targets, key=lambda t: (self._plan(needed, *self.access(t)) + self.state_plan(
+            self.state_needs(t, t_states)), t))
+        loc, tclosed = self.access(best)
+        needs = needs + self.state_needs(best, t_states)
+        plan = self._plan(needed, loc, tclosed) + self.state_plan(needs)
+        return SubgoalCost(False, best, loc, needed, tclosed if needed else frozenset(), 0, plan, needed, None,
+                           needs)
 
     def state_needs(self, name: str, states) -> tuple[StateNeed, ...]:
         """The (state, value) pairs of `states` that object `name` does not have yet, with the verb that gives

@@ -45,6 +45,9 @@ class StateMeans:
     cleaning_suffix: str
     appliances: Mapping[str, Appliance]  # human verb -> where it happens
     on_location: frozenset[str]  # verbs that need the object directly on a location
+    robot_abilities: Mapping[str, tuple[str, ...]] = None  # robot change_state verb -> abilities allowing it
+    robot_effects: Mapping[str, tuple[tuple[str, bool], ...]] = None  # robot verb -> states it sets
+    relevant: Mapping[str, tuple[tuple[str, ...], tuple[str, ...]]] = None  # state -> (movable types, places)
 
     def human_verb(self, key: str, value: bool) -> str | None:
         v = self.verbs.get((key, bool(value)))
@@ -98,6 +101,9 @@ def load_state_means(path: str | None = None) -> StateMeans:
         appliances = {v: Appliance(tuple(a["types"]), a["relation"], bool(a["switch_on"]))
                       for v, a in raw["appliances"].items()}
         return StateMeans(verbs, {v: tuple(t) for v, t in raw["tools"].items()}, raw["cleaning_tool_suffix"],
-                          appliances, frozenset(raw["on_location"]))
+                          appliances, frozenset(raw["on_location"]),
+                          {v: tuple(a) for v, a in raw["robot_abilities"].items()},
+                          {v: tuple((k, bool(x)) for k, x in e) for v, e in raw["robot_effects"].items()},
+                          {k: (tuple(r["movable"]), tuple(r["position"])) for k, r in raw["relevant"].items()})
     except (KeyError, TypeError, ValueError) as e:
         raise ValueError(f"{p}: malformed state means ({e.__class__.__name__}: {e})") from None

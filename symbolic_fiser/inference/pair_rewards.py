@@ -1,0 +1,138 @@
+"""Useful (object, argument) pairs and their rewards for each task kind, as the benchmark's generator scores them.
+
+The benchmark (data_generation/pragmatic_reasoning/meaning.py, `get_robot_operators_upon_goal`) takes every robot
+operator of the asked kind that applies in the world where the human stopped (domain.pddl):
+
+* bring_me ``robot-move-obj-to-human(obj)``: the pair (obj, None);
+* move_to ``robot-move-obj-from-rec-into|onto-rec(obj, to)``: (obj, to), `to` any container that holds things
+  in or on it, not the object itself, and a receptacle never into a movable receptacle;
+* change_state ``robot-<verb>-obj(obj)``: (obj, verb) for each verb its abilities allow (toggle: toggleable and
+  off, switched on; heat: cookable; cool: freezable; slice: sliceable; soak: soakable; clean: stainable or
+  dustyable), applied at once (no tool, no appliance).
+
+An operator on an object outside the goal's relevant objects (`relevant`: the objects of the goal's types, of
+the subjects' subclass, the targets, and for states the knives, cleaning tools, sink, appliances; a move_to
+whose destination is not among the relevant places) gets reward −remaining steps. Otherwise its reward is
+−hFF(world after the operator) (plus 1 for bring_me, whose hand-over still needs a put), 0 if the goal then
+holds. A pair is **useful** (in A(g)) when its reward is above −hFF(world now): for bring_me when the hand-over
+does not raise the cost, for move_to and change_state when the operator lowers it. P(m | g) averages the
+rewards of the pairs a meaning matches, a pair not listed counting −remaining steps (the `default`).
+
+hFF here is the cost model's delete-relaxed count (planning/cost.py, states included); bring_me keeps the
+generator's own tables where they apply (`GoalPosterior.reward_mixture`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Iterator
+
+from ..planning.cost import CostModel, state_spec
+from ..planning.state_needs import load_state_means
+from ..world import World
+
+Pair = tuple[str, "str | None"]
+
+
+@dataclass(frozen=True)
+class PairRewards:
+    """The useful pairs of one goal and kind: ``rewards[(object, argument)]``; any other pair's reward is
+    `default` (−the human's remaining steps)."""
+
+    kind: str
+    rewards: dict
+    default: float
+
+    def useful(self) -> list[Pair]:
+        return list(self.rewards)
+
+    def reward(self, pair: Pair) -> float:
+        return self.rewards.get(pair, self.default)
+
+
+def relevant(world: World, goal) -> tuple[set, set]:
+    """(relevant movable objects, relevant places) of a goal, as the benchmark's `rel_targets` (goal_sampling.py,
+    update_rel_targets): every object of a subject's type (a location subject is a place), of the subject's
+    subclass, every object of a target's type or the target itself (movable ones also count as movable), and
+    the state extras of the data (knives for sliced, cleaning tools and the sink for dusty or stained, the
+    appliances for cooked, the refrigerator for frozen)."""
+    means = load_state_means()
+    movable, places = set(), set()
+    states = set()
+    for sub in goal.subgoals:
+        s_states, t_states, concrete = state_spec(sub)
+        states |= {k for k, _ in s_states} | {k for k, _ in t_states}
+        if getattr(sub, "target_closed", False):
+            states.add("open")
+        xs = [concrete] if concrete is not None else world.of_type(sub.subject_type)
+        for x in xs:
+            (places if world[x].is_location else movable).add(x)
+        if xs and not world[xs[0]].is_location:
+            movable.update(world.of_subclass(world[xs[0]].subclass))
+        ys = [sub.target] if sub.target is not None else (world.of_type(sub.target_type) if sub.target_type else [])
+        for y in ys:
+            if y in world:
+                places.add(y)
+                if not world[y].is_location:
+                    movable.add(y)
+    for k in states:
+        mov, pos = means.relevant.get(k, ((), ()))
+        for t in mov:
+            movable.update(world.of_type(t))
+        places.update(p for p in pos if p in world)
+    return movable, places
+
+
+def _move_to(world: World, movable, places) -> Iterator[tuple[Pair, World]]:
+    for x in sorted(movable):
+        o = world[x]
+        if o.container is None or not o.movable:
+            continue
+        for d in sorted(places):
+            t = world[d]
+            rel = t.child_relation
+            if rel is None or d == x or d == o.container or (t.movable and o.is_receptacle):
+                continue
+            yield (x, d), world.with_object(o.placed(rel, d))
+
+
+def _change_state(world: World, movable, places) -> Iterator[tuple[Pair, World]]:
+    means = load_state_means()
+    for x in sorted(movable | {p for p in places if world[p].is_location}):
+        o = world[x]
+        for verb, abilities in means.robot_abilities.items():
+            if not any(a in o.abilities for a in abilities):
+                continue
+            effects = means.robot_effects[verb]
+            if verb == "toggle" and o.states.get("toggled", False):
+                continue  # the robot only switches on
+            new = o
+            for i, (k, v) in enumerate(effects):
+                if k in o.states or i == 0:
+                    new = new.with_state(k, v)
+            if new.states == o.states:
+                continue
+            yield (x, verb), world.with_object(new)
+
+
+#: each kind's operators: (world, relevant movables, relevant places) -> ((object, argument), world after)
+OPERATORS: dict[str, Callable] = {"move_to": _move_to, "change_state": _change_state}
+
+
+def pair_rewards(model: CostModel, goal, kind: str) -> PairRewards:
+    """The useful pairs of `goal` for `kind` in `model`'s world (where the human stopped), with their rewards.
+    bring_me: the cost model's hand-overs ((object, None), reward 1 − cost after); move_to and change_state: the
+    robot operators that lower the goal's relaxed cost, reward −cost after."""
+    remaining = float(model.plan_cost(goal))
+    if kind == "bring_me":
+        return PairRewards(kind, {(x, None): float(r) for x, r in model.handover(goal).items()}, -remaining)
+    ops = OPERATORS.get(kind)
+    if ops is None:
+        raise ValueError(f"unknown task kind {kind!r}: one of bring_me, {', '.join(OPERATORS)}")
+    before = model.relaxed_cost(goal)
+    movable, places = relevant(model.world, goal)
+    out = {}
+    for pair, after_world in ops(model.world, movable, places):
+        after = CostModel(after_world).relaxed_cost(goal)
+        if after < before:
+            out[pair] = float(-after)
+    return PairRewards(kind, out, -remaining)
