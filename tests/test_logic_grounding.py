@@ -142,7 +142,7 @@ def test_read_benchmark_goal_three_shapes():
     ("(and (forall (?x - phyobj) (or (not (type-tile ?x)) (and (ontop ?x floor))))", None),  # one ')' short
     ("(and (forall (?x - phyobj) (or (not (type-tile ?x)) (and (ontp ?x floor)))))", "ontp"),
     ("(and (forall (?x - thing) (or (not (type-tile ?x)) (and (ontop ?x floor)))))", "thing"),
-    ("(and (open floor))", "open")])
+    ("(and (or (open floor) (dusty floor)))", "open")])  # (open floor) alone is a state sub-goal now
 def test_benchmark_reader_errors(text, at):
     col = text.index(at) + 1 if at else len(text) + 1
     with pytest.raises(GoalSyntaxError) as ei:

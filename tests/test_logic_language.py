@@ -49,7 +49,7 @@ def test_template_shapes_follow_the_spec(domain):
     # 35: 4 sub-goals, three boxes and all boxes onto the floor
     assert [p.relation for p in pats[35]] == ["inside"] * 3 + ["ontop"]
     # sub-goal counts of spec section 4
-    counts = {t: len(p) for t, p in pats.items()}
+    counts = {t.id: len(pats[t.id]) for t in domain.templates}  # the default goal space: v2
     assert counts == {2: 1, 3: 1, 24: 3, 25: 3, 26: 1, 30: 3, 31: 1, 32: 3, 33: 1, 35: 4, 36: 2, 46: 2, 52: 3,
                       53: 3, 54: 1, 55: 1, 56: 2, 57: 4, 58: 1, 60: 4, 62: 2, 63: 4, 64: 4, 65: 3, 66: 1}
 
@@ -146,9 +146,9 @@ def test_errors_name_file_line_column_and_expected(domain, text, line, col, word
 
 def test_not_a_subgoal_shape_is_an_error(domain):
     with pytest.raises(GoalSyntaxError) as ei:
-        domain.with_templates('template 9 "odd":\n    forall x: [box]. ontop(x, floor) and open(sink)\n',
+        domain.with_templates('template 9 "odd":\n    forall x: [box]. ontop(x, floor) and (open(sink) or dusty(sink))\n',
                               source="odd.goals")
-    assert ei.value.line == 2 and ei.value.column == 42 and "pick-and-place" in str(ei.value)
+    assert ei.value.line == 2 and ei.value.column == 43 and "not a sub-goal" in str(ei.value)
 
 
 MUTATION_ALPHABET = list("()[].:,#_ \n\"0123456789abcxyz") + ["forall", "exists", "and", "or", "not", "implies",

@@ -12,6 +12,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("goals", help="the goal templates: list, show, ground on an episode, check",
                               description="Goal templates of a domain (default: the packaged HandMeThat domain).")
     p.add_argument("--domain", default=None, help="a domain folder (default: HandMeThat)")
+    p.add_argument("--space", default=None,
+                   help="the goal space (HandMeThat: v2, the default, or full: all 69 templates)")
     sub = p.add_subparsers(dest="goals_command", metavar="ACTION")
     sub.required = True
 
@@ -35,8 +37,11 @@ def register(subparsers) -> None:
 
 
 def _domain(args):
-    from ..logic import load_domain
-    return load_domain(args.domain)
+    from ..logic import GoalSyntaxError, load_domain
+    try:
+        return load_domain(args.domain, space=getattr(args, "space", None))
+    except KeyError as e:  # an unknown goal space: report it as the other domain errors
+        raise GoalSyntaxError(e.args[0], source=str(args.domain or "HandMeThat domain")) from None
 
 
 def _fail(e) -> int:
@@ -60,11 +65,20 @@ def cmd_list(args) -> int:
 def _pattern_text(p) -> str:
     from ..logic.formula import Slot
     from ..logic.printer import format_category, format_term
-    subject = format_category(p.subject) if isinstance(p.subject, Slot) else p.subject
+    from ..logic.subgoal import state_text
+
+    def name(x):
+        return format_category(x) if isinstance(x, Slot) else x if isinstance(x, str) else format_term(x)
+
+    subject = name(p.subject) + (f" [{state_text(p.subject_states)}]" if p.subject_states else "")
+    if p.relation is None:
+        return f"{p.quantifier} {subject}"
     if p.target is None:
-        target = f"some {p.target_type}" + (" (closed)" if p.target_closed else "")
+        target = f"some {name(p.target_type)}" + (" each" if p.target_each else "")
     else:
         target = format_term(p.target)
+    target += (f" [{state_text(p.target_states)}]" if p.target_states else "") + (
+        " (closed)" if p.target_closed else "")
     return f"{p.quantifier} {subject} {p.relation} {target}"
 
 

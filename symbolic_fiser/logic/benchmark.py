@@ -16,11 +16,12 @@ from lark.exceptions import UnexpectedInput
 from .errors import GoalSyntaxError
 from .formula import AnyObject, And, Cat, Loc, Member, Not, ObjConst, Or, Place, Quant, State, Var
 from .parser import _lark_error
-from .shapes import subgoal_patterns
+from .shapes import EXPECTED, Pattern, pattern_of, subgoal_patterns
 from .subgoal import Subgoal
 
 GRAMMAR = Path(__file__).with_name("benchmark.lark")
 SORTS = ("phyobj", "object", "item", "location")
+BOOLEAN_STATES = ("open", "dusty", "stained", "toggled", "cooked", "frozen", "sliced", "soaked")
 
 
 @lru_cache(maxsize=None)
@@ -76,11 +77,11 @@ class _ToFormula(Transformer):
             if len(args) != 2:
                 raise self._err(f"{p} takes two arguments", pred, f"({p} ?x target)")
             return Place(p, self._term(args[0]), self._term(args[1]), pos=pos)
-        if p == "open":
+        if p in BOOLEAN_STATES:
             if len(args) != 1:
-                raise self._err("open takes one argument", pred, "(open ?y)")
-            return State("open", self._term(args[0]), pos=pos)
-        raise self._err(f"unknown predicate {p!r}", pred, ["type-<type>", "inside", "ontop", "open"])
+                raise self._err(f"{p} takes one argument", pred, f"({p} ?x)")
+            return State(p, self._term(args[0]), pos=pos)
+        raise self._err(f"unknown predicate {p!r}", pred, ["type-<type>", "inside", "ontop", *BOOLEAN_STATES])
 
 
 def read_benchmark_formula(text: str, source: str = "<benchmark goal>"):
@@ -98,21 +99,28 @@ def read_benchmark_formula(text: str, source: str = "<benchmark goal>"):
         raise  # pragma: no cover
 
 
+def concrete_subgoal(p: Pattern, source=None, text=None) -> Subgoal:
+    """The `Subgoal` of a pattern without slots (a benchmark goal's)."""
+    if isinstance(p.target, (Loc, ObjConst)):
+        target, ttype = p.target.name, p.target.name.partition("#")[0]
+    elif p.target is None and isinstance(p.target_type, (str, type(None))):
+        target, ttype = None, p.target_type
+    else:  # pragma: no cover - benchmark strings have no slots
+        raise GoalSyntaxError("a benchmark goal cannot have slots", source=source, text=text)
+    if p.quantifier == "the":
+        if not isinstance(p.subject, (Loc, ObjConst)):  # pragma: no cover
+            raise GoalSyntaxError("a benchmark goal cannot have slots", source=source, text=text)
+        subject, stype = p.subject.name, p.subject.name.partition("#")[0]
+    elif isinstance(p.subject, str):
+        subject, stype = None, p.subject
+    else:  # pragma: no cover
+        raise GoalSyntaxError("a benchmark goal cannot have slots", source=source, text=text)
+    return Subgoal(p.quantifier, stype, p.relation, target, ttype, p.target_closed, subject, p.subject_states,
+                   p.target_states, p.target_each)
+
+
 def _to_subgoals(formula, source, text) -> tuple[Subgoal, ...]:
-    out = []
-    for p in subgoal_patterns(formula, source=source, text=text):
-        if isinstance(p.target, Loc):
-            target, ttype = p.target.name, p.target.name
-        elif isinstance(p.target, ObjConst):
-            target, ttype = p.target.name, p.target.type
-        elif p.target is None:
-            target, ttype = None, p.target_type
-        else:  # pragma: no cover - benchmark strings have no slots
-            raise GoalSyntaxError("a benchmark goal cannot have slots", source=source, text=text)
-        if not isinstance(p.subject, str):  # pragma: no cover
-            raise GoalSyntaxError("a benchmark goal cannot have slots", source=source, text=text)
-        out.append(Subgoal(p.quantifier, p.subject, p.relation, target, ttype, p.target_closed))
-    return tuple(out)
+    return tuple(concrete_subgoal(p, source, text) for p in subgoal_patterns(formula, source=source, text=text))
 
 
 def read_benchmark_goal(text: str, source: str = "<_goal>") -> tuple[Subgoal, ...]:
@@ -126,9 +134,16 @@ def _read_goal_cached(text: str, source: str) -> tuple[Subgoal, ...]:
 
 
 def read_benchmark_subgoal(text: str, source: str = "<_subgoal>") -> Subgoal:
-    """`_subgoal` → the one `Subgoal` it states."""
-    subgoals = read_benchmark_goal(text, source)
-    if len(subgoals) != 1:
-        raise GoalSyntaxError(f"expected one sub-goal, found {len(subgoals)}", source=source, text=text, line=1,
-                              column=1, expected="one sub-goal")
-    return subgoals[0]
+    """`_subgoal` → the one `Subgoal` it states (the whole string is one sub-goal: the benchmark writes a
+    concrete one as ``(and (not (dusty stove)) (not (stained stove)) )``)."""
+    return _read_subgoal_cached(text, source)
+
+
+@lru_cache(maxsize=4096)
+def _read_subgoal_cached(text: str, source: str) -> Subgoal:
+    formula = read_benchmark_formula(text, source)
+    p = pattern_of(formula)
+    if p is None:
+        raise GoalSyntaxError("this is not a sub-goal of a known shape", source=source, text=text, line=1,
+                              column=1, expected=EXPECTED)
+    return concrete_subgoal(p, source, text)

@@ -21,7 +21,7 @@ from typing import Mapping
 
 from .errors import GoalSyntaxError
 from .formula import Template
-from .parser import parse_templates
+from .parser import parse_goal_file
 from .shapes import Pattern, subgoal_patterns
 
 PACKAGE_DIR = Path(__file__).resolve().parent.parent
@@ -52,8 +52,19 @@ class Domain:
     locations: Mapping[str, str]  # name -> relation things have with it (inside | ontop)
     location_abilities: Mapping[str, tuple[str, ...]]
     states: Mapping[str, tuple[str, ...]]  # state -> its values (() = boolean)
-    templates: tuple[Template, ...] = ()
-    patterns: Mapping[int, tuple[Pattern, ...]] = field(default_factory=dict, repr=False)
+    templates: tuple[Template, ...] = ()  # the templates of the goal space `space` (file order)
+    patterns: Mapping[int, tuple[Pattern, ...]] = field(default_factory=dict, repr=False)  # of every template
+    all_templates: tuple[Template, ...] = ()  # every template of the file, whatever the space
+    spaces: Mapping[str, tuple[int, ...]] = field(default_factory=dict)  # declared goal spaces: name -> ids
+    space: str | None = None  # the goal space of `templates` (None: the file declares none, so every template)
+
+    def goal_space(self, name: str) -> "Domain":
+        """This domain with `templates` = the templates of goal space `name`, in file order. A templates file
+        names its spaces (``space v2: 2 3 24 ...``); the name "full" is every template of the file when the file
+        does not declare it. HandMeThat: "v2" (the 25 pick-and-place templates, the default) and "full" (69)."""
+        if name == self.space:
+            return self
+        return _space_cached(self, name)  # the same space of the same domain is the same object
 
     @cached_property
     def type_subclass(self) -> dict[str, str]:
@@ -69,18 +80,43 @@ class Domain:
         return self.subclass_class[sub]
 
     def template(self, template_id: int) -> Template:
+        """A template of the domain's goal space by id (KeyError if the space has none)."""
         for t in self.templates:
             if t.id == int(template_id):
                 return t
-        raise KeyError(f"no template {template_id} in domain {self.name!r}; ids: "
+        raise KeyError(f"no template {template_id} in domain {self.name!r}"
+                       + (f" (goal space {self.space!r})" if self.space else "") + "; ids: "
                        + ", ".join(str(t.id) for t in self.templates))
 
-    def with_templates(self, text: str, source: str = "<templates>") -> "Domain":
-        """This domain with its templates replaced by those of `text` (checked against the domain)."""
-        templates = parse_templates(text, self, source=source)
+    def with_templates(self, text: str, source: str = "<templates>", space: str | None = None) -> "Domain":
+        """This domain with its templates replaced by those of `text` (checked against the domain); `templates`
+        is goal space `space`, by default the first space the text declares (every template if it declares
+        none)."""
+        templates, spaces = parse_goal_file(text, self, source=source)
         patterns = {t.id: subgoal_patterns(t.formula, source=source, text=text) for t in templates}
-        return Domain(self.name, self.path, self.classes, self.subclass_class, self.subclass_types,
-                      self.locations, self.location_abilities, self.states, tuple(templates), patterns)
+        full = Domain(self.name, self.path, self.classes, self.subclass_class, self.subclass_types,
+                      self.locations, self.location_abilities, self.states, tuple(templates), patterns,
+                      tuple(templates), spaces, None)
+        if space is None:
+            space = next(iter(spaces), None)
+        return full if space is None else _with_space(full, space)
+
+
+FULL = "full"
+
+
+def _with_space(domain: Domain, name: str) -> Domain:
+    if name in domain.spaces:
+        ids = set(domain.spaces[name])
+    elif name == FULL:
+        ids = {t.id for t in domain.all_templates}
+    else:
+        raise KeyError(f"no goal space {name!r} in domain {domain.name!r}; spaces: "
+                       + ", ".join(dict.fromkeys([*domain.spaces, FULL])))
+    templates = tuple(t for t in domain.all_templates if t.id in ids)
+    return Domain(domain.name, domain.path, domain.classes, domain.subclass_class, domain.subclass_types,
+                  domain.locations, domain.location_abilities, domain.states, templates, domain.patterns,
+                  domain.all_templates, domain.spaces, name)
 
 
 def _lines(path: Path):
@@ -145,9 +181,12 @@ def _read_states(path: Path):
     return states
 
 
-def load_domain(path: str | os.PathLike | None = None) -> Domain:
+def load_domain(path: str | os.PathLike | None = None, space: str | None = None) -> Domain:
     """Load a domain folder (default: the packaged HandMeThat domain). Raises DomainError / GoalSyntaxError
     naming the file, line and column of anything it cannot read, including unknown names in the templates.
+
+    `space`: the goal space of `Domain.templates` (HandMeThat: "v2", the default, or "full"); None: the first
+    space the templates file declares. ``load_domain(space="full")`` is ``load_domain().goal_space("full")``.
 
     A domain is immutable, so loading the same unchanged folder again returns the same `Domain` (cached on the
     folder and its files' sizes and modification times): calling ``load_domain()`` per episode costs nothing."""
@@ -158,7 +197,13 @@ def load_domain(path: str | os.PathLike | None = None) -> Domain:
     if missing:
         raise DomainError("missing domain file(s): " + ", ".join(missing), source=str(folder))
     stamp = tuple((st.st_size, st.st_mtime_ns) for st in ((folder / f).stat() for f in DOMAIN_FILES))
-    return _load_cached(str(folder), stamp)
+    domain = _load_cached(str(folder), stamp)
+    return domain if space is None else domain.goal_space(space)
+
+
+@lru_cache(maxsize=64)
+def _space_cached(domain: Domain, space: str) -> Domain:
+    return _with_space(domain, space)
 
 
 @lru_cache(maxsize=16)

@@ -63,7 +63,16 @@ class Value:
     pos: tuple[int, int] | None = _pos()
 
 
-Term = Union[Var, Loc, ObjSlot, ObjConst, Value]
+@dataclass(frozen=True)
+class SlotObj:
+    """A concrete-object slot whose type is itself a slot: ``[illumination_tool]0#a`` is one object of the type
+    that fills ``[illumination_tool]0``; different letters of one type are different objects (goals 0, 61)."""
+    slot: "Slot"
+    letter: str
+    pos: tuple[int, int] | None = _pos()
+
+
+Term = Union[Var, Loc, ObjSlot, ObjConst, SlotObj, Value]
 
 
 # -- categories ----------------------------------------------------------------------------------------------
@@ -83,9 +92,11 @@ class Cat:
 @dataclass(frozen=True)
 class Slot:
     """A subclass slot: filled with one concrete type of `subclass` present in the scene. Same index = same type,
-    different indices = different types; an unindexed slot (index None) is a slot of its own."""
+    different indices = different types; an unindexed slot (index None) is a slot of its own. The free slot
+    ``[S]*`` (index "*") is one type of S that need not differ from the other slots of S (every ``[S]*`` of a
+    template is the same type)."""
     subclass: str
-    index: int | None = None
+    index: int | str | None = None
     pos: tuple[int, int] | None = _pos()
 
 
@@ -180,13 +191,15 @@ def walk(node):
     elif isinstance(node, Quant):
         yield node.category
         yield from walk(node.body)
+    elif isinstance(node, SlotObj):
+        yield node.slot
     elif isinstance(node, Member):
         yield node.term
         yield node.category
     elif isinstance(node, Place):
-        yield node.subject
-        yield node.target
+        yield from walk(node.subject)
+        yield from walk(node.target)
     elif isinstance(node, State):
-        yield node.term
+        yield from walk(node.term)
         if node.value is not None:
             yield node.value

@@ -23,14 +23,25 @@ from operator import itemgetter
 from typing import Iterable
 
 from ..world import World
-from .formula import Loc, ObjConst, ObjSlot, Slot, Template
+from .formula import Loc, ObjConst, ObjSlot, Slot, SlotObj, Template
 from .shapes import Pattern, subgoal_patterns
-from .subgoal import Subgoal
+from .subgoal import Subgoal, state_text
 
 
 def subgoal_key(s: Subgoal) -> str:
-    target = s.target if s.target is not None else "some " + s.target_type
-    return f"{s.quantifier} {s.subject_type} {s.relation} {target}{' closed' if s.target_closed else ''}"
+    """A sub-goal as a short text (unique per sub-goal): ``forall fork inside bucket#0``, ``forall cube inside some
+    box closed``; with the whole benchmark's fields: ``forall shirt [not dusty] ontop bed``, ``forall apple
+    [sliced] inside some plate each``, ``the rag#1 [soaked] inside some bucket``, ``the oven [not stained]``."""
+    subject = s.subject if s.subject is not None else s.subject_type
+    if s.relation is None:
+        return f"{s.quantifier} {subject} [{state_text(s.subject_states)}]"
+    if s.target is not None:
+        target = s.target
+    else:
+        target = "some " + s.target_type + (" each" if s.target_each else "")
+    states = f" [{state_text(s.subject_states)}]" if s.subject_states else ""
+    tstates = f" [{state_text(s.target_states)}]" if s.target_states else ""
+    return f"{s.quantifier} {subject}{states} {s.relation} {target}{tstates}{' closed' if s.target_closed else ''}"
 
 
 def goal_key(template_id: int | None, subgoals: Iterable[Subgoal]) -> str:
@@ -235,22 +246,42 @@ def _make_subgoal(p: Pattern, subject: str, target: str | None, ttype: str | Non
     return out
 
 
+def _pick_and_place(p: Pattern) -> bool:
+    """A v2-shaped pattern (spec section 4): what the fast grounder below handles."""
+    return (p.quantifier in ("forall", "exists") and p.relation is not None and not p.subject_states
+            and not p.target_states and not p.target_each and not isinstance(p.target, SlotObj)
+            and not isinstance(p.target_type, Slot)
+            and (not isinstance(p.subject, Slot) or p.subject.index != "*"))
+
+
+@lru_cache(maxsize=256)
+def _is_pick_and_place(template: Template) -> bool:
+    return all(_pick_and_place(p) for p in subgoal_patterns(template.formula, source=template.source))
+
+
+def _subclass_types(world: World, domain) -> dict:
+    if domain is not None:
+        return domain.subclass_types
+    subclass_types: dict = {}
+    for o in world:
+        types = subclass_types.setdefault(o.subclass, [])
+        if o.type not in types:
+            types.append(o.type)
+    return subclass_types
+
+
 def ground(template: Template, world: World, domain=None, _made: dict | None = None) -> list[GroundedGoal]:
     """Every grounded goal of `template` on `world` that obeys the slot rules, each once.
 
     `domain` gives the subclass → types table (taxonomy order); without it the scene's own objects say which
     types belong to a subclass (the two agree on HandMeThat scenes). `_made`: sub-goals already made on this
     world (`ground_all` shares them between templates)."""
+    if not _is_pick_and_place(template):
+        from .grounding_general import ground_general
+        return ground_general(template, world, _subclass_types(world, domain))
     plan = _plan(template)
     present = world.types_present()
-    if domain is not None:
-        subclass_types = domain.subclass_types
-    else:
-        subclass_types = {}
-        for o in world:
-            types = subclass_types.setdefault(o.subclass, [])
-            if o.type not in types:
-                types.append(o.type)
+    subclass_types = _subclass_types(world, domain)
     # a goal that can never be met on this scene: an existential over an absent type
     for p in plan.patterns:
         if p.target is None and p.target_type not in present:

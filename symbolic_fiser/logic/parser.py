@@ -19,7 +19,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from .errors import GoalSyntaxError
 from .formula import (AnyObject, And, Cat, Implies, Loc, Member, Not, ObjConst, ObjSlot, Or, Place, Quant,
-                      Slot, State, Template, Value, Var)
+                      Slot, SlotObj, State, Template, Value, Var)
 
 GRAMMAR = Path(__file__).with_name("goals.lark")
 MEMBERSHIP = ("class", "subclass", "type")
@@ -78,9 +78,26 @@ def _first_pos(node) -> tuple[int, int] | None:
     return getattr(node, "pos", None)
 
 
+@dataclass(frozen=True)
+class _Group:
+    """A parenthesised formula (kept so that a template made of one parenthesised conjunction is one sub-goal)."""
+    body: Any
+    pos: tuple[int, int] | None
+
+
+@dataclass(frozen=True)
+class _SlotObj:
+    text: str
+    pos: tuple[int, int]
+
+
 class _Raw(Transformer):
     def file(self, items):
         return list(items)
+
+    def space(self, items):
+        name, *ids = items
+        return ("space", str(name), tuple((int(t), _tpos(t)) for t in ids), _tpos(name))
 
     def template(self, items):
         tid, name, formula = items
@@ -99,6 +116,10 @@ class _Raw(Transformer):
     def not_(self, items):
         (body,) = items
         return Not(body, pos=_first_pos(body))
+
+    def group(self, items):
+        (body,) = items
+        return _Group(body, _first_pos(body))
 
     def forall_(self, items):
         var, cat, body = items
@@ -121,10 +142,15 @@ class _Raw(Transformer):
         (tok,) = items
         return _Obj(str(tok), _tpos(tok))
 
+    def slotobj(self, items):
+        (tok,) = items
+        return _SlotObj(str(tok), _tpos(tok))
+
     def slot(self, items):
         name, index = items
-        return _Slot(str(name), int(index) if index is not None else None, (name.line, name.column - 1),
-                     _tpos(name))
+        if index is not None:
+            index = "*" if str(index) == "*" else int(index)
+        return _Slot(str(name), index, (name.line, name.column - 1), _tpos(name))
 
 
 # -- pass 2: resolve names ----------------------------------------------------------------------------------
@@ -146,16 +172,16 @@ class _Resolver:
 
     # formulas
     def formula(self, node, scope: frozenset):
+        if isinstance(node, _Group):
+            return self.formula(node.body, scope)
         if isinstance(node, _Atom):
             return self.atom(node, scope)
         if isinstance(node, Not):
             return Not(self.formula(node.body, scope), pos=node.pos)
         if isinstance(node, And):
-            parts = []
-            for p in node.parts:  # flatten: (a and b) and c == a and b and c
-                r = self.formula(p, scope)
-                parts.extend(r.parts if isinstance(r, And) else (r,))
-            return And(tuple(parts), pos=node.pos)
+            # a parenthesised conjunction stays one part: "(a and b) and c" is And((And((a, b)), c)), so a
+            # template can group the states of one sub-goal (goal 9: "(not stained(floor) and not dusty(floor))")
+            return And(tuple(self.formula(p, scope) for p in node.parts), pos=node.pos)
         if isinstance(node, Or):
             parts = []
             for p in node.parts:
@@ -209,6 +235,16 @@ class _Resolver:
             raise self.error(f"unknown name {w!r} as {role}: not a bound variable or a location", node.pos,
                              self._suggest(w, [*sorted(scope), *self.v.locations],
                                            "a variable bound by forall/exists, a location or an object type#k"))
+        if isinstance(node, _SlotObj):
+            head, _, letter = node.text.rpartition("#")
+            sub, _, index = head[1:].partition("]")
+            if sub not in self.v.subclass_class:
+                raise self.error(f"unknown subclass {sub!r} in {node.text!r}", (node.pos[0], node.pos[1] + 1),
+                                 self._suggest(sub, self.v.subclass_class, "a subclass"))
+            if not index:
+                raise self.error(f"object {node.text!r}: give the type slot an index, as in [{sub}]0#{letter}",
+                                 node.pos, f"[{sub}]0#{letter}")
+            return SlotObj(Slot(sub, int(index), pos=node.pos), letter, pos=node.pos)
         if isinstance(node, _Obj):
             typ, _, k = node.text.partition("#")
             if typ not in self.v.type_subclass or typ in self.v.locations:
@@ -333,17 +369,45 @@ def _parse_raw(text: str, start: str, source: str) -> Any:
 # -- public entry points --------------------------------------------------------------------------------------
 def parse_templates(text: str, vocab: Vocabulary, source: str = "<templates>") -> list[Template]:
     """Every template of a templates file, names checked against `vocab`."""
+    return parse_goal_file(text, vocab, source)[0]
+
+
+def parse_goal_file(text: str, vocab: Vocabulary,
+                    source: str = "<templates>") -> tuple[list[Template], dict[str, tuple[int, ...]]]:
+    """A templates file: its templates (file order) and its goal spaces (``space NAME: id id ...``: name → ids,
+    in declaration order). Every id of a space must be a template of the file; names are unique."""
     raw = _parse_raw(text, "file", source)
     resolver = _Resolver(vocab, source, text)
     out: list[Template] = []
     seen: dict[int, tuple[int, int]] = {}
-    for _, tid, name, formula, pos in raw:
+    space_decls = []
+    for item in raw:
+        if item[0] == "space":
+            space_decls.append(item)
+            continue
+        _, tid, name, formula, pos = item
         if tid in seen:
             raise resolver.error(f"template id {tid} is used twice (first on line {seen[tid][0]})", pos,
                                  "a new template id")
         seen[tid] = pos
-        out.append(Template(tid, name, resolver.formula(formula, frozenset()), source=source, pos=pos))
-    return out
+        body = resolver.formula(formula, frozenset())
+        if isinstance(formula, _Group) and isinstance(body, And):
+            body = And((body,), pos=body.pos)  # one parenthesised conjunction: one sub-goal, not several
+        out.append(Template(tid, name, body, source=source, pos=pos))
+    spaces: dict[str, tuple[int, ...]] = {}
+    for _, sname, ids, pos in space_decls:
+        if sname in spaces:
+            raise resolver.error(f"goal space {sname!r} is declared twice", pos, "a new space name")
+        listed = []
+        for tid, tpos in ids:
+            if tid not in seen:
+                raise resolver.error(f"space {sname!r}: no template {tid} in this file", tpos,
+                                     "the id of a template of this file")
+            if tid in listed:
+                raise resolver.error(f"space {sname!r}: template {tid} is listed twice", tpos, "each id once")
+            listed.append(tid)
+        spaces[sname] = tuple(listed)
+    return out, spaces
 
 
 def parse_formula(text: str, vocab: Vocabulary, source: str = "<formula>") -> Any:

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from .formula import (AnyObject, And, Cat, Implies, Loc, Member, Not, ObjConst, ObjSlot, Or, Place, Quant, Slot,
-                      State, Template, Value, Var)
+                      SlotObj, State, Template, Value, Var)
 
 # binding strength: higher binds tighter
 _PREC = {Implies: 1, Or: 2, And: 3}
@@ -18,6 +18,8 @@ def format_term(t) -> str:
         return t.name
     if isinstance(t, Value):
         return t.word
+    if isinstance(t, SlotObj):
+        return f"{format_category(t.slot)}#{t.letter}"
     raise TypeError(f"not a term: {t!r}")
 
 
@@ -76,8 +78,10 @@ def format_template(t: Template, indent: str = "    ") -> str:
     return f"{head}\n{indent}{body}\n"
 
 
-def format_templates(templates) -> str:
-    return "\n".join(format_template(t) for t in templates)
+def format_templates(templates, spaces=None) -> str:
+    """Templates as a templates file; `spaces` (name → ids) are written first, as ``space NAME: id id ...``."""
+    head = "".join(f"space {name}: {' '.join(map(str, ids))}\n" for name, ids in (spaces or {}).items())
+    return (head + "\n" if head else "") + "\n".join(format_template(t) for t in templates)
 
 
 def format_subgoal(s) -> str:
