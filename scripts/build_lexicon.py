@@ -19,6 +19,14 @@ state words, colours and sizes), from the WordNet sense chosen for it:
 - adjectives: the lemmas of the word's most frequent adjective sense (``big`` = large) and of its antonyms,
   read as the negated state (``raw`` = uncooked; ``not dusty`` where the benchmark has no word for it).
 
+Task words (the ``tasks`` and ``destinations`` sections, read by language/lenient_task.py): the benchmark's own
+request verbs (its templates: ``hand me``, ``put``, ``move``, each change_state verb of domains/handmethat/tasks.json
+with its particle: ``toggle on``, ``slice up``, ``soak``), then HAND_TASKS (everyday verbs; WordNet's verb senses
+are too coarse for them: its first sense of "slice" is "slit", of "soak" a bare lemma), each with its -s and -ing
+forms (regular English rules; WordNet's verb.exc for the irregular ones it lists); a two-word verb may be split by
+its object ("turn the lamp on"). ``destinations``: the words before a move's destination (``to``, ``into``,
+``on top of``) and the ones that leave it unsaid (``over there``, ``here``).
+
 Then the HAND entries below (marked ``"how": "hand"`` in the file) and the HAND_REJECT words (noisy WordNet
 entries a person would not use so; dropped). Words that are already domain words or the reader's function words
 are never redefined.
@@ -68,6 +76,37 @@ HAND = {
     "device": "tool", "gadget": "tool", "devices": "tool", "gadgets": "tool",
     "stuff": "", "item": "", "items": "", "object": "", "objects": "",  # any object: no category (widens)
 }
+#: everyday request verbs: phrase -> (kind, change_state verb or None); bring-me verbs so that "get me the X"
+#: is read as a bring-me request before any later word
+HAND_TASKS = {
+    "give": ("bring_me", None), "hand": ("bring_me", None), "bring": ("bring_me", None),
+    "pass": ("bring_me", None), "get": ("bring_me", None), "grab": ("bring_me", None),
+    "fetch": ("bring_me", None), "hand over": ("bring_me", None),
+    "put": ("move_to", None), "move": ("move_to", None), "place": ("move_to", None), "set": ("move_to", None),
+    "put away": ("move_to", None), "stick": ("move_to", None), "drop": ("move_to", None),
+    "slice": ("change_state", "slice"), "cut": ("change_state", "slice"), "cut up": ("change_state", "slice"),
+    "chop": ("change_state", "slice"), "chop up": ("change_state", "slice"), "dice": ("change_state", "slice"),
+    "heat": ("change_state", "heat"), "warm": ("change_state", "heat"), "warm up": ("change_state", "heat"),
+    "cook": ("change_state", "heat"), "microwave": ("change_state", "heat"),
+    "cool": ("change_state", "cool"), "cool down": ("change_state", "cool"), "chill": ("change_state", "cool"),
+    "freeze": ("change_state", "cool"),
+    "soak": ("change_state", "soak"), "wet": ("change_state", "soak"), "dampen": ("change_state", "soak"),
+    "moisten": ("change_state", "soak"), "drench": ("change_state", "soak"),
+    "clean": ("change_state", "clean"), "clean up": ("change_state", "clean"), "wash": ("change_state", "clean"),
+    "wash up": ("change_state", "clean"), "wipe": ("change_state", "clean"), "wipe down": ("change_state", "clean"),
+    "dust": ("change_state", "clean"), "dust off": ("change_state", "clean"), "scrub": ("change_state", "clean"),
+    "toggle": ("change_state", "toggle"), "toggle on": ("change_state", "toggle"),
+    "turn on": ("change_state", "toggle"), "switch on": ("change_state", "toggle"),
+    "power on": ("change_state", "toggle"),
+}
+#: the words that introduce a move's destination ("said") or leave it unsaid
+HAND_DESTINATIONS = {
+    "to": "said", "into": "said", "onto": "said", "in": "said", "on": "said", "inside": "said", "in to": "said",
+    "on to": "said", "on top of": "said", "over to": "said", "back in": "said", "back on": "said",
+    "back into": "said", "back onto": "said", "back to": "said",
+    "over there": "unsaid", "there": "unsaid", "here": "unsaid", "over here": "unsaid", "away": "unsaid",
+    "somewhere": "unsaid", "somewhere else": "unsaid", "elsewhere": "unsaid",
+}
 #: WordNet entries dropped by hand (a person would not mean the domain word by them)
 HAND_REJECT = {"lounge", "thing", "things", "stuff", "unit", "whole", "part", "piece", "set", "matter", "object",
                "case", "can", "press", "wear", "dress", "cherry", "artefact", "artifact", "pill", "standby",
@@ -84,6 +123,12 @@ class WordNet:
         self.folder = folder
         self.index = {p: self._index(folder / f"index.{n}") for p, n in (("n", "noun"), ("a", "adj"))}
         self.data = {p: self._data(folder / f"data.{n}") for p, n in (("n", "noun"), ("a", "adj"))}
+        self.verb_exc = defaultdict(list)  # base -> inflected forms (verbs)
+        if (folder / "verb.exc").is_file():
+            for line in (folder / "verb.exc").read_text(encoding="utf-8").splitlines():
+                parts = line.split()
+                if len(parts) >= 2:
+                    self.verb_exc[parts[1]].append(parts[0])
         self.exc = defaultdict(list)  # base -> inflected forms
         for line in (folder / "noun.exc").read_text(encoding="utf-8").splitlines():
             parts = line.split()
@@ -277,6 +322,7 @@ def build(wn: WordNet) -> dict:
             for p in plurals(w, wn):
                 if p not in reserved and p not in HAND:
                     words[p] = {"means": m, "how": f"plural of {w} (hand)"}
+    tasks, destinations = build_tasks(wn)
     return {"description": "Everyday words for the HandMeThat domain's words, read by the fallback reader "
                            "(language/lenient.py, language/lexicon.py). 'means' is a domain word, a benchmark "
                            "state word, 'not STATE', or '' (any object: no category). Built by "
@@ -284,7 +330,59 @@ def build(wn: WordNet) -> dict:
             "source": "WordNet 3.0 (Princeton University), database files of Debian package wordnet-base "
                       "(/usr/share/wordnet); English plural rules and WordNet noun.exc; hand entries marked "
                       "'how': 'hand'",
-            "words": dict(sorted(words.items()))}
+            "words": dict(sorted(words.items())),
+            "tasks_description": "Request verbs (language/lenient_task.py): 'kind' the task kind, 'verb' the "
+                                 "change_state verb; a two-word verb may be split by its object ('turn the lamp "
+                                 "on'). 'destinations': the words before a move's destination ('said') or that "
+                                 "leave it unsaid.",
+            "tasks": tasks, "destinations": destinations}
+
+
+def verb_forms(phrase: str, wn: "WordNet | None") -> set[str]:
+    """The -s and -ing forms of a (possibly two-word) verb phrase: the first word inflected."""
+    first, _, rest = phrase.partition(" ")
+    forms = set()
+    irregular = wn.verb_exc.get(first, ()) if wn is not None else ()
+    forms.update(f for f in irregular if f.endswith("ing"))
+    if first.endswith(("s", "x", "z", "ch", "sh")):
+        forms.add(first + "es")
+    else:
+        forms.add(first + "s")
+    vowels = "aeiou"
+    syllables = sum(1 for i, ch in enumerate(first) if ch in vowels and (i == 0 or first[i - 1] not in vowels))
+    if any(f.endswith("ing") for f in irregular):
+        pass
+    elif first.endswith("e") and not first.endswith("ee"):
+        forms.add(first[:-1] + "ing")
+    elif (syllables == 1 and len(first) >= 3 and first[-1] not in vowels + "wxy" and first[-2] in vowels
+          and first[-3] not in vowels):
+        forms.add(first + first[-1] + "ing")  # put -> putting, chop -> chopping, scrub -> scrubbing
+    else:
+        forms.add(first + "ing")
+    return {(f + " " + rest).strip() for f in forms}
+
+
+def build_tasks(wn: "WordNet | None") -> tuple[dict, dict]:
+    """The ``tasks`` and ``destinations`` sections: the benchmark's request verbs, HAND_TASKS and their forms."""
+    tasks_file = json.loads((ROOT / "domains" / "handmethat" / "tasks.json").read_text(encoding="utf-8"))
+    base: dict[str, dict] = {}
+    for phrase in ("hand me", "bring me", "give me"):
+        base[phrase] = {"kind": "bring_me", "how": "benchmark template"}
+    for phrase in ("put", "move"):
+        base[phrase] = {"kind": "move_to", "how": "benchmark template"}
+    for verb, v in tasks_file["verbs"].items():
+        phrase = (verb + " " + v["particle"]).strip()
+        base[phrase] = {"kind": "change_state", "verb": verb, "how": "benchmark template"}
+    for phrase, (kind, verb) in HAND_TASKS.items():
+        base.setdefault(phrase, {"kind": kind, **({"verb": verb} if verb else {}), "how": "hand"})
+    tasks = dict(base)
+    for phrase, v in base.items():
+        if phrase.endswith(" me"):
+            continue
+        for f in sorted(verb_forms(phrase, wn)):
+            tasks.setdefault(f, {**{k: x for k, x in v.items() if k != "how"}, "how": f"form of {phrase}"})
+    destinations = {w: {"means": m, "how": "hand"} for w, m in HAND_DESTINATIONS.items()}
+    return dict(sorted(tasks.items())), dict(sorted(destinations.items()))
 
 
 def main(argv=None) -> int:

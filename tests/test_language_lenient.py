@@ -187,7 +187,9 @@ def test_cli_parse_lenient(capsys):
     assert main(["parse", "Could you pass me the zorblax?", "--episode", ep]) == 0  # an unknown word: "that"
     out = json.loads(capsys.readouterr().out)
     assert out["utterance"] == "that" and out["lenient"]["skipped"] == ["zorblax"]
-    assert main(["parse", said, "--lenient"]) == 2  # needs a scene
+    assert main(["parse", said]) == 0  # no scene: read against the domain's words
+    out = json.loads(capsys.readouterr().out)
+    assert out["utterance"] == "{inside=refrigerator, frozen=True}" and "objects" not in out
 
 
 def test_a_leniently_read_sentence_is_not_a_sentence_failure():

@@ -222,8 +222,11 @@ def test_cli_parse(capsys):
     assert main(["parse", "Can you give me the clean, small receptacle in the cabinet."]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["readings"][0] == {"class": "RECEPTACLE", "inside": "cabinet", "dusty": False, "size": "small"}
-    assert main(["parse", "Give me the the."]) == 2
+    assert main(["parse", "--strict", "Give me the the."]) == 2  # the grammar alone: an error
     assert "cannot be a category word" in capsys.readouterr().err
+    assert main(["parse", "Give me the the."]) == 0  # as the agent reads it: the grammar fails, "that"
+    out = json.loads(capsys.readouterr().out)
+    assert out["readings"] == [{}] and "cannot be a category word" in out["strict_error"]
 
 
 @needs_dev

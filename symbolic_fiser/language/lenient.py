@@ -37,7 +37,10 @@ always reads exactly as before. It is generic, not a table of paraphrases:
 
 `read_leniently(text, world) -> LenientReading | None` with the `Utterance`, the words skipped, the corrections
 made, the words read through the lexicon and the constraints dropped (for the listener's info and the failure
-breakdown).
+breakdown). With ``world=None`` (no scene: the `parse` command without an episode) the words are the domain's
+alone and nothing is checked against a scene: a category word is kept, a container is named by its type (and id
+if said; `parser.resolve` resolves it against a world later), its relation is the domain's for a location and
+the preposition's for a receptacle (``from`` a receptacle: dropped, which way it holds things is the scene's).
 """
 from __future__ import annotations
 
@@ -128,9 +131,11 @@ def _vocab() -> _Vocab:
     return _Vocab(cats, containers, words)
 
 
-def _scene_vocab(world: World) -> _Vocab:
+def _scene_vocab(world: World | None) -> _Vocab:
     """The domain's words plus the scene's own (a scene may hold a type the domain file does not list)."""
     base = _vocab()
+    if world is None:
+        return base
     cats = dict(base.categories)
     containers = set(base.containers)
     for o in world:
@@ -274,7 +279,7 @@ def _normalise(tokens: list[str], vocab: _Vocab) -> list[_Word]:
 class _Reader:
     """One pass over a description's words (state kept in the instance; one instance per sentence)."""
 
-    def __init__(self, words: list[_Word], world: World, vocab: _Vocab):
+    def __init__(self, words: list[_Word], world: World | None, vocab: _Vocab):
         self.words, self.world, self.vocab = words, world, vocab
         self.object_words = frozenset(set(vocab.categories) | set(STATE_WORDS) | set(COLORS) | set(SIZES)
                                       | {"not"})
@@ -382,13 +387,20 @@ class _Reader:
         while k < n and self.words[k].text in COLORS + SIZES + (",", "the", "a", "and"):
             after.append(self.words[k].text)
             k += 1
-        got = _resolve_container(self.world, ctype, cid, size, color, after, self.dropped)
-        if got is None:
-            return j
-        name, used_after = got
+        if self.world is None:
+            got = _domain_container(ctype, cid, why, self.dropped)
+            if got is None:
+                return j
+            (relation, name), used_after = got, False
+        else:
+            got = _resolve_container(self.world, ctype, cid, size, color, after, self.dropped)
+            if got is None:
+                return j
+            name, used_after = got
+            relation = self.world[name].child_relation
         if self.positions and self.positions[-1][1] != name:
             self.conflict.add("position")
-        self.positions.append((self.world[name].child_relation, name))
+        self.positions.append((relation, name))
         return k if used_after else j
 
     def state(self, w: str, negate: str | None) -> None:
@@ -481,11 +493,16 @@ class _Reader:
             self.dropped.append("category: " + ", ".join(sorted(c for _, c in names)) + ": more than one")
         elif names:
             level, category = next(iter(names))
-            scene = [o for o in self.world if not o.is_location]
-            if level == "subclass" and any(o.type == category for o in scene):
-                other = ("type",)  # "box": a subclass and a type, as the strict parser reads it
-            if level != "class" and not any((o.subclass if level == "subclass" else o.type) == category
-                                            for o in scene):
+            if self.world is None:  # no scene: the domain's words, nothing checked
+                if level == "subclass" and _domain_types().get(category) is not None:
+                    other = ("type",)
+                scene = None
+            else:
+                scene = [o for o in self.world if not o.is_location]
+                if level == "subclass" and any(o.type == category for o in scene):
+                    other = ("type",)  # "box": a subclass and a type, as the strict parser reads it
+            if scene is not None and level != "class" and not any(
+                    (o.subclass if level == "subclass" else o.type) == category for o in scene):
                 self.dropped.append(f"category {category!r}: nothing of it in the scene")
                 category = level = None
                 other = ()
@@ -493,8 +510,9 @@ class _Reader:
         return Utterance(category, level, rel, cont, tuple(self.states.items()), other)
 
 
-def read_leniently(text: str, world: World) -> LenientReading | None:
-    """Read what can be read of a request; None when no object of `world` fits what was read."""
+def read_leniently(text: str, world: World | None) -> LenientReading | None:
+    """Read what can be read of a request; None when no object of `world` fits what was read (with no world,
+    against the domain's words alone: never None)."""
     if not isinstance(text, str):
         raise TypeError(f"a sentence is a string, got {type(text).__name__}")
     vocab = _scene_vocab(world)
@@ -518,10 +536,53 @@ def read_leniently(text: str, world: World) -> LenientReading | None:
         start -= 1  # "in the cabinet, the clean one"; "anything but the book"
     reader.read(start)
     utt = reader.utterance()
-    if not literal_objects(utt, world):
+    if world is not None and not literal_objects(utt, world):
         return None
     return LenientReading(utt, tuple(reader.skipped), tuple(reader.corrected), tuple(reader.dropped),
                           tuple(reader.translated))
+
+
+#: a receptacle's relation read from the preposition when there is no scene to say which way it holds things
+_PREPOSITION_RELATION = {"in": "inside", "inside": "inside", "within": "inside", "into": "inside",
+                         "on": "ontop", "onto": "ontop", "atop": "ontop"}
+
+
+@lru_cache(maxsize=1)
+def _domain_types() -> dict[str, str]:
+    from ..logic import load_domain
+    return dict(load_domain().type_subclass)
+
+
+def _domain_container(ctype: str, cid: int | None, why: str, dropped):
+    """A container phrase without a scene: (relation, name) or None (dropped: which way it holds things)."""
+    from ..logic import load_domain
+    name = ctype if cid is None else f"{ctype}#{cid}"
+    if why == DESTINATION:
+        return None, name  # a destination needs no relation: the move puts the object in or on it
+    relation = load_domain().locations.get(ctype) or _PREPOSITION_RELATION.get(why)
+    if relation is None:
+        dropped.append(f"position: {why!r} the {ctype}: whether things are in or on it is the scene's")
+        return None
+    return relation, name
+
+
+#: what `read_destination` passes as the phrase's preposition (no relation is read)
+DESTINATION = "destination"
+
+
+def read_destination(text: str, world: World | None) -> tuple[str | None, tuple[str, ...], tuple[str, ...]]:
+    """The object a destination phrase names ("the fridge", "the large red box (box 1)", "box 1"), read as a
+    container phrase is: (name or None, words skipped, constraints dropped). With a world the name is the scene
+    object's (None when it is unknown, missing or ambiguous); without one the type (and id), as written."""
+    vocab = _scene_vocab(world)
+    words = _normalise(_tokens(text), vocab)
+    reader = _Reader(words, world, vocab)
+    j = 0
+    while j < len(words) and words[j].text in DETERMINERS:
+        j += 1
+    reader.container_phrase(j, DESTINATION)
+    name = reader.positions[0][1] if reader.positions else None
+    return name, tuple(reader.skipped), tuple(reader.dropped)
 
 
 def _resolve_container(world: World, ctype: str, cid: int | None, size, color, after, dropped):
