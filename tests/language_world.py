@@ -6,7 +6,12 @@ LOC_INSIDE = ["has-inside", "openable", "dustyable", "stainable"]
 
 
 def kitchen():
-    objects = {
+    return world_from_dict(kitchen_objects())
+
+
+def kitchen_objects() -> dict:
+    """The kitchen's objects as the benchmark writes them (a test may add to them)."""
+    return {
         "floor": {"class": "LOCATION", "subclass": "ontop", "type": "floor", "ability": LOC_ONTOP,
                   "states": {"dusty": True, "stained": False}},
         "table": {"class": "LOCATION", "subclass": "ontop", "type": "table", "ability": LOC_ONTOP,
@@ -38,4 +43,3 @@ def kitchen():
         "knife#0": {"class": "TOOL", "subclass": "cutlery", "type": "knife", "ability": [],
                     "inside": "cabinet", "states": {}},
     }
-    return world_from_dict(objects)

@@ -41,6 +41,7 @@ STATE_WORDS = {
 #: the same, keyed by the grammar's rule names (sentence.lark)
 _STATE_RULES = {w.replace("-", "_").replace(" ", "_"): v for w, v in STATE_WORDS.items()}
 _READABLE = {"WORD": "a category word", "INT": "a number", "$END": "end of sentence", "COMMA": '","',
+             "FINAL_ON": '"on" (the last word)',
              "PERIOD": '"."', "LPAR": '"("', "RPAR": '")"', "HASH": '"#"'}
 
 
