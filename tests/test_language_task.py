@@ -242,3 +242,41 @@ def test_cli_parse_full_dev_episode(capsys):
     ep = load_episode(f)
     assert [out["kind"], out["task_readings"][0][1], out["argument"]] == list(ep.truth.utterance)
     assert isinstance(out["objects"], list) and out["objects"]
+
+
+def test_fuzz_readers_never_raise_anything_else():
+    import random
+    rng = random.Random(11)
+    good = ["Please move the book in the large red box (box 0) to the table.", "Toggle the one on the table on.",
+            "Can you put it over there.", "Clean up the dusty receptacle on the table.", "Soak it.",
+            "Could you turn the lamp on, please?", "Put the book on the table on top of the counter"]
+    words = ["the", "it", "on", "up", "to", "over", "there", "put", "toggle", "clean", "(", ")", "box", "0", "."]
+    texts = ["", ".", "on", "put", "toggle on.", "put it to the.", "turn on", "over there"]
+    for _ in range(250):
+        s = rng.choice(good).split()
+        for _ in range(rng.randint(1, 3)):
+            i = rng.randrange(len(s) + 1)
+            op = rng.randrange(3)
+            if op == 0 and s:
+                del s[min(i, len(s) - 1)]
+            elif op == 1:
+                s.insert(i, rng.choice(words))
+            else:
+                s = s[:i]
+        texts.append(" ".join(s))
+    for t in texts:
+        try:
+            r = parse_task(t, W)
+            assert isinstance(r, Reading)
+        except SentenceError:
+            pass
+        for world in (W, None):
+            assert isinstance(read_task(t, world).reading, Reading)
+
+
+def test_resolve_reading_names_a_bare_destination():
+    from symbolic_fiser.language import resolve_reading
+    r = parse_task("Move the book to the tray.")  # no world: the type as written
+    assert r.argument == "tray" and r.description.level is None
+    got = resolve_reading(r, W)
+    assert got.argument == "tray#0" and got.description == Utterance("book", "type")
