@@ -477,7 +477,7 @@ def plan_job(world: World, job: Job, robot_at: str | None = ROBOT_START, holding
              algorithm: str = "bfs", domain: RobotDomain | None = None) -> TaskPlan | None:
     """The shortest plan for one job (over its tools; ties: the first tool by name), or None."""
     best: TaskPlan | None = None
-    for tool in tools_for(world, job, domain):
+    for tool in tools_for(world, job, domain) or [None]:  # no tool: only a goal that already holds
         task = job_task(world, job, tool, robot_at, holding, domain)
         if task is None:
             continue
@@ -494,7 +494,7 @@ def plan_task(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str
     (ties: the canonical key, object name then argument). None if no pair has a plan."""
     kind = TaskKind.of(kind)
     plans = [p for pair in dict.fromkeys((o, a) for o, a in pairs)
-             if (p := plan_job(world, Job(kind, pair[0], pair[1]), robot_at, holding, algorithm, domain))]
+             if (p := plan_job(world, Job(kind, pair[0], pair[1]), robot_at, holding, algorithm, domain)) is not None]
     if not plans:
         return None
     names = [f"{p.target}\t{p.argument or ''}" for p in plans]
