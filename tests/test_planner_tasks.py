@@ -7,8 +7,8 @@ from symbolic_fiser.logic.domain import DomainError
 from symbolic_fiser.planning.bfs import plan_handover
 from symbolic_fiser.planning.robot_domain import load_robot_domain, parse_robot_domain
 from symbolic_fiser.planning.strips import Task
-from symbolic_fiser.planning.tasks import (Job, TaskKind, expert_plan, job_task, pairs_of, plan_job, plan_task,
-                                           tools_for)
+from symbolic_fiser.planning.tasks import (Job, TaskKind, expert_plan, job_task, pair_lengths, pairs_of, plan_job,
+                                           plan_task, tools_for)
 from symbolic_fiser.world import world_from_dict
 from conftest import full_dev_files, needs_dev, needs_full_dev
 
@@ -261,8 +261,19 @@ def test_shortest_pair_wins_and_ties_go_to_the_name():
     p = plan_task(w, "move_to", [("apple#2", "bed"), ("apple#1", "bed")])
     assert (p.target, p.argument) == ("apple#1", "bed")  # same length: the name decides, not the order
     assert plan_task(w, TaskKind.BRING_ME, []) is None
+    assert pair_lengths(w, "move_to", [("apple#1", "bed"), ("apple#0", "bed"), ("apple#1", "apple#1")]) == {
+        ("apple#1", "bed"): 4, ("apple#0", "bed"): 5}
+    assert plan_job(w, Job(TaskKind.MOVE_TO, "apple#1", "bed")).actions == plan_task(w, "move_to",
+                                                                                     [("apple#1", "bed")]).actions
     with pytest.raises(ValueError, match="unknown task kind"):
         plan_task(w, "juggle", [("apple#0", None)])
+
+
+def test_holding_the_receptacle_of_the_target():
+    w = world(**{"apple#0": apple("box#0", "inside"), "box#0": box(None)})
+    assert plan_handover(w, ["apple#0"], robot_at="bed", holding="box#0") is None  # beyond the v2 planner
+    assert plan(w, "bring_me", "apple#0", robot_at="bed", holding="box#0") == [
+        "put box onto bed", "open box", "pick up apple from box", "move to human", "give apple to human"]
 
 
 def test_bring_me_is_the_hand_over_plan():

@@ -51,6 +51,8 @@ class RobotDomain:
     goals: dict[str, tuple[Literal, ...]]
     #: hand -> (ability, state literal): a tool held for that hand with that ability must have that state
     ready: dict[str, tuple[tuple[str, Literal], ...]]
+    #: verb -> (ability, state): the verbs the robot's switches do (open X, toggle on X)
+    switches: dict[str, tuple[str, str]]
 
     @staticmethod
     def cleaning_tools(abilities) -> list[str]:
@@ -81,6 +83,7 @@ def parse_robot_domain(text: str, path: Path | str = FILE) -> RobotDomain:
     actions: dict[str, StateAction] = {}
     goals: dict[str, tuple[Literal, ...]] = {}
     ready: dict[str, list] = {}
+    switches: dict[str, tuple[str, str]] = {}
     for n, raw in enumerate(text.splitlines(), 1):
         line = raw.strip()
         if not line or line.startswith("#"):
@@ -88,6 +91,8 @@ def parse_robot_domain(text: str, path: Path | str = FILE) -> RobotDomain:
         cols = line.split()
         if cols[0] == "goal" and len(cols) == 3:
             goals[cols[1]] = _literals(cols[2], "goal states", path, n)
+        elif cols[0] == "switch" and len(cols) == 4:
+            switches[cols[1]] = (cols[2], cols[3])
         elif cols[0] == "ready" and len(cols) == 4:
             lits = _literals(cols[3], "ready state", path, n)
             if len(lits) != 1:
@@ -107,9 +112,9 @@ def parse_robot_domain(text: str, path: Path | str = FILE) -> RobotDomain:
                 _literals(needs, "place-needs", path, n), _literals(eff, "effects", path, n),
                 _literals(peff, "place-effects", path, n))
         else:
-            raise DomainError("expected 'action' with 8 columns, 'goal VERB STATES' or 'ready HAND ABILITY STATE'",
-                              source=str(path), line=n)
-    return RobotDomain(actions, goals, {h: tuple(v) for h, v in ready.items()})
+            raise DomainError("expected 'action' with 8 columns, 'goal VERB STATES', 'ready HAND ABILITY STATE' or "
+                              "'switch VERB ABILITY STATE'", source=str(path), line=n)
+    return RobotDomain(actions, goals, {h: tuple(v) for h, v in ready.items()}, switches)
 
 
 @lru_cache(maxsize=4)

@@ -108,6 +108,7 @@ class _Grounder:
             self.goal_literals = domain.goal(job.argument)
             self.action = domain.actions.get(job.argument)
         self.ops: list[Operator] = []
+        self.slots: dict[str, list[str]] = {}  # tracked object -> the containers it may rest in/on
 
     # -- where things are -----------------------------------------------------------------------------------
     def _initial_position(self, o: str) -> tuple | None:
@@ -145,7 +146,7 @@ class _Grounder:
                 return None
         if job.kind is TaskKind.BRING_ME and not x.movable:
             return None
-        if job.kind is TaskKind.CHANGE_STATE and self.action is None and not self._switchable(x, job.argument):
+        if job.kind is TaskKind.CHANGE_STATE and self.action is None and not self._switch_fits(x):
             return None
         if self.action is not None and not self.action.applies_to(x.abilities, x.is_receptacle):
             return None
@@ -224,10 +225,16 @@ class _Grounder:
         return any(_is(self.tool, s, v) in self._tool_ready() and bool(t.states.get(s, False)) != v
                    for s, v in a.effects)
 
-    def _switchable(self, x, verb: str) -> bool:
-        """change_state verbs with no state action are switches: toggle (on), open."""
-        ability = {"toggle": "toggleable", "open": "openable"}.get(verb)
-        return ability is not None and ability in x.abilities
+    def _switch_state(self) -> str | None:
+        """The state a change_state job's switch turns true (open, toggled), None for other jobs."""
+        if self.job.kind is not TaskKind.CHANGE_STATE or self.job.argument not in self.domain.switches:
+            return None
+        return self.domain.switches[self.job.argument][1]
+
+    def _switch_fits(self, x) -> bool:
+        """A change_state verb with no state action is a switch (open, toggle on): the object needs its ability."""
+        switch = self.domain.switches.get(self.job.argument)
+        return switch is not None and switch[0] in x.abilities
 
     def _places(self, x) -> list[str]:
         w, job = self.w, self.job
@@ -239,7 +246,7 @@ class _Grounder:
 
         add(self.robot_at)
         for o in self.tracked:
-            add(w.location_of(o) if self._rests_at_location(o) or o == self.holding else None)
+            add(w.location_of(o) if self._rests_at_location(o) else None)
         if x.is_location:
             add(x.name)
         if job.kind is TaskKind.MOVE_TO:
@@ -272,7 +279,7 @@ class _Grounder:
                 cands.append(o)
         if self.job.kind is TaskKind.MOVE_TO:
             cands.append(self.job.argument)
-        if self.job.kind is TaskKind.CHANGE_STATE and self.job.argument == "open":
+        if self._switch_state() == "open":
             cands.append(x.name)
         for c in cands:
             if c not in out and w[c].openable:
@@ -285,7 +292,7 @@ class _Grounder:
             if any(s == "toggled" for s, _ in a.place_needs + a.place_effects):
                 out.extend(loc for loc in locations if a.place_fits(self.w[loc].type) and a.places
                            and "toggleable" in self.w[loc].abilities and loc not in out)
-        if self.job.kind is TaskKind.CHANGE_STATE and self.job.argument == "toggle" and x.name not in out:
+        if self._switch_state() == "toggled" and x.name not in out:
             out.append(x.name)
         return out
 
@@ -339,7 +346,7 @@ class _Grounder:
 
     def _opens(self, openables):
         for c in openables:
-            if self.w[c].is_open and c not in self.tracked:
+            if self.w[c].is_open:
                 continue  # open for good: nothing here closes it
             reaches = ([{_at(c)}] if c in self.places else []) if self.w[c].is_location else self._reach(c)
             for pre in reaches:
@@ -380,9 +387,7 @@ class _Grounder:
 
     def _picks_and_puts(self, o: str, locations):
         w, name = self.w, self.name
-        slots = self._slots(o, locations)
-        self.slot_map = getattr(self, "slot_map", {})
-        self.slot_map[o] = slots
+        slots = self.slots[o] = self._slots(o, locations)
         for c in slots:
             here = ("at", o, c)
             prep = "into" if w[c].child_relation == "inside" else "onto"
@@ -436,7 +441,7 @@ class _Grounder:
             return
         for loc in locations:
             lo = w[loc]
-            if not a.place_fits(lo.type) or loc not in self.slot_map.get(o, ()):
+            if not a.place_fits(lo.type) or loc not in self.slots.get(o, ()):
                 continue
             rel = lo.child_relation
             if a.relation in ("inside", "ontop") and rel != a.relation:
@@ -500,6 +505,20 @@ def plan_task(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str
     names = [f"{p.target}\t{p.argument or ''}" for p in plans]
     best = order([0.0] * len(plans), names, [len(p) for p in plans])[0]
     return plans[best]
+
+
+def pair_lengths(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str | None]],
+                 robot_at: str | None = ROBOT_START, holding: str | None = None,
+                 domain: RobotDomain | None = None) -> dict[tuple[str, str | None], int]:
+    """Shortest plan length per (object, argument) pair; pairs with no plan are left out (the task-level
+    counterpart of `bfs.plan_lengths`, one search per pair and tool)."""
+    kind = TaskKind.of(kind)
+    out: dict[tuple[str, str | None], int] = {}
+    for pair in dict.fromkeys((o, a) for o, a in pairs):
+        p = plan_job(world, Job(kind, *pair), robot_at, holding, domain=domain)
+        if p is not None:
+            out[pair] = len(p)
+    return out
 
 
 def expert_plan(world: World, kind: TaskKind | str, obj: str, argument: str | None = None) -> TaskPlan | None:
