@@ -31,6 +31,8 @@ _LOC, _REC = "LOCATION", "RECEPTACLE"
 H = T.HUMAN
 #: where the robot starts (the benchmark's initial state has ``(robot-at r floor)``)
 START = "floor"
+#: what the step that reaches the goal earns on top of its cost (the benchmark's reward; no other step earns)
+GOAL_REWARD = 100
 #: results of an action the game did not carry out
 NOT_DONE = (T.CANNOT, T.NOT_ABLE)
 

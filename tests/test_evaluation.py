@@ -25,7 +25,7 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     out, summ = tmp_path / "pred.jsonl", tmp_path / "s.json"
     assert main(["eval", str(folder), "--agent", "oracle", "--out", str(out), "--json", str(summ)]) == 0
     s = json.loads(summ.read_text())
-    assert set(s) == {"agent", "n", "levels", "ms_per_episode", "failures"}
+    assert set(s) == {"agent", "n", "levels", "kinds", "ms_per_episode", "failures"}
     assert s["agent"] == "oracle" and s["n"] == 3
     assert set(s["levels"]) == {"1", "2", "3", "4", "all"}
     assert s["levels"]["all"] == {"n": 3, "success_at_demo": 1.0, "success_at_40": 1.0, "object_accuracy": 1.0,
@@ -33,12 +33,14 @@ def test_eval_summary_shape_and_failures(folder, tmp_path, capsys):
     empty = {"n": 0, "success_at_demo": None, "success_at_40": None, "object_accuracy": None,
              "fail_sentence": None, "fail_goal": None, "fail_object": None, "fail_plan": None}
     assert s["levels"]["4"] == empty
+    assert list(s["kinds"]) == ["bring_me"] and s["kinds"]["bring_me"]["levels"] == s["levels"]
     assert s["ms_per_episode"].keys() == {"median", "p95", "timed"} and s["ms_per_episode"]["timed"] == 3
     assert len(s["failures"]) == 1 and s["failures"][0]["episode"] == "zz-broken.json"
     assert "<json>" in s["failures"][0]["error"]
     lines = [json.loads(l) for l in out.read_text().splitlines()]
     assert [l["episode"] for l in lines] == sorted(p.name for p in folder.glob("*.json"))
-    assert all(set(l) == {"agent", "episode", "actions", "target", "level", "metrics", "errors"} for l in lines)
+    assert all(set(l) == {"agent", "episode", "actions", "target", "kind", "level", "metrics", "errors"}
+               for l in lines)
     assert all(l["agent"] == "oracle" for l in lines)
     broken = [l for l in lines if l["episode"] == "zz-broken.json"][0]
     assert broken["level"] is None and broken["metrics"] == {} and "<json>" in broken["errors"][0]

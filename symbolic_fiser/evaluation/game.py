@@ -80,4 +80,5 @@ class GameEpisode:
         d = dialogue.to_dict()
         d.pop("opening", None)  # the env's own text for the file: not repeated on every line
         return EpisodeRecord(name, episode.truth.level, [t.action for t in dialogue.turns], target,
-                             game_metrics(dialogue), (time.perf_counter() - t0) * 1000, errors, dialogue=d)
+                             game_metrics(dialogue), (time.perf_counter() - t0) * 1000, errors, dialogue=d,
+                             kind=episode.truth.kind, argument=getattr(decision, "argument", None))

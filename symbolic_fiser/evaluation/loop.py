@@ -61,12 +61,16 @@ class EpisodeRecord:
     errors: list[str]
     decision_info: dict = field(default_factory=dict)
     dialogue: dict | None = None  # a game's turns (`game.Dialogue.to_dict`), for `eval --game`
+    kind: str | None = None  # the task's kind (`tasks.Task.kind`), from the ground truth
+    argument: str | None = None  # the agent's `Decision.argument`
 
     def prediction(self) -> dict:
-        """The agent's output for this episode, with the scores eval gave it (`level` and `metrics` come from the
-        ground truth: they are for `compare` and analysis, never an agent's input)."""
-        row = {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
-               "metrics": self.metrics, "errors": self.errors}
+        """The agent's output for this episode, with the scores eval gave it (`kind`, `level` and `metrics` come
+        from the ground truth: they are for `compare` and analysis, never an agent's input)."""
+        row = {"episode": self.episode, "actions": self.actions, "target": self.target}
+        if self.argument is not None:
+            row["argument"] = self.argument
+        row.update({"kind": self.kind, "level": self.level, "metrics": self.metrics, "errors": self.errors})
         if self.dialogue is not None:
             row["dialogue"] = self.dialogue
         return row
@@ -125,7 +129,7 @@ def evaluate_episode(agent, path: str | Path, paraphrase_seed: int | None = None
     errors.extend(metric_errors)
     ms = (time.perf_counter() - t0) * 1000
     return EpisodeRecord(name, episode.truth.level, list(decision.actions), decision.target, values, ms, errors,
-                         decision.info)
+                         decision.info, kind=episode.truth.kind, argument=decision.argument)
 
 
 def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
@@ -204,7 +208,8 @@ def _mean(values: list) -> float | None:
 
 
 def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[str] | None = None) -> dict:
-    """Per-level means of every metric (or of `metrics`, in that order: the game's), timings and failures."""
+    """Per-level means of every metric (or of `metrics`, in that order: the game's), the same per task kind
+    (``kinds.<kind>.levels.<level>``, "all" among the levels), timings and failures."""
     scored = [r for r in records if r.level is not None]
     if metrics is not None:
         keys = list(metrics)
@@ -220,15 +225,53 @@ def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[s
             out[k] = _mean([r.metrics.get(k) for r in rs]) if rs else None
         return out
 
-    levels = {lv: block([r for r in scored if str(r.level) == lv]) for lv in LEVELS}
-    levels["all"] = block(scored)
+    def by_level(rs: list[EpisodeRecord]) -> dict:
+        out = {lv: block([r for r in rs if str(r.level) == lv]) for lv in LEVELS}
+        out["all"] = block(rs)
+        return out
+
+    levels = by_level(scored)
+    kinds = {k: {"n": len(rs), "levels": by_level(rs)}
+             for k, rs in _by_kind(r for r in scored if r.kind is not None).items()}
     timed = [r.ms for r in scored if r.ms is not None]  # records read back from a file have no timing
     ms = np.array(timed) if timed else np.array([0.0])
     failures = [{"episode": r.episode, "error": e} for r in records for e in r.errors]
-    return {"agent": agent_name, "n": len(scored), "levels": levels,
+    return {"agent": agent_name, "n": len(scored), "levels": levels, "kinds": kinds,
             "ms_per_episode": {"median": round(float(np.median(ms)), 3),
                                "p95": round(float(np.percentile(ms, 95)), 3), "timed": len(timed)},
             "failures": failures}
+
+
+def _by_kind(records) -> dict[str, list[EpisodeRecord]]:
+    """Records grouped by task kind, the kinds in the registry's order (`tasks.KINDS`), any other after them."""
+    from ..tasks import KINDS
+    groups: dict[str, list[EpisodeRecord]] = {}
+    for r in records:
+        groups.setdefault(r.kind, []).append(r)
+    order = [k for k in KINDS if k in groups] + sorted(k for k in groups if k not in KINDS)
+    return {k: groups[k] for k in order}
+
+
+#: the columns of the per-kind table: the one-shot evaluation's, and the game's
+KIND_COLUMNS = ("success_at_demo", "success_at_40", "object_accuracy", "argument_accuracy",
+                "success", "score", "steps", "questions")
+
+
+def kinds_table(summary: dict) -> str | None:
+    """Success (and object / argument accuracy; a game's score, steps, questions) per task kind and level, or
+    None when the run had fewer than two kinds (the overall table says it all)."""
+    kinds = summary.get("kinds") or {}
+    if len(kinds) < 2:
+        return None
+    present = {k for kb in kinds.values() for b in kb["levels"].values() for k in b}
+    keys = [k for k in KIND_COLUMNS if k in present]
+    rows = [["kind", "level", "n"] + keys]
+    for kind, kb in kinds.items():
+        for lv in (*LEVELS, "all"):
+            b = kb["levels"][lv]
+            if b["n"]:
+                rows.append([kind, lv, str(b["n"])] + ["-" if b.get(k) is None else f"{b[k]:.3f}" for k in keys])
+    return text_table(rows)
 
 
 def text_table(rows: list[list[str]]) -> str:
@@ -248,6 +291,9 @@ def format_table(summary: dict) -> str:
         b = levels[lv]
         rows.append([lv, str(b["n"])] + ["-" if b[k] is None else f"{b[k]:.3f}" for k in keys])
     lines = text_table(rows).split("\n")
+    per_kind = kinds_table(summary)
+    if per_kind is not None:
+        lines += ["", "by task kind:", per_kind]
     ms = summary["ms_per_episode"]
     timed = ms.get("timed", summary["n"])
     of = "" if timed == summary["n"] else f" (of the {timed} run now; the rest were resumed from the file)"

@@ -129,7 +129,7 @@ def record_from_line(row: dict):
     from .loop import EpisodeRecord
     return EpisodeRecord(row["episode"], row.get("level"), list(row.get("actions") or []), row.get("target"),
                          dict(row.get("metrics") or {}), None, list(row.get("errors") or []),
-                         dialogue=row.get("dialogue"))
+                         dialogue=row.get("dialogue"), kind=row.get("kind"), argument=row.get("argument"))
 
 
 def run_eval_into(files, agent: str, path: str | Path, resume: bool = False, jobs: int = 1,

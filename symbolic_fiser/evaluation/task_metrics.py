@@ -1,6 +1,9 @@
 """Task-recognition metrics (issue 7), per episode.
 
 * object_accuracy: the chosen object is in A(m) (`_objects_in_meaning`), whatever the plan did.
+* argument_accuracy (tasks with an argument: move_to, change_state): the chosen (object, argument) pair,
+  `Decision.target` and `Decision.argument`, is one of A(m)'s pairs (the right object with the right destination
+  or verb).
 * the failure breakdown, for episodes that did not succeed within the demo length, one cause each (shares of all
   episodes of a level, so they add up to 1 − success_at_demo):
   - fail_sentence: the sentence could not be read (the agent fell back to an uninformative reading; a sentence
@@ -36,6 +39,9 @@ def task_recognition(episode, decision, outcome) -> dict[str, float | None]:
         return {}
     right = decision.target in set(truth.meant)
     out: dict[str, float | None] = {"object_accuracy": float(right)}
+    if truth.argument is not None:
+        pairs = {tuple(p) for p in truth.meant_pairs}
+        out["argument_accuracy"] = float((decision.target, getattr(decision, "argument", None)) in pairs)
     causes = dict.fromkeys(FAILURES, 0.0)
     if not outcome.success_at_demo:
         info = decision.info or {}

@@ -112,7 +112,7 @@ class GameEnv:
             if self.task.achieved(self.state):
                 result += T.GOAL
                 done = True
-                reward += 100
+                reward += E.GOAL_REWARD
         self._moves += 1
         self._score += reward
         ob = T.collapse(T.clean(result))

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .answers import is_question
-from .reader import GOAL_REACHED, TextReader, clean
+from .reader import TextReader, clean
 
 STOP = "stop"
 #: The most steps `play` takes when the environment has no step limit of its own (the benchmark's is 40).
@@ -52,8 +52,9 @@ class Turn:
 
 
 def reached(turn: Turn) -> bool:
-    """The step reached the goal (its result ends with "You reach the goal!")."""
-    return clean(turn.ob).endswith(GOAL_REACHED)
+    """The step reached the goal: the environment's own goal check held (its reward carries the +100 the
+    benchmark's environment, and `GameEnv` from the task's goal, give exactly then; every other step costs)."""
+    return turn.done and turn.reward > 0
 
 
 def is_handover(turn: Turn) -> bool:
