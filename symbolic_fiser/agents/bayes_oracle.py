@@ -32,8 +32,8 @@ class BayesOracleAgent(ListenerAgent):
         self.max_goals = max_goals
         self._exact_info: dict = {}
 
-    def posterior(self, observation):
-        fast = super().posterior(observation)
+    def posterior(self, observation, domain=None):
+        fast = super().posterior(observation, domain)
         t0 = time.perf_counter()
         ex = exact_posterior(fast, self.replay, self.max_goals)
         self._exact_info = {"candidates": len(ex.candidates), "dropped_mass": round(ex.dropped_mass, 6),

@@ -32,7 +32,6 @@ from ..planning.tasks import plan_task
 from ..planning.cost import CostModel
 from ..ranking import at_least, order, snap
 from .registry import Decision, register
-from .task_rewards import TASK_REWARDS
 
 #: The listener's context keeps the most probable goals holding this much posterior mass (at most MAX_GOALS).
 CONTEXT_MASS = 0.999
@@ -41,6 +40,9 @@ MAX_GOALS = 64
 FEW_ORDERS_BELOW = 0.05
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
+#: The goal space move_to and change_state sentences are heard in: the whole benchmark's 69 templates (bring-me
+#: sentences keep the domain's default space, v2's 25, so every v2 figure stays the same).
+TASK_SPACE = "full"
 #: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
 NEAR_TIE = 0.05
 
@@ -173,25 +175,19 @@ def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, score
 
 
 def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: bool = True):
-    """[(P(g | obs) · P(table | g), {(object, argument): reward})] over the goals `keep`, from the kind's reward
-    function (`task_rewards.TASK_REWARDS`; a kind without one gives an empty context: the listener then falls
-    back to the words), and per component the objects serving its goal (None: no mask)."""
-    fn = TASK_REWARDS.get(kind)
+    """[(P(g | obs), {(object, argument): reward})] over the goals `keep`, from plan recognition's useful pairs
+    of the kind (`GoalPosterior.pair_rewards`), and per component the objects serving its goal (None: no
+    mask). Goals with no useful pair are left out (their P(m | g) is 0 everywhere)."""
     total = float(np.sum(posterior.probs[list(keep)])) or 1.0
-    mixture, owner = [], []
-    if fn is not None:
-        for k, i in enumerate(keep):
-            wg = float(posterior.probs[i]) / total
-            heavy = wg >= FEW_ORDERS_BELOW
-            samples = ORDER_SAMPLES if heavy else 2
-            for wc, rewards in fn(posterior, posterior.goals[i], samples, heavy).components:
-                if rewards:
-                    mixture.append((wg * wc, dict(rewards)))
-                    owner.append(k)
+    mixture, goals = [], []
+    for i in keep:
+        rewards = posterior.pair_rewards(posterior.goals[i], kind).rewards
+        if rewards:
+            mixture.append((float(posterior.probs[i]) / total, {p: float(r) for p, r in rewards.items()}))
+            goals.append(i)
     serving = None
     if mask_serving and mixture:
-        serve = {k: serving_objects(posterior.model, posterior.goals[keep[k]]) for k in set(owner)}
-        serving = [serve[k] for k in owner]
+        serving = [serving_objects(posterior.model, posterior.goals[i]) for i in goals]
     return mixture, serving
 
 
@@ -266,6 +262,7 @@ class ListenerAgent:
         self.near_tie = near_tie
         self.plan_config = {**self.plan_defaults, **plan_config}
         self._domain = domain
+        self._task_domain = None
 
     @property
     def domain(self):
@@ -299,9 +296,17 @@ class ListenerAgent:
         return listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
                                   lenient=self.lenient, **extra)
 
-    def posterior(self, observation):
-        """P(goal | the human's actions): plan recognition (`inference.infer_goals`); an agent may replace it."""
-        return infer_goals(observation, self.domain, **self.plan_config)
+    @property
+    def task_domain(self):
+        """The domain whose goal space a move_to / change_state sentence is heard in (`TASK_SPACE`)."""
+        if self._task_domain is None:
+            self._task_domain = self.domain.goal_space(TASK_SPACE)
+        return self._task_domain
+
+    def posterior(self, observation, domain=None):
+        """P(goal | the human's actions): plan recognition (`inference.infer_goals`) over `domain`'s goal space
+        (None: the agent's domain); an agent may replace it."""
+        return infer_goals(observation, self.domain if domain is None else domain, **self.plan_config)
 
     def select_goals(self, posterior, truth) -> tuple[list[int], dict]:
         """The goals (indices into the posterior) the listener's context keeps, and the info they add."""
@@ -320,7 +325,7 @@ class ListenerAgent:
     def task_context(self, observation, truth, kind: str) -> tuple[list, dict, list | None]:
         """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
         and per component the objects serving its goal (None: no mask)."""
-        post = self.posterior(observation)
+        post = self.posterior(observation, self.task_domain)
         keep, info = self.select_goals(post, truth)
         mixture, serving = task_components(post, keep, kind, self.mask_serving)
         return mixture, info, serving
