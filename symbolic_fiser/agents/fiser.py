@@ -368,6 +368,15 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
+@register("fiser-full", description="fiser hearing every sentence, bring-me too, in the whole benchmark's goal "
+          "space (69 templates; fiser keeps v2's 25 for bring-me, so its v2 figures stay the same)")
+class FiserFullAgent(ListenerAgent):
+    name = "fiser-full"
+
+    def posterior(self, observation, domain=None):
+        return super().posterior(observation, self.task_domain if domain is None else domain)
+
+
 @register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
           "whose default reading path has it; kept for old command lines)")
 class FiserLenientAgent(ListenerAgent):
