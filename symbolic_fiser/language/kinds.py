@@ -1,16 +1,17 @@
-"""The three instruction kinds of the whole benchmark (spec section 10) as values: what a kind's meanings and
-utterances look like (the benchmark's `pragmatic_reasoning/meaning.py`, `utterance.py`, `rsa_utils.py`).
+"""What the listener needs to know of a task kind (spec section 10), from the kind's argument shape (the
+domain's `task.Kind`: ``none`` bring_me, ``destination`` move_to, ``verb`` change_state) and the benchmark's
+`pragmatic_reasoning/meaning.py`, `utterance.py`, `rsa_utils.py`:
 
-* `bring_me`: argument None; meanings at every category level.
-* `move_to`: argument = a destination among the goal's targets; the sentence may leave it unsaid ("over
-  there"), which is true of every destination; saying it costs 1 more.
-* `change_state`: argument = the verb; the sentence always says it (cost 1 more).
+* argument ``none``: meanings at every category level; the argument is never said.
+* ``destination``: the sentence may leave it unsaid ("over there"), which is true of every destination; saying
+  it costs 1 more.
+* ``verb``: the sentence always says it (cost 1 more).
 
-The benchmark's meaning list of `move_to` and `change_state` never holds a subclass-level description (its
+The benchmark's meaning list for a kind with an argument never holds a subclass-level description (its
 `generate_reasonable_meaning` checks for the class-level one, just added, before adding the subclass one), so
-`subclass_meanings` is False for them; utterances still relax a type to its subclass.
-The meaning cost's constant (+2 move_to, +4 change_state) is the same for every meaning of a kind and cancels
-in P(m | g), which is normalised within the kind; `meaning_cost` records it.
+`subclass_meanings` is False for them; utterances still relax a type to its subclass. The kind's meaning cost
+(+2 move_to, +4 change_state) is the same for every meaning of a kind and cancels in P(m | g), which is
+normalised within the kind; `meaning_cost` records it.
 """
 from __future__ import annotations
 
@@ -27,18 +28,21 @@ class TaskKind:
     argument_cost: float = 1.0  # the extra cost of saying the argument
 
 
-BRING_ME = TaskKind("bring_me", 0.0, True, unsaid_argument=True, said_argument=False, argument_cost=0.0)
-MOVE_TO = TaskKind("move_to", 2.0, False, unsaid_argument=True, said_argument=True)
-CHANGE_STATE = TaskKind("change_state", 4.0, False, unsaid_argument=False, said_argument=True)
-
-#: the kinds by name (the episode's ``_meaning[0]``)
-KINDS: dict[str, TaskKind] = {k.name: k for k in (BRING_ME, MOVE_TO, CHANGE_STATE)}
+#: per argument shape: (subclass meanings, may be unsaid, may be said, cost of saying it)
+SHAPES = {"none": (True, True, False, 0.0), "destination": (False, True, True, 1.0),
+          "verb": (False, False, True, 1.0)}
 
 
-def kind_of(name: "str | TaskKind") -> TaskKind:
-    if isinstance(name, TaskKind):
-        return name
-    try:
-        return KINDS[name]
-    except KeyError:
-        raise ValueError(f"unknown task kind {name!r} (one of {', '.join(KINDS)})") from None
+def listener_kind(kind) -> TaskKind:
+    """The listener's view of a task kind: a `TaskKind`, the domain's `task.Kind`, or a kind's name."""
+    if isinstance(kind, TaskKind):
+        return kind
+    if isinstance(kind, str):
+        from .task import task_domain
+        kind = task_domain().kind(kind)
+    sub, unsaid, said, cost = SHAPES[kind.argument]
+    return TaskKind(kind.name, float(kind.cost), sub, unsaid, said, cost)
+
+
+MOVE_TO = listener_kind("move_to")
+CHANGE_STATE = listener_kind("change_state")

@@ -322,8 +322,8 @@ class TaskMeanings:
 
     def __init__(self, world: World, kind, generators: Iterable[tuple[str, str | None]],
                  features: WorldFeatures | None = None):
-        from .kinds import kind_of
-        self.kind = kind_of(kind)
+        from .kinds import listener_kind
+        self.kind = listener_kind(kind)
         pairs = list(dict.fromkeys(generators))
         self.arguments: tuple = tuple(sorted({a for _, a in pairs}, key=lambda a: (a is None, str(a))))
         self.argument_index = {a: j for j, a in enumerate(self.arguments)}
