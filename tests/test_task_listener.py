@@ -158,3 +158,30 @@ def test_fiser_decides_a_move_to_with_its_argument():
     assert d.argument is not None and d.info["listener"]["kind"] == "move_to"
     assert (d.target, d.argument) in set(ep.truth.meant_pairs)
     assert _judge(path, d.actions)
+
+
+def test_mixture_speaker_equals_per_goal_for_one_goal_and_literal_weights_are_l0():
+    w = kitchen()
+    rewards = {("book#1", "box#1"): -1.0, ("book#0", "box#1"): -1.0, ("book#1", "tray#0"): -2.0}
+    reading = TaskReading(MOVE_TO, Utterance(), None)
+    per = listen_task(reading, w, [(1.0, rewards)])
+    mix = listen_task(reading, w, [(1.0, rewards)], speakers="mixture")
+    assert per.pairs == mix.pairs
+    assert np.allclose(per.pragmatic, mix.pragmatic)
+    assert np.allclose(per.literal, mix.literal)
+    # "over there" with "that": L_0 is the prior itself
+    assert np.allclose(per.literal, per.prior)
+    with pytest.raises(ValueError):
+        listen_task(reading, w, [(1.0, rewards)], speakers="nobody")
+
+
+@needs_full_dev
+def test_plan_useful_decides_a_change_state_with_its_verb():
+    from symbolic_fiser.agents.registry import get
+    from symbolic_fiser.episode import load_episode
+    path = FULL_DEV / "task-change_state-29-0-2.json"
+    ep = load_episode(path)
+    d = get("plan-useful").act(ep.observation)
+    assert d.argument == "toggle"
+    assert (d.target, d.argument) in set(ep.truth.meant_pairs)
+    assert _judge(path, d.actions)

@@ -196,26 +196,26 @@ def _task_actions(world, kind: str, pair) -> list[str] | None:
     return None if plan is None else plan.actions
 
 
-def choose_task(result, world, min_share: float = 1e-4):
+def choose_task(result, world, which: str = "pragmatic", min_share: float = 1e-4):
     """The (object, argument) pair most likely to succeed within the step limit (the expert's plan for a random
     member of A(m)), as `choose_expected` for hand-overs: E(p) = Σ_m L(m | u) · [p ∈ A(m)] · |{x ∈ A(m):
     len(x) ≥ len(p)}| / |A(m)|; ties: the shorter plan, the higher listener score, the pair's name. Returns
     ((object, argument), actions) or None, and the decision's info."""
-    pr = result.meaning_weights
+    pr = result.meaning_weights if which == "pragmatic" else result.literal_weights
     by_meaning = pr is not None and result.extension is not None and np.sum(pr) > 0
     if by_meaning:  # the pairs of the meanings holding the listener's mass
         pr = np.asarray(pr, dtype=np.float64)
         rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
         cols = np.flatnonzero(np.asarray(result.extension[rows], dtype=bool).any(axis=0))
     else:
-        cols = np.flatnonzero(np.asarray(result.pragmatic) > 0)
+        cols = np.flatnonzero(np.asarray(getattr(result, which)) > 0)
     pairs = [result.pairs[j] for j in cols]
     if not pairs:
         return None, {"rule": "expected-success", "near_ties": []}
     plans = {p: _task_actions(world, result.kind.name, p) for p in pairs}
     big = 10**6
     L = np.array([len(plans[p]) if plans[p] is not None else big for p in pairs], dtype=np.float64)
-    score = np.asarray(result.pragmatic, dtype=np.float64)[cols]
+    score = np.asarray(getattr(result, which), dtype=np.float64)[cols]
     if by_meaning:
         E_ = np.asarray(result.extension[rows][:, cols], dtype=np.float64)
         ge = (L[:, None] >= L[None, :]).astype(np.float64)
@@ -335,9 +335,11 @@ class ListenerAgent:
         context, the (object, argument) pair most likely to succeed, its plan."""
         world = observation.world
         mixture, info, serving = self.task_context(observation, truth, task.kind.name)
-        result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
+        extra = {"serving": serving} if self.speakers == "per-goal" else {}
+        result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, speakers=self.speakers, **extra)
         info["listener"] = result.to_info()
-        pick, why = choose_task(result, world)
+        info["listener"]["decided_by"] = self.which
+        pick, why = choose_task(result, world, self.which)
         info["decision"] = why
         info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
         if pick is None:

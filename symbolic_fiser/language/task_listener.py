@@ -43,7 +43,8 @@ class TaskListenerResult:
     n_utterances: int = 0
     meaning_posterior: list[tuple[str, float]] = field(default_factory=list)
     goal_posterior: np.ndarray | None = None
-    meaning_weights: np.ndarray | None = field(default=None, repr=False)  # over the rows of `extension`
+    meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u), rows of `extension`
+    literal_weights: np.ndarray | None = field(default=None, repr=False)  # L_0(m | u), rows of `extension`
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × pairs
     sentence_error: str | None = None
 
@@ -82,10 +83,14 @@ def _pairs_of(tm: TaskMeanings, meanings: np.ndarray):
 def listen_task(reading: TaskReading, world: World,
                 mixture: Sequence[tuple[float, Mapping[tuple[str, str | None], float]]], alpha: float = ALPHA,
                 depth: int = DEPTH, features: WorldFeatures | None = None, max_goals: int = 32,
-                min_prior: float = MIN_PRIOR, serving=None) -> TaskListenerResult:
+                min_prior: float = MIN_PRIOR, serving=None, speakers: str = "per-goal") -> TaskListenerResult:
     """The per-goal pragmatic listener's reading of a task sentence in `world` with the context mixture.
     `serving` (aligned with `mixture`, optional): per goal the objects a meaning's first object must be among
-    (the generator's rejection of meanings that shorten no sub-goal), applied to the listener's joint."""
+    (the generator's rejection of meanings that shorten no sub-goal), applied to the listener's joint.
+    ``speakers="mixture"``: one RSA recursion over the mixture prior instead (the fiser-mixture ablation; no
+    goal posterior, no mask)."""
+    if speakers not in ("mixture", "per-goal"):
+        raise ValueError(f"speakers must be 'mixture' or 'per-goal', got {speakers!r}")
     kind = reading.kind
     fx = features if features is not None else WorldFeatures(world)
     weights = np.array([float(w) for w, _ in mixture])
@@ -114,6 +119,8 @@ def listen_task(reading: TaskReading, world: World,
     P = priors_from_pairs(pairs, len(used), K)
     w = np.array([wt for wt, _ in used])
     heaviest = [g for g in order(w, np.arange(len(w))) if P[g].sum() > 0][:max_goals]
+    if speakers == "mixture":
+        heaviest = []
     joint = np.zeros(K)
     evidence = np.zeros(len(mixture))
     first = None
@@ -138,6 +145,8 @@ def listen_task(reading: TaskReading, world: World,
         joint[prag.kept] += w[g] * v
         evidence[live[g]] = w[g] * v.sum()
     goal_posterior = evidence / evidence.sum() if evidence.sum() > 0 else None
+    if speakers == "mixture":
+        joint[mix.kept] = mix.tables.listener_at(cols, pragmatic=True)
     pr = joint / joint.sum() if joint.sum() > 0 else lit
     held = np.flatnonzero((pr > 0) | (lit > 0) | (prior_m > 0))
     pair_keys, E = _pairs_of(tm, held)
@@ -147,7 +156,8 @@ def listen_task(reading: TaskReading, world: World,
     return TaskListenerResult(kind, reading, pair_keys, Ef @ prior_m[held], Ef @ lit[held], Ef @ pr[held],
                               "pragmatic", n_meanings=len(held_all), n_utterances=len(mix.costs),
                               meaning_posterior=meanings, goal_posterior=goal_posterior,
-                              meaning_weights=pr[held], extension=E, sentence_error=reading.sentence_error)
+                              meaning_weights=pr[held], literal_weights=lit[held], extension=E,
+                              sentence_error=reading.sentence_error)
 
 
 def _fallback(reading: TaskReading, world: World, tm: TaskMeanings, prior_m: np.ndarray, mix) -> TaskListenerResult:
