@@ -54,9 +54,10 @@ class Domain:
     states: Mapping[str, tuple[str, ...]]  # state -> its values (() = boolean)
     templates: tuple[Template, ...] = ()  # the templates of the goal space `space` (file order)
     patterns: Mapping[int, tuple[Pattern, ...]] = field(default_factory=dict, repr=False)  # of every template
-    all_templates: tuple[Template, ...] = ()  # every template of the file, whatever the space
-    spaces: Mapping[str, tuple[int, ...]] = field(default_factory=dict)  # declared goal spaces: name -> ids
-    space: str | None = None  # the goal space of `templates` (None: the file declares none, so every template)
+    all_templates: tuple[Template, ...] = field(default=(), repr=False)  # every template of the file
+    spaces: Mapping[str, tuple[int, ...]] = field(default_factory=dict, repr=False)  # declared: name -> ids
+    space: str | None = None  # the goal space of `templates` (None: every template of the file)
+    root: "Domain | None" = field(default=None, repr=False)  # the domain with every template (None: this one)
 
     def goal_space(self, name: str) -> "Domain":
         """This domain with `templates` = the templates of goal space `name`, in file order. A templates file
@@ -64,7 +65,7 @@ class Domain:
         does not declare it. HandMeThat: "v2" (the 25 pick-and-place templates, the default) and "full" (69)."""
         if name == self.space:
             return self
-        return _space_cached(self, name)  # the same space of the same domain is the same object
+        return _space_cached(self.root or self, name)  # the same space of a domain is the same object
 
     @cached_property
     def type_subclass(self) -> dict[str, str]:
@@ -99,7 +100,7 @@ class Domain:
                       tuple(templates), spaces, None)
         if space is None:
             space = next(iter(spaces), None)
-        return full if space is None else _with_space(full, space)
+        return full if space is None else _space_cached(full, space)
 
 
 FULL = "full"
@@ -116,7 +117,7 @@ def _with_space(domain: Domain, name: str) -> Domain:
     templates = tuple(t for t in domain.all_templates if t.id in ids)
     return Domain(domain.name, domain.path, domain.classes, domain.subclass_class, domain.subclass_types,
                   domain.locations, domain.location_abilities, domain.states, templates, domain.patterns,
-                  domain.all_templates, domain.spaces, name)
+                  domain.all_templates, domain.spaces, name, domain.root or domain)
 
 
 def _lines(path: Path):
