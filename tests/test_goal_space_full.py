@@ -168,3 +168,28 @@ def test_full_dev_groundings_are_distinct_and_agree_with_the_semantics(full):
         for g in goals[:20]:
             assert all(evaluate(subgoal_formula(s), world) == s.satisfied(world) for s in g.subgoals), g.key
             assert parse_formula(g.text(), full) is not None
+
+
+@needs_full_dev
+def test_cli_goals_space(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+    files = [str(f) for f in full_dev_files() if f.name.split("-")[2] != "0"][:6]  # goal 0: 20k+ groundings
+    run = lambda *a: subprocess.run([sys.executable, "-m", "symbolic_fiser", "goals", *a], cwd=ROOT,
+                                    capture_output=True, text=True, timeout=300)
+    out = tmp_path / "g.json"
+    r = run("--space", "full", "check", *files, "--json", str(out))
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(out.read_text())
+    assert summary["n"] == len(files) and summary["overall"] == 1.0
+    r = run("--space", "full", "show", "9")
+    assert r.returncode == 0 and "the floor [not dusty,not stained]" in r.stdout
+    r = run("show", "9")  # not in the default space
+    assert r.returncode == 1 and "goal space 'v2'" in r.stderr
+    r = run("--space", "v3", "list")
+    assert r.returncode == 1 and "no goal space 'v3'" in r.stderr
+    r = run("--space", "full", "list")
+    assert r.returncode == 0 and "69 templates" in r.stdout
