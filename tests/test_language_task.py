@@ -280,3 +280,17 @@ def test_resolve_reading_names_a_bare_destination():
     assert r.argument == "tray" and r.description.level is None
     got = resolve_reading(r, W)
     assert got.argument == "tray#0" and got.description == Utterance("book", "type")
+
+
+def test_lexicon_task_words_are_the_domains_kinds_and_verbs():
+    from symbolic_fiser.language.lexicon import destination_words, task_words
+    words = task_words()
+    for phrase, w in words.items():
+        kind = task_domain().kind(w.kind)
+        Reading(kind, Utterance(), w.verb if kind.argument == "verb" else None)  # a valid reading
+    for verb, v in task_domain().verbs.items():  # the benchmark's own words are there, with their particle
+        assert words[(verb + " " + v.particle).strip()].verb == verb
+    assert words["cut up"].verb == "slice" and words["switching on"].verb == "toggle"
+    assert words["place"].kind == "move_to" and words["grab"].kind == "bring_me"
+    dest = destination_words()
+    assert dest["into"] is True and dest["over there"] is False
