@@ -35,7 +35,7 @@ def run(args) -> int:
     from ..episode import EpisodeError, load_episode
     from ..language import SentenceError, literal_objects
     from ..language.listener import UNREAD_NOTE
-    from ..language.reading import TaskRead, _parse_without_world, read_task
+    from ..language.reading import TaskRead, parse_in_domain, read_task
     from ..language.parser import parse_task
     world = None
     sentence = args.sentence
@@ -55,7 +55,7 @@ def run(args) -> int:
         return 2
     if args.strict:
         try:
-            read = TaskRead(parse_task(sentence, world) if world is not None else _parse_without_world(sentence))
+            read = TaskRead(parse_task(sentence, world) if world is not None else parse_in_domain(sentence))
         except SentenceError as e:
             print(f"error: {e}", file=sys.stderr)
             return 2

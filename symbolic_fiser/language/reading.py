@@ -61,7 +61,7 @@ def domain_containers() -> frozenset[str]:
                                          if d.subclass_class[s] == "RECEPTACLE" for t in ts})
 
 
-def _parse_without_world(sentence: str) -> Reading:
+def parse_in_domain(sentence: str) -> Reading:
     """The grammar against the domain's words: category words by the domain's taxonomy, container and
     destination words must be the domain's (``fridge`` is not: the everyday reader reads it)."""
     reading = parse_task(sentence, None, domain_taxonomy())
@@ -77,7 +77,7 @@ def read_task(sentence: str, world: World | None = None, lenient: bool | None = 
     """Read a request of any kind against `world` (None: the domain's words): grammar, everyday reader, "that"."""
     from .lenient import LENIENT_DEFAULT
     try:
-        return TaskRead(parse_task(sentence, world) if world is not None else _parse_without_world(sentence))
+        return TaskRead(parse_task(sentence, world) if world is not None else parse_in_domain(sentence))
     except SentenceError as e:
         error = str(e)
     if LENIENT_DEFAULT if lenient is None else lenient:
