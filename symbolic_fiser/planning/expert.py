@@ -25,7 +25,7 @@ from pathlib import Path
 
 from ..logic.domain import DomainError, default_domain_path
 from ..world import World
-from .tasks import TaskKind
+from .jobs import TaskKind
 
 FILE = "expert.txt"
 
