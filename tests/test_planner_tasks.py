@@ -341,3 +341,46 @@ def test_expert_plan_is_the_demo_for_every_full_dev_hand_over():
         demo = list(ep.truth.demo_actions)
         assert demo in [expert_plan(ep.observation.world, "bring_me", o).actions for o, _ in ep.truth.meant_pairs], \
             path.name
+
+
+@needs_full_dev
+def test_the_job_places_lose_no_plan_every_location_would_give():
+    """The grounding lets the robot go only to the job's places (and one free surface); with every location of
+    the scene the shortest plans have the same lengths."""
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.planning.bfs import search
+    checked = 0
+    for path in full_dev_files()[::4]:
+        ep = load_episode(path)
+        w, t = ep.observation.world, ep.truth
+        for o, a in pairs_of(t):
+            job = Job(TaskKind(t.kind), o, a)
+            for tool in tools_for(w, job) or [None]:
+                for at in ("floor", None):
+                    lengths = []
+                    for every in (False, True):
+                        task = job_task(w, job, tool, robot_at=at, every_place=every)
+                        ops = None if task is None else search(task)
+                        lengths.append(None if ops is None else len(ops))
+                    assert lengths[0] == lengths[1], (path.name, o, a, tool, at)
+                    checked += 1
+    assert checked > 50
+
+
+def test_the_job_places_lose_nothing_on_tiny_worlds():
+    from symbolic_fiser.planning.bfs import search
+    cases = [
+        (world(human="box#0", **{"apple#0": apple("box#0", "inside"), "box#0": box(None, open=True)}),
+         [Job(TaskKind.BRING_ME, "apple#0"), Job(TaskKind.MOVE_TO, "apple#0", "table")]),
+        (world(closed=(), **{"apple#0": apple("refrigerator", "inside"), "knife#0": knife("cabinet", "inside")}),
+         [Job(TaskKind.CHANGE_STATE, "apple#0", v) for v in ("slice", "heat", "cool")]),
+        (world(**{"shirt#0": shirt("box#0", "inside"), "box#0": box("bed", open=True), "rag#0": rag("dishwasher",
+                                                                                                 "inside")}),
+         [Job(TaskKind.CHANGE_STATE, "shirt#0", "clean"), Job(TaskKind.MOVE_TO, "shirt#0", "oven")]),
+    ]
+    for w, jobs in cases:
+        for job in jobs:
+            for tool in tools_for(w, job) or [None]:
+                for at in ("floor", "human", None):
+                    a, b = (search(job_task(w, job, tool, robot_at=at, every_place=e)) for e in (False, True))
+                    assert a is not None and len(a) == len(b), (job, tool, at)

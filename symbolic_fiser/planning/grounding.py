@@ -47,9 +47,10 @@ class _Grounder:
     """Grounds one job (with one tool, or none) into a STRIPS task."""
 
     def __init__(self, world: World, job: Job, tool: str | None, robot_at: str | None, holding: str | None,
-                 domain: RobotDomain):
+                 domain: RobotDomain, every_place: bool = False):
         self.w, self.job, self.tool, self.robot_at, self.holding, self.domain = (
             world, job, tool, robot_at, holding, domain)
+        self.every_place = every_place
         self.name = world.display_name
         self.action: StateAction | None = None
         self.goal_literals: tuple = ()
@@ -211,6 +212,9 @@ class _Grounder:
                 need_surface = True
         if need_surface:
             add(next((loc for loc in w.locations if w[loc].child_relation == "ontop"), None))
+        if self.every_place:
+            for loc in w.locations:
+                add(loc)
         if job.kind is TaskKind.BRING_ME or self.robot_at == HUMAN or any(
                 self._initial_position(o)[0] == "human-holds" for o in self.tracked):
             add(HUMAN)
@@ -421,6 +425,8 @@ def tools_for(world: World, job: Job, domain: RobotDomain | None = None) -> list
 
 
 def job_task(world: World, job: Job, tool: str | None = None, robot_at: str | None = ROBOT_START,
-             holding: str | None = None, domain: RobotDomain | None = None) -> Task | None:
-    """The STRIPS task of one job (with one tool), or None when no plan can exist."""
-    return _Grounder(world, job, tool, robot_at, holding, domain or load_robot_domain()).ground()
+             holding: str | None = None, domain: RobotDomain | None = None, every_place: bool = False) -> Task | None:
+    """The STRIPS task of one job (with one tool), or None when no plan can exist. `every_place`: let the robot
+    go to (and put things at) every location of the scene, not only the job's places: the same shortest plan
+    lengths, a much larger search (the tests check the lengths agree)."""
+    return _Grounder(world, job, tool, robot_at, holding, domain or load_robot_domain(), every_place).ground()
