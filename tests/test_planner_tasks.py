@@ -384,3 +384,46 @@ def test_the_job_places_lose_nothing_on_tiny_worlds():
                 for at in ("floor", "human", None):
                     a, b = (search(job_task(w, job, tool, robot_at=at, every_place=e)) for e in (False, True))
                     assert a is not None and len(a) == len(b), (job, tool, at)
+
+
+@needs_full_dev
+def test_plans_for_random_jobs_reach_their_goal_in_the_game_at_the_last_step():
+    """Random jobs of every kind in full-dev scenes, made the game's goal (the file's meaning replaced): every
+    plan found is played in GameEnv, and the goal is reached exactly at its last step (not before: the planner's
+    goal test is the game's), each step applying."""
+    import random
+
+    from symbolic_fiser.episode import episode_from_dict, read_episode_json
+    from symbolic_fiser.game import GameEnv
+    rng = random.Random(24)
+    played = {k: 0 for k in TaskKind}
+    for path in full_dev_files()[::6]:
+        raw0 = read_episode_json(path)
+        w = episode_from_dict(raw0, path=path).observation.world
+        movables, locations = list(w.movables), list(w.locations)
+        jobs = [Job(TaskKind.BRING_ME, rng.choice(movables)),
+                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice(locations)),
+                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice([m for m in movables
+                                                                        if w[m].is_receptacle] or locations))]
+        domain = load_robot_domain()
+        for verb in ("slice", "heat", "cool", "soak", "clean", "toggle", "open"):
+            a = domain.actions.get(verb)
+            fits = [m for m in movables if (a.applies_to(w[m].abilities, w[m].is_receptacle) if a
+                                            else domain.switches[verb][0] in w[m].abilities)]
+            if fits:
+                jobs.append(Job(TaskKind.CHANGE_STATE, rng.choice(fits), verb))
+        for job in jobs:
+            p = plan_job(w, job)
+            if p is None or not p.actions:
+                continue
+            raw = {**raw0, "_meaning": [job.kind.value, {}, job.argument],
+                   "_objects_in_meaning": [[job.obj, job.argument]]}
+            env = GameEnv(path, fully=True, step_limit=None, raw=raw)
+            env.reset()
+            for i, a in enumerate(p.actions):
+                ob, reward, done, _ = env.step(a)
+                assert not ob.startswith("You are not able") and "understand" not in ob, (path.name, job, a, ob)
+                assert done == (i == len(p.actions) - 1), (path.name, job, p.actions, i)
+            assert reward > 0
+            played[job.kind] += 1
+    assert min(played.values()) >= 5, played
