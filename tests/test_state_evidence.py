@@ -180,3 +180,65 @@ def test_a_trajectory_with_state_actions_keeps_order_evidence_and_exact_replay_s
     # is not the planner's (the walk), and nothing crashes
     ev = OrderEvidence(post.trajectory, (Subgoal("forall", "melon", "ontop", "countertop", "countertop"),))
     assert np.isfinite(ev({}))
+
+
+# -- the real episodes of the whole benchmark ---------------------------------------------------------------------
+from conftest import full_dev_files, needs_full_dev  # noqa: E402
+
+
+def _full_domain():
+    from symbolic_fiser import logic
+
+    return logic.load_domain().goal_space("full")
+
+
+def _state_episodes(k):
+    from symbolic_fiser.actions.human import STATE_EFFECTS
+    from symbolic_fiser.episode import load_episode
+
+    out = []
+    for f in full_dev_files():
+        ep = load_episode(f)
+        if any(a.verb in STATE_EFFECTS for a in ep.observation.actions):
+            out.append(ep)
+    return out[:: max(1, len(out) // k)][:k]
+
+
+@needs_full_dev
+def test_fast_equals_reference_on_real_state_episodes():
+    """On real episodes with state actions, over the truth's template's groundings and a spread of others."""
+    from symbolic_fiser import logic
+
+    domain = _full_domain()
+    for ep in _state_episodes(4):
+        goals = logic.ground_all(domain, ep.observation.world)
+        tid = next(g.template_id for g in goals
+                   if frozenset(g.subgoals) == frozenset(logic.read_benchmark_goal(ep.truth.goal)))
+        chosen = [g for g in goals if g.template_id == tid][:60] + goals[:: max(1, len(goals) // 60)]
+        traj = Trajectory(ep.observation)
+        cfg = ModelConfig()
+        np.testing.assert_allclose(loglik_matrix_fast(chosen, traj, cfg), loglik_matrix(chosen, traj, cfg),
+                                   rtol=0, atol=1e-9, err_msg=ep.observation.name if hasattr(ep.observation, "name")
+                                   else "")
+
+
+@needs_full_dev
+def test_incremental_state_subgoal_facts_equal_fresh_cost_models():
+    """The cost facts of sub-goals with states, inherited along a real trajectory with state actions
+    (`CostModel.state_reads`), equal those of a fresh cost model at every state."""
+    from symbolic_fiser import logic
+    from symbolic_fiser.inference.likelihood import GoalIndex, SubgoalStates
+
+    domain = _full_domain()
+    checked = 0
+    for ep in _state_episodes(5):
+        goals = logic.ground_all(domain, ep.observation.world)[::40]
+        traj = Trajectory(ep.observation)
+        idx = GoalIndex(goals, reads=traj.models[0].state_reads)
+        assert idx.stateful
+        states = SubgoalStates(traj, idx)
+        for k in reversed(range(traj.n + 1)):
+            fresh = CostModel(traj.states[k])
+            assert states.costs(k) == [fresh.subgoal(s) for s in idx.subgoals], (k, traj.actions[k - 1])
+            checked += 1
+    assert checked >= 20

@@ -127,6 +127,8 @@ def _changed(action, world) -> frozenset[str] | None:
     everything below it, in `world` (after the action). A move changes no object."""
     if action.verb == "move":
         return frozenset()
+    if action.verb in STATE_EFFECTS:  # states of the object and of the place (an appliance switched off)
+        return frozenset((action.target, action.location))
     if action.verb not in ("pick", "put", "open", "close"):
         return None
     out = {action.target}
@@ -348,7 +350,10 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 if (1 - eta) * best > eta * traj.noise_chunk():
                     parts_a = m_after.parts(goal)
                     if kind == "state":  # a tool or an object carried for its state: that sub-goal goes on
-                        if not parts_a[jbest].satisfied:
+                        # (the one in progress, if it explains the chunk too: a tool's put says nothing new)
+                        if active is not None and joint.get((active, "state"), 0.0) > 0:
+                            pass
+                        elif not parts_a[jbest].satisfied:
                             active = jbest
                     elif kind == "carry":
                         active = jbest
@@ -365,8 +370,15 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             out[i] = math.log((1 - eta) * ok + eta / traj.n_openable)
         elif a.verb in STATE_EFFECTS:
             m = traj.models[i]
-            q = max([state_act(p, m, a) for p in m.parts(goal) if not p.satisfied], default=0.0)
+            qs = [state_act(p, m, a) if not p.satisfied else 0.0 for p in m.parts(goal)]
+            q = max(qs, default=0.0)
             out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
+            if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie)
+                if active is None or qs[active] < q:
+                    jbest = qs.index(q)
+                    active = None if traj.models[i + 1].parts(goal)[jbest].satisfied else jbest
+                elif traj.models[i + 1].parts(goal)[active].satisfied:
+                    active = None
     if n == 0:
         return out
     final_model = traj.models[-1]
@@ -483,7 +495,9 @@ def loglik_matrix(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
 class GoalIndex:
     """Goals as rows of sub-goal ids (padded with −1), over the distinct sub-goals of all goals."""
 
-    def __init__(self, goals):
+    def __init__(self, goals, reads=None):
+        """`reads`: sub-goal → the types a sub-goal with states depends on (`CostModel.state_reads`); they
+        count as mentioned by it (see `mentioning`)."""
         # Groundings of one template share their sub-goal objects, so sub-goals are told apart by object
         # identity first (vectorised), then the distinct objects by value (ids in order of first use).
         flat = [s for g in goals for s in g.subgoals]
@@ -516,6 +530,9 @@ class GoalIndex:
             self.by_type.setdefault(s.target_type, set()).add(sid)
             if s.target is not None:
                 self.by_target.setdefault(s.target, set()).add(sid)
+            if reads is not None and sid in self.stateful:
+                for t in reads(s):
+                    self.by_type.setdefault(t, set()).add(sid)
 
     def gather(self, per_sub: np.ndarray, fill=0):
         return np.where(self.valid, per_sub[self.Gc], fill)
@@ -567,7 +584,7 @@ class SubgoalStates:
                 sat = np.array([c.satisfied for c in costs] or [True])
             else:
                 costs, sat = self._costs[j - 1], self._sat[j - 1]
-                touched = self.index.mentioning(*changes) | self.index.stateful
+                touched = self.index.mentioning(*changes)
                 if touched:
                     costs, sat = list(costs), sat.copy()
                     for sid in touched:
@@ -595,7 +612,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
     out = np.zeros((n, ng))
     if ng == 0 or n == 0:
         return out
-    idx = GoalIndex(goals)
+    idx = GoalIndex(goals, reads=traj.models[0].state_reads)
     subs = idx.subgoals
     states = SubgoalStates(traj, idx)
     eta = cfg.noise
@@ -619,7 +636,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             carry_from = {}
             # only sub-goals that mention the object's type or the object can have it as a candidate or target
             # (or, for the sub-goals with states, as a tool or an object to carry to an appliance)
-            for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,)) | idx.stateful):
+            for sid in sorted(idx.mentioning((w0[a.target].type,), (a.target,))):
                 s, c = subs[sid], costs[sid]
                 keep, carry = _carry_pick(s, m0, at, a.target, cfg)
                 share, sshare = _split(c)
@@ -683,7 +700,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 state = (bs > bf) & (bs > bc)
                 done_f = sat_after[rows, jbf]
                 done_s = sat_after[rows, jbs]
-                new_active = np.where(carry, jbc, np.where(state, np.where(done_s, active, jbs),
+                stay = (active >= 0) & (js[rows, np.maximum(active, 0)] > 0)
+                new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, active, jbs),
                                                            np.where(done_f, -1, jbf)))
                 carry = carry | state
             active = np.where(explained, new_active, active)
@@ -705,8 +723,17 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 for sid in idx.stateful:
                     if not costs[sid].satisfied:
                         q[sid] = state_act(costs[sid], m, a)
-            best = idx.gather(q, 0.0).max(axis=1)
+            qg = idx.gather(q, 0.0)
+            best = qg.max(axis=1)
             out[i] = np.log((1 - eta) * best + eta / traj.n_state_options)
+            if idx.stateful:  # as the reference: the explaining sub-goal becomes the one in progress
+                cur = np.where(active >= 0, qg[rows, np.maximum(active, 0)], -1.0)
+                jb = qg.argmax(axis=1)
+                switch = (best > 0) & ((active < 0) | (cur < best))
+                sat1 = idx.gather(states.sat(i + 1), True)
+                new = np.where(switch, jb, active)
+                done = (new >= 0) & sat1[rows, np.maximum(new, 0)]
+                active = np.where(best > 0, np.where(done, -1, new), active)
     sat_f = idx.gather(states.sat(n), True)
     unsat_f = idx.valid & ~sat_f
     all_done = ~unsat_f.any(axis=1)

@@ -80,6 +80,8 @@ class CostModel:
         self._access: dict[str, tuple[str | None, frozenset[str]]] = {}
         self._sub: dict[Subgoal, SubgoalCost] = {}
         self._parent = parent if changed is not None else None
+        # the types a sub-goal with states reads (static along a trajectory: shared with the parent)
+        self._reads: dict = parent._reads if parent is not None else {}
         self._changed = changed or frozenset()
         self._changed_types = frozenset(world[x].type for x in self._changed)
 
@@ -93,8 +95,10 @@ class CostModel:
         return self._changed_types, self._changed
 
     def _inherits(self, sub: Subgoal) -> bool:
-        if self._parent is None or has_states(sub):
+        if self._parent is None:
             return False
+        if has_states(sub):
+            return not (self.state_reads(sub) & self._changed_types)
         ct = self._changed_types
         return not (sub.subject_type in ct or sub.target_type in ct or sub.target in self._changed)
 
@@ -294,6 +298,37 @@ class CostModel:
         return SubgoalCost(False, best, loc, needed, tclosed if needed else frozenset(), 0, plan, needed, None,
                            needs)
 
+    def state_reads(self, sub) -> frozenset[str]:
+        """The types whose objects' facts a sub-goal with states depends on: its subject and target types, the
+        tools of its verbs (knives; the cleaning tools its subjects' and target's abilities name), the appliances
+        of its verbs, the sink when a tool may need soaking. An action that changes no object of these types
+        leaves the sub-goal's cost facts as they were (`CostModel.changes`)."""
+        r = self._reads.get(sub)
+        if r is None:
+            means = load_state_means()
+            s_states, t_states, concrete = state_spec(sub)
+            types = {sub.subject_type}
+            if sub.target_type:
+                types.add(sub.target_type)
+            if concrete is not None:
+                types.add(self.world[concrete].type if concrete in self.world else sub.subject_type)
+            verbs = {means.human_verb(k, v) for k, v in s_states + t_states} - {None}
+            for v in verbs:
+                types.update(means.tools.get(v, ()))
+                app = means.appliances.get(v)
+                if app is not None:
+                    types.update(app.types)
+                if v == "clean":
+                    for t in (sub.subject_type, sub.target_type):
+                        names = self.of_type(t) if t else []
+                        if names:
+                            types.update(means.tool_types("clean", self.world[names[0]]) or ())
+                    soak = means.appliances.get("soak")
+                    if soak is not None:
+                        types.update(soak.types)
+            r = self._reads[sub] = frozenset(types)
+        return r
+
     def state_needs(self, name: str, states) -> tuple[StateNeed, ...]:
         """The (state, value) pairs of `states` that object `name` does not have yet, with the verb that gives
         each. A state the object lacks counts as False (``not dusty`` holds of an object that cannot be dusty)."""
@@ -343,8 +378,8 @@ class CostModel:
         tools = [x for t in types for x in self.of_type(t)]
         if not tools:
             return None
-        at = self.human_at
-        return min(tools, key=lambda x: (self.fetch_cost(x, at) + 4 * _needs_soak(w[x]), x))
+        # not by where the human stands: the facts must not change with a walk (see `state_reads`)
+        return min(tools, key=lambda x: (len(self.fetch(x).closed) + 4 * _needs_soak(w[x]), x))
 
     def state_plan(self, needs) -> int:
         """Sequential estimate of the human's actions to reach the states `needs` (each object: walk there, the
