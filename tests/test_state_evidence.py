@@ -242,3 +242,16 @@ def test_incremental_state_subgoal_facts_equal_fresh_cost_models():
             assert states.costs(k) == [fresh.subgoal(s) for s in idx.subgoals], (k, traj.actions[k - 1])
             checked += 1
     assert checked >= 20
+
+
+def test_posterior_exposes_useful_pairs_and_subgoal_arguments():
+    actions = [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+               move("table", "countertop")]
+    post, _ = _posterior(actions)
+    pairs = post.useful_pairs("change_state")
+    assert next(iter(pairs)) == ("melon#1", "slice") and pairs[("melon#1", "slice")] > 0.8
+    top = post.top(1)[0][0]
+    (sub, arg, w), = post.subgoal_arguments(top, "change_state")
+    assert arg == "slice" and w == 1.0
+    g3 = next(g for g in post.goals if g.template_id == 3)
+    assert [a for _, a, _ in post.subgoal_arguments(g3, "move_to")] == ["countertop"]

@@ -148,7 +148,7 @@ class GoalPosterior:
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
-                for x in p.candidates:
+                for x in _served(self.model, p):
                     if x in rewards:
                         serve.setdefault(x, []).append(j)
         if not serve:
@@ -188,7 +188,7 @@ class GoalPosterior:
             wx = {x: meant[x] * float(np.exp(self.config.reward_beta * (rewards[x] - top))) for x in xs}
             z = sum(wx.values())
             for x, w in wx.items():
-                js = [j for j, p in enumerate(parts) if not p.satisfied and x in p.candidates]
+                js = [j for j, p in enumerate(parts) if not p.satisfied and x in _served(self.model, p)]
                 for j in js:
                     out[g.subgoals[j].qsvo] += pg * w / z / len(js)
         if meant is not None and not out:
@@ -203,6 +203,36 @@ class GoalPosterior:
             for x, p in self.useful_given(self.goals[i]).items():
                 out[x] += float(self.probs[i]) * p
         return _ranked_dict(out)
+
+    def useful_pairs(self, kind: str = "bring_me", mass: float = 1 - 1e-4) -> dict[tuple, float]:
+        """(object, argument) → P(useful) for a task kind: the posterior mass of the goals (those holding `mass`)
+        for which the pair is useful (`pair_rewards`). bring_me pairs are (name, None)."""
+        out: Counter = Counter()
+        for i in self.most_probable(mass):
+            for pair in self.pair_rewards(self.goals[i], kind).rewards:
+                out[pair] += float(self.probs[i])
+        return _ranked_dict(out)
+
+    def subgoal_arguments(self, goal, kind: str) -> list[tuple[Any, Any, float]]:
+        """The goal's unfinished sub-goals with the argument a meant task of `kind` would carry for each and
+        P(the meant object serves it | goal) (`subgoal_weights`): for move_to the sub-goal's target (for "some
+        y", the one the cost model chose on the current world), for change_state the robot verb of each state it
+        still needs (None for a sub-goal that needs none), for bring_me None. [(sub-goal, argument, weight)]."""
+        from ..planning.state_needs import load_state_means
+
+        means = load_state_means()
+        parts = {s: p for s, p in zip(goal.subgoals, self.model.parts(goal))}
+        out = []
+        for sub, wt in self.subgoal_weights(goal):
+            part = parts[sub]
+            if kind == "move_to":
+                out.append((sub, sub.target if sub.target is not None else part.target, wt))
+            elif kind == "change_state":
+                verbs = list(dict.fromkeys(means.robot_verb(n.key, n.value) for n in part.states)) or [None]
+                out.extend((sub, v, wt / len(verbs)) for v in verbs)
+            else:
+                out.append((sub, None, wt))
+        return out
 
     def useful_given(self, goal) -> dict[str, float]:
         """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
@@ -222,6 +252,12 @@ class GoalPosterior:
             "qsvo": [{"qsvo": list(s), "p": p} for s, p in list(q.items())[:k]],
             "useful": {x: p for x, p in self.useful_objects().items() if p >= 1e-3},
         }
+
+
+def _served(model, part) -> tuple:
+    """The objects whose hand-over serves a sub-goal: its objects still to place, and for one with states the
+    objects to carry or act on and the tools (`CostModel.state_handovers`)."""
+    return part.candidates + model.state_handovers(part) if part.states else part.candidates
 
 
 def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
