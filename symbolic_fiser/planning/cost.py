@@ -255,7 +255,7 @@ class CostModel:
 
                 def cost(x):
                     place = 0 if x in done else self._plan((x,), loc, tclosed)
-                    return (place + self.state_plan(per[x]), x)
+                    return (place + self.state_plan(per[x], {} if x in done else {x: t}), x)
                 best = min(subjects, key=cost)
                 needs = per[best] + tneeds
                 if best in done:
@@ -271,7 +271,7 @@ class CostModel:
             if not needs:
                 options.append(c)
                 continue
-            plan = (0 if c.satisfied else c.plan) + self.state_plan(needs)
+            plan = (0 if c.satisfied else c.plan) + self.state_plan(needs, dict.fromkeys(c.needed, t))
             options.append(c._replace(satisfied=False, plan=plan, states=needs))
         if not options:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
@@ -294,7 +294,7 @@ class CostModel:
             self.state_needs(t, t_states)), t))
         loc, tclosed = self.access(best)
         needs = needs + self.state_needs(best, t_states)
-        plan = self._plan(needed, loc, tclosed) + self.state_plan(needs)
+        plan = self._plan(needed, loc, tclosed) + self.state_plan(needs, dict.fromkeys(needed, best))
         return SubgoalCost(False, best, loc, needed, tclosed if needed else frozenset(), 0, plan, needed, None,
                            needs)
 
@@ -381,29 +381,46 @@ class CostModel:
         # not by where the human stands: the facts must not change with a walk (see `state_reads`)
         return min(tools, key=lambda x: (len(self.fetch(x).closed) + 4 * _needs_soak(w[x]), x))
 
-    def state_plan(self, needs) -> int:
-        """Sequential estimate of the human's actions to reach the states `needs` (each object: walk there, the
-        act, and the steps its verb needs; each tool: fetch it, soak it if it must be, put it down at the end)."""
+    def state_plan(self, needs, carried: dict | None = None) -> int:
+        """Sequential estimate of the human's actions to reach the states `needs`: one walk per distinct place
+        where objects are acted on; per object the act, the opens on the way, the carry to its appliance (pick,
+        walk, put: not when the placement part already brings it there, `carried`: object → its target) or onto
+        a location to slice it; one switch-on per use of an appliance that switches off again (less one if it is
+        on now); per tool: fetch it, soak it if it must be, put it down at the end."""
         if not needs:
             return 0
         means = load_state_means()
         w = self.world
+        carried = carried or {}
         total = 0
+        places = set()
+        uses: dict[str, int] = {}
         tools = set()
         for n in needs:
-            _, closed = self.where(n.obj)
-            total += 2 + len(closed)  # walk there, act; opens on the way
+            loc, closed = self.where(n.obj)
+            total += 1 + len(closed)  # the act; opens on the way
             app = means.appliances.get(n.verb)
             if app is not None:
+                a = self.appliance(n.verb)
                 if not self.in_appliance(n.obj, n.verb):
-                    a = self.appliance(n.verb)
-                    total += 3 + int(a is not None and w[a].openable and not w[a].is_open)  # pick, walk, put
-                total += int(app.switch_on)  # switch it on (heating and soaking switch it off again)
+                    dest = carried.get(n.obj)
+                    if dest is None or w[dest].type not in app.types:
+                        total += 2 + int(a is not None and w[a].openable and not w[a].is_open)  # pick, put
+                        if loc is not None:
+                            places.add(loc)
+                    loc = a
+                if a is not None and app.switch_on:
+                    uses[a] = uses.get(a, 0) + 1
             if n.verb in means.on_location and not _on_location(w, n.obj):
                 total += 2  # pick it up and put it on a location first
+            if loc is not None:
+                places.add(loc)
             tt = means.tool_types(n.verb, w[n.obj])
             if tt:
                 tools.add(tt)
+        total += len(places)
+        for a, k in uses.items():  # heating and soaking switch the appliance off again
+            total += k - int(bool(w[a].states.get("toggled", False)))
         for tt in sorted(tools):
             t = self.tool_for(tt, w.human_holding)
             if t is None:
@@ -436,13 +453,15 @@ class CostModel:
         objs = [n.obj for n in part.states if w[n.obj].movable]
         return tuple(dict.fromkeys(objs + list(self.state_tools(part.states))))
 
-    def state_relaxed(self, needs, holding: str | None, locations: set, opens: set) -> tuple[int, bool]:
+    def state_relaxed(self, needs, holding: str | None, locations: set, opens: set,
+                      carried: dict | None = None) -> tuple[int, bool]:
         """The delete-relaxed count of the states `needs` (the benchmark's FF heuristic: nothing is undone, so an
         appliance is switched on once and a tool fetched once), adding the places to visit and containers to open
         to `locations` and `opens`. `holding`: an object the human holds (a hand-over). Returns (actions,
         whether `holding` was used)."""
         means = load_state_means()
         w = self.world
+        carried = carried or {}
         acts = 0
         used = False
         switches: set[str] = set()
@@ -454,6 +473,11 @@ class CostModel:
             app = means.appliances.get(n.verb)
             if app is not None:
                 a = self.appliance(n.verb)
+                dest = carried.get(n.obj)
+                if dest is not None and w[dest].type in app.types:  # the placement part brings it there
+                    if a is not None and app.switch_on and not w[a].states.get("toggled", False):
+                        switches.add(a)
+                    continue
                 if not self.in_appliance(n.obj, n.verb):
                     moved = True
                     if a is not None:
@@ -629,7 +653,8 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         opens |= best.closed
     needs = [n for p in parts for n in p.states]
     if needs:
-        extra, used_s = model.state_relaxed(needs, holding, locations, opens)
+        carried = {x: p.target for p in parts if p.states for x in p.needed}  # placed by the placement part
+        extra, used_s = model.state_relaxed(needs, holding, locations, opens, carried)
         acts += extra
         used = used or used_s
     if holding is not None and not used:
