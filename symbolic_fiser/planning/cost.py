@@ -441,10 +441,14 @@ class CostModel:
 
     def state_tools(self, needs) -> tuple[str, ...]:
         """Every tool in the scene that could serve one of `needs` (knives to slice, the fitting cleaning tools)."""
-        means = load_state_means()
-        w = self.world
-        kinds = {means.tool_types(n.verb, w[n.obj]) for n in needs} - {None, ()}
-        return tuple(sorted({x for tt in kinds for t in tt for x in self.of_type(t)}))
+        key = ("tools", needs)
+        out = self._reads.get(key)  # the objects of a type never change along a trajectory: shared cache
+        if out is None:
+            means = load_state_means()
+            w = self.world
+            kinds = {means.tool_types(n.verb, w[n.obj]) for n in needs} - {None, ()}
+            out = self._reads[key] = tuple(sorted({x for tt in kinds for t in tt for x in self.of_type(t)}))
+        return out
 
     def state_handovers(self, part: SubgoalCost) -> tuple[str, ...]:
         """Movable objects whose hand-over may shorten the states a sub-goal still needs: the objects to carry to

@@ -72,9 +72,13 @@ class StateMeans:
         """The tool types `verb` on `obj` needs in the hand (None: no tool). For clean: the object's own
         ``<type>-cleanable`` abilities."""
         if verb == "clean":
-            s = self.cleaning_suffix
-            return tuple(a[: -len(s)] for a in obj.abilities if a.endswith(s))
+            return _cleaning_tools(obj.abilities, self.cleaning_suffix)
         return self.tools.get(verb)
+
+
+@lru_cache(maxsize=4096)
+def _cleaning_tools(abilities: tuple[str, ...], suffix: str) -> tuple[str, ...]:
+    return tuple(a[: -len(suffix)] for a in abilities if a.endswith(suffix))
 
 
 def _bool(word: str) -> bool:
