@@ -255,3 +255,40 @@ def test_posterior_exposes_useful_pairs_and_subgoal_arguments():
     assert arg == "slice" and w == 1.0
     g3 = next(g for g in post.goals if g.template_id == 3)
     assert [a for _, a, _ in post.subgoal_arguments(g3, "move_to")] == ["countertop"]
+
+
+#: templates grounded beside the truth's in the every-file test: states on things (4, 48, 67), on a location and a
+#: concrete object (15), toggles (29), sliced fruit (1), and a v2 pick-and-place goal (3)
+_RIVALS = (1, 3, 4, 15, 29, 48, 67)
+
+
+@needs_full_dev
+def test_the_posterior_runs_on_every_full_dev_file():
+    """Every hmt-full-dev episode (all kinds): the posterior over its truth's template and a fixed set of other
+    templates is a distribution, holds the truth, and the kind's useful pairs and the sub-goals' arguments come
+    out. (The whole 69-template space on every file is benchmarks/plan_recognition_full.py: minutes.)"""
+    from symbolic_fiser import logic
+    from symbolic_fiser.episode import load_episode
+
+    domain = _full_domain()
+    ranks = []
+    files = full_dev_files()
+    assert len(files) == 121
+    for f in files:
+        ep = load_episode(f)
+        world = ep.observation.world
+        made: dict = {}
+        goals = [g for tid in sorted({ep.truth.goal_idx, *_RIVALS})
+                 for g in logic.ground(domain.template(tid), world, domain, made)]
+        post = infer_goals(ep.observation, goals=goals)
+        assert np.isfinite(post.probs).all() and abs(post.probs.sum() - 1) < 1e-9, f.name
+        truth = frozenset(logic.read_benchmark_goal(ep.truth.goal))
+        order = post._ranked()
+        rank = next(r for r, i in enumerate(order) if frozenset(goals[i].subgoals) == truth)
+        ranks.append(rank)
+        top = post.top(1)[0][0]
+        post.summary()
+        assert post.subgoal_arguments(top, ep.truth.kind)
+        post.pair_rewards(top, ep.truth.kind)
+    # not a tuned figure, a floor far below what the model reaches (benchmarks/plan_recognition_full.py)
+    assert sum(r < 5 for r in ranks) >= 0.8 * len(ranks)
