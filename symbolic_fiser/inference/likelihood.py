@@ -410,7 +410,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             end += math.log((1 - eta) * p + eta / traj.n_locations)
         elif completed_last:  # stopped right after finishing a sub-goal: only before an ∃x sub-goal
             unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
-            share = sum(1 for j in unsat if subs[j].quantifier == "exists") / max(1, len(unsat))
+            share = sum(1 for j in unsat if subs[j].quantifier != "forall") / max(1, len(unsat))
             end += math.log((1 - eta) * share + eta)
         if cfg.cutoff:
             rem = final_model.plan_cost(goal)
@@ -419,7 +419,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             p_cut = _cutoff_prob(traj, rem, cfg)
             if trailing and completed_last:  # the walk starts a new sub-goal: blocked before it if that is ∀
                 unsat = [j for j, q in enumerate(parts_f) if not q.satisfied]
-                p_all = sum(1 for j in unsat if subs[j].quantifier != "exists") / max(1, len(unsat))
+                p_all = sum(1 for j in unsat if subs[j].quantifier == "forall") / max(1, len(unsat))
                 p_cut = p_all * _cutoff_prob(traj, rem, cfg, blocked=True) + (1 - p_all) * p_cut
             end += math.log(p_cut)
     out[n - 1] += end
@@ -518,7 +518,9 @@ class GoalIndex:
         self.G[rows, np.arange(len(flat)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
-        self.exists = np.array([s.quantifier == "exists" for s in self.subgoals] or [False])
+        # sub-goals the human may stop just before (the benchmark blocks a stop only before a sub-goal whose
+        # formula has a forall: v2's ∀ shapes; ∃x, a concrete subject and a state of one object do not)
+        self.exists = np.array([s.quantifier != "forall" for s in self.subgoals] or [False])
         # sub-goals that ask for states: their facts read tools and appliances anywhere, so every action
         # touches them (see SubgoalStates), and every pick and state action is scored against them
         self.stateful = frozenset(sid for sid, s in enumerate(self.subgoals) if has_states(s))
