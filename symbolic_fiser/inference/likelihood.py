@@ -18,6 +18,10 @@ and the container. Under a goal g:
   (nearly) impossible; and the cut-off rule ties the number of observed actions n to the whole plan length
   L = n + remaining cost: the stop step is uniform on [⌊(L−4)/2⌋, L−5] and the human stops at the first
   empty-handed step after it.
+* The whole benchmark's state actions (toggle, heat, cool, slice, soak, clean), the picks of tools and of objects
+  carried to an appliance, their puts, and a trailing walk towards a state's place are scored against the
+  sub-goals that still need states (`inference.state_evidence`); on pick-and-place goals they get the noise
+  floor, and on goals without states nothing here changes.
 """
 from __future__ import annotations
 
