@@ -288,6 +288,7 @@ def test_the_posterior_runs_on_every_full_dev_file():
         ranks.append(rank)
         top = post.top(1)[0][0]
         post.summary()
+        assert abs(sum(w for w, _ in post.reward_mixture(top).components) - 1) < 1e-9
         assert post.subgoal_arguments(top, ep.truth.kind)
         post.pair_rewards(top, ep.truth.kind)
     # not a tuned figure, a floor far below what the model reaches (benchmarks/plan_recognition_full.py)
