@@ -120,8 +120,9 @@ class State:
         return bool(self.shown[o].get(key)) if v is None else v
 
     def copy(self) -> "State":
+        # `own` starts empty: the copy shares every states dict and copies one on its first change
         return State(dict(self.shown), dict(self.where_), {k: list(v) for k, v in self.kids.items()}, self.at,
-                     self.holding, list(self.human), set(self.own), dict(self.diverged))
+                     self.holding, list(self.human), set(), dict(self.diverged))
 
     def key(self) -> tuple:
         """Everything the rules read, as a comparable value (for determinism checks)."""
@@ -403,13 +404,13 @@ class Rules:
         self.set(s, o, "sliced", True)
         return T.RESULTS["slice"].format(x=self._w(o), t=self._w(tool)), (o,)
 
-    def _tool_ready(self, s: State, target: str, tool: str) -> bool:
+    def tool_ready(self, s: State, target: str, tool: str) -> bool:
         a = self.abil[target]
         return (s.holding == tool and ("dustyable" in a or "stainable" in a)
                 and ("soakable" not in self.abil[tool] or s.has(tool, "soaked")) and _cleans(a, tool))
 
     def _clean_obj(self, s: State, o: str, tool: str):
-        if not (self._tool_ready(s, o, tool) and self.movable(o) and not self.movable(s.at)
+        if not (self.tool_ready(s, o, tool) and self.movable(o) and not self.movable(s.at)
                 and self.reachable(s, o, s.at)):
             return T.NOT_ABLE, None
         self.set(s, o, "dusty", False)
@@ -417,7 +418,7 @@ class Rules:
         return T.RESULTS["clean"].format(x=self._w(o), t=self._w(tool)), (o,)
 
     def _clean_loc(self, s: State, loc: str, tool: str):
-        if not (self._tool_ready(s, loc, tool) and s.at == loc):
+        if not (self.tool_ready(s, loc, tool) and s.at == loc):
             return T.NOT_ABLE, None
         self.set(s, loc, "dusty", False)
         self.set(s, loc, "stained", False)

@@ -11,7 +11,7 @@ import pytest
 from symbolic_fiser.game import GameEnv, answer
 from symbolic_fiser.game.answers import CLEARLY, TYPE, WHERE, state_question
 
-from conftest import dev_files, needs_dev
+from conftest import dev_files, full_dev_files, needs_dev, needs_full_dev
 
 ONTOP = ["has-ontop", "dustyable", "stainable"]
 TASK = ("\nThe human agent has taken a list of actions towards a goal, which includes:\n"
@@ -61,12 +61,11 @@ def make(fully=True, step_limit=40, **meaning):
 
 
 # -- the reference: the files' own texts ------------------------------------------------------------------------
-@needs_dev
-def test_demo_replay_gives_the_files_strings_on_every_dev_episode():
-    """All dev episodes, both views: the transcript before each expert step is the file's string; the last step
-    reaches the goal (+100, "You reach the goal!") and the score is 100 - steps."""
+def _replay_mismatches(files):
+    """Every file, both views: the transcript before each expert step is the file's string; the last step reaches
+    the goal (+100, "You reach the goal!") and the score is 100 - steps. Returns the first mismatch per file."""
     wrong = []
-    for f in dev_files():
+    for f in files:
         raw = json.loads(f.read_bytes())
         full = GameEnv(f, fully=True, raw=raw)
         for env, key in ((full, "demo_observations_fully"), (full.view(False), "demo_observations_partially")):
@@ -84,6 +83,23 @@ def test_demo_replay_gives_the_files_strings_on_every_dev_episode():
                 assert reward == 99 and ob.endswith("You reach the goal!"), (f.name, ob)
                 assert info["score"] == 100 - len(actions) and info["moves"] == len(actions)
                 assert info["look"] == "unknown" and info["valid"] == ["wait", "yes", "no"]
+    return wrong
+
+
+@needs_dev
+def test_demo_replay_gives_the_files_strings_on_every_dev_episode():
+    wrong = _replay_mismatches(dev_files())
+    assert not wrong, f"{len(wrong)} transcripts differ, first {wrong[:3]}"
+
+
+@needs_full_dev
+def test_demo_replay_gives_the_files_strings_on_every_full_dev_episode():
+    """The whole benchmark's dev (bring_me, move_to, change_state: heat, cool, soak, slice, toggle, clean...):
+    the expert's actions give each file's demo_observations_fully and demo_observations_partially exactly."""
+    files = full_dev_files()
+    kinds = {json.loads(f.read_bytes())["_meaning"][0] for f in files}
+    assert kinds == {"bring_me", "move_to", "change_state"}
+    wrong = _replay_mismatches(files)
     assert not wrong, f"{len(wrong)} transcripts differ, first {wrong[:3]}"
 
 
