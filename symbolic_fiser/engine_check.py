@@ -124,7 +124,6 @@ def check_engine(path: str | Path, actions: list[str] | None = None, seed: int =
         trace = [(ob, info)]
         for i, a in enumerate(actions, 1):
             if run == 0:
-                valid_checked += _check_valid(rules, game.state, info["valid"], name, i, counts)
                 before = game.state.key()
                 s2, st2 = rules.transition(game.state, a) if E.meta_of(a) is None else (None, None)
                 if game.state.key() != before:
@@ -133,6 +132,7 @@ def check_engine(path: str | Path, actions: list[str] | None = None, seed: int =
                     s3, st3 = rules.transition(game.state, a)
                     if s3.key() != s2.key() or st3 != st2:
                         raise EngineContractError("determinism", name, i, f"transition({a!r}) gave two results")
+                valid_checked += _check_valid(rules, game.state, info["valid"], name, i, counts)
             ob, reward, done, info = game.step(a)
             trace.append((ob, reward, done, info))
             if run == 0:
