@@ -26,8 +26,9 @@ from .. import tasks
 from ..episode import EpisodeError, episode_from_dict, read_episode_json
 from . import texts as T
 from .answers import answer
+from .valid import valid_actions
 
-_LOC, _REC = "LOCATION", "RECEPTACLE"
+_REC = "RECEPTACLE"
 H = T.HUMAN
 
 
@@ -241,86 +242,4 @@ class GameEnv:
 
     # -- the valid-action list (the benchmark's `get_valid_actions`, read from the object dictionary) ---------
     def _valid(self) -> list[str]:
-        out = ["move to human" if loc == H else f"move to {loc}" for loc in self._locations]
-        s = self.state
-        at, held, shown, abil, lab, kids = s.at, s.holding, s.shown, self._abil, self._names.label, s.kids
-        if at == H:
-            if held is not None:
-                out.append(f"give {lab[held]} to human")
-            else:
-                out.extend(f"take {lab[o]} from human" for o in self.state.human)
-            return _valid_text(out)
-        a = abil[at]
-        if "has-inside" in a:
-            if "openable" in a:
-                if not shown[at]["open"]:
-                    out.append(f"open {at}")
-                    prep = None
-                else:
-                    out.append(f"close {at}")
-                    prep = "inside"
-            else:
-                prep = "inside"
-        else:
-            prep = "ontop"
-        if "toggleable" in a:
-            out.append(f"toggle off {at}" if shown[at]["toggled"] else f"toggle on {at}")
-        if held is not None:
-            st = T.stem(held)
-            knife, cleaner = st in self.rules.knives, st in self.rules.cleaning_tools
-            h = lab[held]
-            held_rec = self._cls[held] == _REC
-            if cleaner and "stainable" in a:
-                out.append(f"clean {at} with {h}")
-            if prep:
-                out.append(f"put {h} {'into' if prep == 'inside' else 'onto'} {at}")
-                for rec in kids.get((prep, at), ()):
-                    ra = abil[rec]
-                    if "toggleable" in ra:
-                        out.append(f"toggle off {lab[rec]}" if shown[rec]["toggled"] else f"toggle on {lab[rec]}")
-                    if knife and "sliceable" in ra:
-                        out.append(f"slice {lab[rec]} with {h}")
-                    if cleaner and "dustyable" in ra:
-                        out.append(f"clean {lab[rec]} with {h}")
-                    if "has-inside" in ra:
-                        if "openable" in ra:
-                            if not shown[rec]["open"]:
-                                out.append(f"open {rec}")
-                            else:
-                                out.append(f"close {rec}")
-                                if not held_rec:
-                                    out.append(f"put {h} into {lab[rec]}")
-                        elif not held_rec:
-                            out.append(f"put {h} into {lab[rec]}")
-                    elif "has-ontop" in ra and not held_rec:
-                        out.append(f"put {h} onto {lab[rec]}")
-            return _valid_text(out)
-        if prep:
-            for rec in kids.get((prep, at), ()):
-                ra = abil[rec]
-                if "toggleable" in ra:
-                    out.append(f"toggle off {lab[rec]}" if shown[rec]["toggled"] else f"toggle on {lab[rec]}")
-                out.append(f"pick up {lab[rec]}")
-                if "has-inside" in ra:
-                    inner = kids.get(("inside", rec), ())
-                    if "openable" in ra:
-                        if inner:
-                            if not shown[rec]["open"]:
-                                out.append(f"open {rec}")
-                            else:
-                                out.append(f"close {rec}")
-                                out.extend(f"pick up {lab[o]} from {lab[rec]}" for o in inner)
-                    else:
-                        out.extend(f"pick up {lab[o]} from {lab[rec]}" for o in inner)
-                elif "has-ontop" in ra:
-                    out.extend(f"pick up {lab[o]} from {lab[rec]}" for o in kids.get(("ontop", rec), ()))
-        if shown[at].get("toggled"):  # the benchmark offers these by the location's name
-            for verb, rel in self.rules.appliances.at(at):
-                ability = E.APPLIANCE_VERBS[verb].ability
-                out.extend(f"{verb} {lab[o]}" for o in kids.get((rel, at), ()) if ability in abil[o])
-        return _valid_text(out)
-
-
-def _valid_text(actions: list[str]) -> list[str]:
-    """The wrapper's cleaning of the valid list, duplicates dropped (the benchmark's list is a set)."""
-    return list(dict.fromkeys(T.clean(a) for a in actions))
+        return valid_actions(self.rules, self.state)
