@@ -177,7 +177,8 @@ def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, score
 def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: bool = True):
     """[(P(g | obs), {(object, argument): reward})] over the goals `keep`, from plan recognition's useful pairs
     of the kind (`GoalPosterior.pair_rewards`), and per component the objects serving its goal (None: no
-    mask). Goals with no useful pair are left out (their P(m | g) is 0 everywhere)."""
+    mask), and the posterior index of each component's goal. Goals with no useful pair are left out (their
+    P(m | g) is 0 everywhere)."""
     total = float(np.sum(posterior.probs[list(keep)])) or 1.0
     mixture, goals = [], []
     for i in keep:
@@ -188,7 +189,7 @@ def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: boo
     serving = None
     if mask_serving and mixture:
         serving = [serving_objects(posterior.model, posterior.goals[i]) for i in goals]
-    return mixture, serving
+    return mixture, serving, goals
 
 
 def _task_actions(world, kind: str, pair) -> list[str] | None:
@@ -322,23 +323,33 @@ class ListenerAgent:
         info["decision"] = why
         return _finish(observation.world, target, info, t0)
 
-    def task_context(self, observation, truth, kind: str) -> tuple[list, dict, list | None]:
+    def task_context(self, observation, truth, kind: str):
         """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
-        and per component the objects serving its goal (None: no mask)."""
+        per component the objects serving its goal (None: no mask), and (posterior, goals kept, the posterior
+        index of each component's goal) or None."""
         post = self.posterior(observation, self.task_domain)
         keep, info = self.select_goals(post, truth)
-        mixture, serving = task_components(post, keep, kind, self.mask_serving)
-        return mixture, info, serving
+        mixture, serving, goals = task_components(post, keep, kind, self.mask_serving)
+        return mixture, info, serving, (post, keep, goals)
 
     def act_task(self, observation, truth, task, t0: float) -> Decision:
         """Decide a move_to / change_state task: the listener over (description, argument) meanings in the goal
         context, the (object, argument) pair most likely to succeed, its plan."""
         world = observation.world
-        mixture, info, serving = self.task_context(observation, truth, task.kind.name)
+        mixture, info, serving, context = self.task_context(observation, truth, task.kind.name)
         extra = {"serving": serving} if self.speakers == "per-goal" else {}
         result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, speakers=self.speakers, **extra)
         info["listener"] = result.to_info()
         info["listener"]["decided_by"] = self.which
+        if context is not None and mixture:
+            post, keep, goals = context
+            weights = result.goal_posterior if result.goal_posterior is not None else [w for w, _ in mixture]
+            at = {g: k for k, g in enumerate(keep)}
+            per = per_goal(weights, [at[g] for g in goals], len(keep))
+            meant: dict = {}
+            for (o, _), sc in zip(result.pairs, getattr(result, self.which)):
+                meant[o] = meant.get(o, 0.0) + float(sc)
+            info["task"] = sentence_subgoals(post, keep, per, list(meant), list(meant.values()))
         pick, why = choose_task(result, world, self.which)
         info["decision"] = why
         info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
@@ -441,7 +452,7 @@ class FiserNoGoalAgent(ListenerAgent):
         return [(1.0, {n: 0.0 for n in world.movables})], {}, None, None
 
     def task_context(self, observation, truth, kind):
-        return [], {}, None  # no goal: the listener falls back to the words
+        return [], {}, None, None  # no goal: the listener falls back to the words
 
 
 @register("goal-oracle", privileged=True,
@@ -469,8 +480,8 @@ class GoalOracleAgent(ListenerAgent):
         from ..logic import read_benchmark_goal
         goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
         post = infer_goals(observation, goals=[goal], **self.plan_config)
-        mixture, serving = task_components(post, [0], kind, self.mask_serving)
-        return mixture, {}, serving
+        mixture, serving, _ = task_components(post, [0], kind, self.mask_serving)
+        return mixture, {}, serving, None
 
 
 @register("goal-oracle-equal-orders", privileged=True,

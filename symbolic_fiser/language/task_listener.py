@@ -18,7 +18,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ..ranking import at_least, order
+from ..ranking import at_least, order, snap
 from ..world import World
 from .kinds import TaskKind
 from .meanings import (TaskMeanings, WorldFeatures, mixture_from_pairs, priors_from_pairs, task_prior_pairs)
@@ -47,18 +47,33 @@ class TaskListenerResult:
     literal_weights: np.ndarray | None = field(default=None, repr=False)  # L_0(m | u), rows of `extension`
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × pairs
     sentence_error: str | None = None
+    in_utterance: np.ndarray | None = field(default=None, repr=False)  # per pair: in A(u)
 
     def ranked(self, which: str = "pragmatic") -> list[tuple[tuple[str, str | None], float]]:
         scores = getattr(self, which)
         keys = [f"{o}|{a}" for o, a in self.pairs]
         return [(self.pairs[i], float(scores[i])) for i in order(scores, keys) if scores[i] > 0]
 
+    def table(self, k: int = 10) -> list[dict]:
+        """The top-k (object, argument) pairs by the pragmatic listener (then literal, prior; ties by the pair's
+        name), with their prior, literal and pragmatic P(pair ∈ A(m)) and whether the pair is in A(u)."""
+        keys = [f"{o}|{a}" for o, a in self.pairs]
+        rows = []
+        for i in order(self.pragmatic, keys, -snap(self.literal), -snap(self.prior))[:k]:
+            if self.pragmatic[i] <= 0 and self.literal[i] <= 0 and self.prior[i] <= 0:
+                break
+            o, a = self.pairs[i]
+            rows.append({"object": o, "argument": a, "prior": float(self.prior[i]),
+                         "literal": float(self.literal[i]), "pragmatic": float(self.pragmatic[i]),
+                         "in_utterance": bool(self.in_utterance[i]) if self.in_utterance is not None else False})
+        return rows
+
     def to_info(self, k: int = 10) -> dict:
         return {"kind": self.kind.name, "reading": str(self.reading.utterance),
                 "argument": self.reading.argument, "mode": self.mode, "n_meanings": self.n_meanings,
                 "n_utterances": self.n_utterances, "sentence_error": self.sentence_error,
                 "goal_posterior": None if self.goal_posterior is None else [float(x) for x in self.goal_posterior],
-                "table": [{"object": o, "argument": a, "pragmatic": p} for (o, a), p in self.ranked()[:k]],
+                "table": self.table(k),
                 "meanings": self.meaning_posterior[:k]}
 
 
@@ -154,10 +169,17 @@ def listen_task(reading: TaskReading, world: World,
     top = np.flatnonzero(pr > 0)
     meanings = [(tm.describe(int(k)), float(pr[k])) for k in top[order(pr[top], top)][:10]]
     return TaskListenerResult(kind, reading, pair_keys, Ef @ prior_m[held], Ef @ lit[held], Ef @ pr[held],
-                              "pragmatic", n_meanings=len(held_all), n_utterances=len(mix.costs),
+                              "pragmatic", in_utterance=_in_utterance(reading, world, pair_keys), n_meanings=len(held_all), n_utterances=len(mix.costs),
                               meaning_posterior=meanings, goal_posterior=goal_posterior,
                               meaning_weights=pr[held], literal_weights=lit[held], extension=E,
                               sentence_error=reading.sentence_error)
+
+
+def _in_utterance(reading: TaskReading, world: World, pairs) -> np.ndarray:
+    """Per pair: in A(u), the description's objects × the said argument (every argument when unsaid)."""
+    objs = set(literal_objects(reading.utterance, world))
+    return np.array([o in objs and (reading.argument is None or a == reading.argument) for o, a in pairs],
+                    dtype=bool)
 
 
 def _fallback(reading: TaskReading, world: World, tm: TaskMeanings, prior_m: np.ndarray, mix) -> TaskListenerResult:
@@ -179,5 +201,6 @@ def _fallback(reading: TaskReading, world: World, tm: TaskMeanings, prior_m: np.
     else:
         scores, mode = np.zeros(len(keys)), "no-referent"
     return TaskListenerResult(reading.kind, reading, tuple(keys), p, scores.copy(), scores.copy(), mode,
+                              in_utterance=mask,
                               n_meanings=len(mix.kept), n_utterances=len(mix.costs),
                               sentence_error=reading.sentence_error)
