@@ -176,8 +176,9 @@ class StateCosts:
         """Sequential estimate of the human's actions to reach the states `needs`: one walk per distinct place
         where objects are acted on; per object the act, the opens on the way, the carry to its appliance (pick,
         walk, put: not when the placement part already brings it there, `carried`: object → its target) or onto
-        a location to slice it; one switch-on per use of an appliance that switches off again (less one if it is
-        on now); per tool: fetch it, soak it if it must be, put it down at the end."""
+        a location to slice it; one switch-on per use of an appliance that the act switches off again (heat, soak),
+        one in all for one that stays on (the refrigerator), less one if it is on now; per tool: fetch it, soak it
+        if it must be, put it down at the end."""
         if not needs:
             return 0
         means = load_state_means()
@@ -186,6 +187,7 @@ class StateCosts:
         total = 0
         places = set()
         uses: dict[str, int] = {}
+        verb_of: dict[str, str] = {}
         tools = set()
         for n in needs:
             loc, closed = self.where(n.obj)
@@ -202,6 +204,7 @@ class StateCosts:
                     loc = a
                 if a is not None and app.switch_on:
                     uses[a] = uses.get(a, 0) + 1
+                    verb_of[a] = n.verb
             if n.verb in means.on_location and not _on_location(w, n.obj):
                 total += 2  # pick it up and put it on a location first
             if loc is not None:
@@ -210,8 +213,9 @@ class StateCosts:
             if tt:
                 tools.add(tt)
         total += len(places)
-        for a, k in uses.items():  # heating and soaking switch the appliance off again
-            total += k - int(bool(w[a].states.get("toggled", False)))
+        for a, k in uses.items():  # one switch-on per use where the act switches it off (heat, soak), else once
+            on = int(bool(w[a].states.get("toggled", False)))
+            total += (k if means.appliances[verb_of[a]].switches_off else 1) - on
         for tt in sorted(tools):
             t = self.tool_for(tt, w.human_holding)
             if t is None:

@@ -35,7 +35,8 @@ class StateNeed(NamedTuple):
 class Appliance:
     types: tuple[str, ...]
     relation: str  # inside | ontop | any
-    switch_on: bool  # must be toggled on before the verb (heating and soaking switch it off again)
+    switch_on: bool  # must be toggled on before the verb
+    switches_off: bool = False  # the verb switches it off again (heating, soaking)
 
 
 @dataclass(frozen=True)
@@ -102,7 +103,7 @@ def load_state_means(path: str | None = None) -> StateMeans:
         raise ValueError(f"{p}: cannot read the state means: {e}") from None
     try:
         verbs = {(state, _bool(val)): (hv, rv) for state, by in raw["verbs"].items() for val, (hv, rv) in by.items()}
-        appliances = {v: Appliance(tuple(a["types"]), a["relation"], bool(a["switch_on"]))
+        appliances = {v: Appliance(tuple(a["types"]), a["relation"], bool(a["switch_on"]), bool(a["switches_off"]))
                       for v, a in raw["appliances"].items()}
         return StateMeans(verbs, {v: tuple(t) for v, t in raw["tools"].items()}, raw["cleaning_tool_suffix"],
                           appliances, frozenset(raw["on_location"]),
