@@ -8,10 +8,11 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..generation.relaxed import HandoverMemo
-from ..planning.cost import CostModel
+from ..planning.cost import CostModel, has_states
 from ..ranking import at_least, order
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .order_evidence import OrderEvidence
+from .pair_rewards import pair_rewards
 from .rewards import ORDER_SAMPLES, RewardMixture, generator_rewards
 
 
@@ -114,7 +115,9 @@ class GoalPosterior:
         evidence = bool(evidence and self.config.order_evidence and self.trajectory is not None)
         key = ("m", id(goal), samples, evidence)
         if key not in self._cache:
-            if self.initial_world is None:
+            if self.initial_world is None or any(has_states(s) for s in goal.subgoals):
+                # the generator's relaxed cost (generation/relaxed.py) is pick-and-place only: a goal with
+                # states is scored by the cost model's own relaxed count (planning/cost.py)
                 self._cache[key] = RewardMixture(((1.0, self.rewards(goal)),))
             else:
                 memo = self._cache.get("handover-memo")
@@ -128,6 +131,15 @@ class GoalPosterior:
                                                      evidence=ev)
         return self._cache[key]
 
+    def pair_rewards(self, goal, kind: str = "bring_me"):
+        """The useful (object, argument) pairs of `goal` for a task kind, with their rewards
+        (`inference.pair_rewards.PairRewards`: ``.rewards[(name, argument)]``, ``.default`` for any other pair).
+        The argument is None (bring_me), the destination (move_to) or the verb (change_state)."""
+        key = ("p", id(goal), kind)
+        if key not in self._cache:
+            self._cache[key] = pair_rewards(self.model, goal, kind)
+        return self._cache[key]
+
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
         weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
@@ -136,7 +148,7 @@ class GoalPosterior:
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
-                for x in p.candidates:
+                for x in _served(self.model, p):
                     if x in rewards:
                         serve.setdefault(x, []).append(j)
         if not serve:
@@ -176,7 +188,7 @@ class GoalPosterior:
             wx = {x: meant[x] * float(np.exp(self.config.reward_beta * (rewards[x] - top))) for x in xs}
             z = sum(wx.values())
             for x, w in wx.items():
-                js = [j for j, p in enumerate(parts) if not p.satisfied and x in p.candidates]
+                js = [j for j, p in enumerate(parts) if not p.satisfied and x in _served(self.model, p)]
                 for j in js:
                     out[g.subgoals[j].qsvo] += pg * w / z / len(js)
         if meant is not None and not out:
@@ -191,6 +203,36 @@ class GoalPosterior:
             for x, p in self.useful_given(self.goals[i]).items():
                 out[x] += float(self.probs[i]) * p
         return _ranked_dict(out)
+
+    def useful_pairs(self, kind: str = "bring_me", mass: float = 1 - 1e-4) -> dict[tuple, float]:
+        """(object, argument) → P(useful) for a task kind: the posterior mass of the goals (those holding `mass`)
+        for which the pair is useful (`pair_rewards`). bring_me pairs are (name, None)."""
+        out: Counter = Counter()
+        for i in self.most_probable(mass):
+            for pair in self.pair_rewards(self.goals[i], kind).rewards:
+                out[pair] += float(self.probs[i])
+        return _ranked_dict(out)
+
+    def subgoal_arguments(self, goal, kind: str) -> list[tuple[Any, Any, float]]:
+        """The goal's unfinished sub-goals with the argument a meant task of `kind` would carry for each and
+        P(the meant object serves it | goal) (`subgoal_weights`): for move_to the sub-goal's target (for "some
+        y", the one the cost model chose on the current world), for change_state the robot verb of each state it
+        still needs (None for a sub-goal that needs none), for bring_me None. [(sub-goal, argument, weight)]."""
+        from ..planning.state_needs import load_state_means
+
+        means = load_state_means()
+        parts = {s: p for s, p in zip(goal.subgoals, self.model.parts(goal))}
+        out = []
+        for sub, wt in self.subgoal_weights(goal):
+            part = parts[sub]
+            if kind == "move_to":
+                out.append((sub, sub.target if sub.target is not None else part.target, wt))
+            elif kind == "change_state":
+                verbs = list(dict.fromkeys(means.robot_verb(n.key, n.value) for n in part.states)) or [None]
+                out.extend((sub, v, wt / len(verbs)) for v in verbs)
+            else:
+                out.append((sub, None, wt))
+        return out
 
     def useful_given(self, goal) -> dict[str, float]:
         """name → P(useful | goal): 1 for the objects whose hand-over lowers the goal's relaxed cost;
@@ -210,6 +252,12 @@ class GoalPosterior:
             "qsvo": [{"qsvo": list(s), "p": p} for s, p in list(q.items())[:k]],
             "useful": {x: p for x, p in self.useful_objects().items() if p >= 1e-3},
         }
+
+
+def _served(model, part) -> tuple:
+    """The objects whose hand-over serves a sub-goal: its objects still to place, and for one with states the
+    objects to carry or act on and the tools (`CostModel.state_handovers`)."""
+    return part.candidates + model.state_handovers(part) if part.states else part.candidates
 
 
 def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:

@@ -12,42 +12,27 @@ between the human and it) that are computed once per world and shared by every g
   pick, walk back, put; plus one open per closed container), sub-goals one after another. It sizes the whole
   plan for the cut-off rule; it does not depend on where the human stands, so it is shared along a trajectory.
 
+Sub-goals with states (the whole benchmark: sliced, soaked, not dusty, ...), a concrete subject or a target per
+subject are costed by the `StateCosts` part (planning/state_cost.py): both counts then include the states'
+steps (`SubgoalCost.states`).
+
 A goal is anything with ``.subgoals`` (a tuple of `Subgoal`); per-sub-goal facts are cached in a `CostModel`,
 one per world, so the hundreds of groundings of a scene, which share most of their sub-goals, cost little.
 """
 from __future__ import annotations
 
 from functools import cached_property
-from typing import NamedTuple
 
 from ..logic.subgoal import Subgoal
 from ..world import World
+from .facts import Fetch, SubgoalCost, has_states, state_spec
+from .state_cost import StateCosts
+
+__all__ = ["CostModel", "Fetch", "SubgoalCost", "has_states", "state_spec", "type_index", "plan_cost",
+           "relaxed_cost"]
 
 
-class Fetch(NamedTuple):
-    """What reaching one object takes in a world. (Named tuples, not frozen dataclasses: these are made by the
-    hundred thousand, and a frozen dataclass is about five times slower to build.)"""
-
-    name: str
-    location: str | None  # None when held
-    closed: frozenset[str]  # closed openable containers on its chain (receptacle, location)
-
-
-class SubgoalCost(NamedTuple):
-    """One sub-goal's remaining work in one world (targets already chosen for ∃y / ∃x shapes)."""
-
-    satisfied: bool
-    target: str | None  # the (chosen) target container
-    target_location: str | None
-    needed: tuple[str, ...]  # objects still to place
-    target_closed: frozenset[str]  # closed containers to open to put into the target
-    extra: int  # actions beyond pick/put/move/open (closing a box for goal 54)
-    plan: int  # sequential plan estimate for this sub-goal alone (each fetch from the target's location)
-    candidates: tuple[str, ...] = ()  # objects the human may fetch next for it (∃x: any of the type)
-    exists_type: str | None = None  # for an unfinished ∃x sub-goal: the subject type (any one object will do)
-
-
-class CostModel:
+class CostModel(StateCosts):
     """Cost facts for one world. Cheap to build; everything is computed lazily and cached."""
 
     def __init__(self, world: World, by_type: dict[str, list[str]] | None = None,
@@ -63,6 +48,8 @@ class CostModel:
         self._access: dict[str, tuple[str | None, frozenset[str]]] = {}
         self._sub: dict[Subgoal, SubgoalCost] = {}
         self._parent = parent if changed is not None else None
+        # the types a sub-goal with states reads (static along a trajectory: shared with the parent)
+        self._reads: dict = parent._reads if parent is not None else {}
         self._changed = changed or frozenset()
         self._changed_types = frozenset(world[x].type for x in self._changed)
 
@@ -78,6 +65,8 @@ class CostModel:
     def _inherits(self, sub: Subgoal) -> bool:
         if self._parent is None:
             return False
+        if has_states(sub):
+            return not (self.state_reads(sub) & self._changed_types)
         ct = self._changed_types
         return not (sub.subject_type in ct or sub.target_type in ct or sub.target in self._changed)
 
@@ -178,6 +167,8 @@ class CostModel:
         return [sub.target] if sub.target is not None else self.of_type(sub.target_type)
 
     def _subgoal(self, sub: Subgoal) -> SubgoalCost:
+        if has_states(sub):
+            return self._state_subgoal(sub)
         subjects = self.of_type(sub.subject_type)
         targets = self.candidate_targets(sub)
         if not targets or not subjects:
@@ -218,7 +209,7 @@ class CostModel:
         before = _relaxed(self, parts, None)
         out: dict[str, int] = {}
         for p in parts:
-            for x in p.candidates:
+            for x in p.candidates + (self.state_handovers(p) if p.states else ()):
                 if x in out:
                     continue
                 after = _relaxed(self, parts, x)
@@ -308,6 +299,12 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         if best.location is not None:
             locations.add(best.location)
         opens |= best.closed
+    needs = [n for p in parts for n in p.states]
+    if needs:
+        carried = {x: p.target for p in parts if p.states for x in p.needed}  # placed by the placement part
+        extra, used_s = model.state_relaxed(needs, holding, locations, opens, carried)
+        acts += extra
+        used = used or used_s
     if holding is not None and not used:
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
