@@ -1,5 +1,7 @@
-"""`symbolic-fiser generate DOMAIN --n N --seed S --out DIR [--goals IDS] [--levels 1,2,3,4] [--jobs J]
-[--compare DEV] [--plain-heuristic]`: the project's own HandMeThat v2 episodes (spec section 5)."""
+"""`symbolic-fiser generate DOMAIN --n N --seed S --out DIR [--kinds KINDS] [--goals IDS] [--levels 1,2,3,4]
+[--jobs J] [--compare DEV] [--plain-heuristic]`: the project's own HandMeThat episodes (spec sections 5 and 10).
+The run cycles through every (kind, goal) pair: every goal of the first kind, then of the next, as the
+benchmark's generator cycles its goals for one --quest_type."""
 from __future__ import annotations
 
 import sys
@@ -20,7 +22,12 @@ def register(subparsers) -> None:
     p.add_argument("--n", type=int, required=True, help="number of episodes")
     p.add_argument("--seed", type=int, default=0, help="base seed (episode i uses (seed, i))")
     p.add_argument("--out", required=True, help="output folder")
-    p.add_argument("--goals", type=_ints, default=None, help="goal template ids to cycle through (default: all)")
+    p.add_argument("--kinds", default=None,
+                   help="instruction kinds, comma-separated: bring_me, move_to, change_state, or all "
+                        "(default: bring_me)")
+    p.add_argument("--goals", default=None,
+                   help="goal template ids to cycle through: 0,4,15 or ranges 30-36, all (every template of the "
+                        "domain), or a goal set of the domain's tasks.json (v2) (default: all)")
     p.add_argument("--levels", type=_ints, default=None, help="keep sampling until N episodes of these levels")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (output does not depend on it)")
     p.add_argument("--compare", metavar="DEV", default=None,
@@ -53,15 +60,26 @@ def run(args) -> int:
         print(f"--levels: levels are 1..4, got {args.levels}", file=sys.stderr)
         return 2
 
+    from ..generation.kinds import load_tasks, parse_goals, parse_kinds
+    from ..generation.goals import goal_ids
+    from ..logic import load_domain
+    try:
+        tasks = load_tasks(args.domain)
+        kinds = parse_kinds(args.kinds, tasks)
+        goals = parse_goals(args.goals, goal_ids(load_domain(args.domain)), tasks)
+    except ValueError as e:
+        print(f"generate: {e}", file=sys.stderr)
+        return 2
+
     def progress(k, n):
         if not args.quiet and sys.stderr.isatty():
             print(f"\rgenerated {k}/{n}", end="", file=sys.stderr, flush=True)
 
     t0 = time.perf_counter()
     try:
-        written, skipped = generate_to(args.domain, args.n, args.seed, args.out, args.goals, args.levels, args.jobs,
+        written, skipped = generate_to(args.domain, args.n, args.seed, args.out, goals, args.levels, args.jobs,
                                        progress, quirks=not args.plain_heuristic, order_key=args.fixed_order,
-                                       resume=args.resume)
+                                       resume=args.resume, kinds=kinds)
     except (ValueError, RuntimeError) as e:
         print(f"\ngenerate: {e}", file=sys.stderr)
         return 1

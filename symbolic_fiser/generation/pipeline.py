@@ -1,6 +1,10 @@
-"""One generated episode, end to end (spec section 5): scene, goal, the human's plan and cut-off, useful objects
-and rewards, P(m | g), the true meaning, the RSA speaker's utterance and its text, A(m), A(u), A(r), the level,
-the expert demonstration; written as a v2 episode dict with the benchmark's keys and key order.
+"""One generated episode, end to end (spec sections 5 and 10): scene, goal, the human's plan and cut-off, useful
+objects and rewards, P(m | g), the true meaning, the RSA speaker's utterance and its text, A(m), A(u), A(r), the
+level, the expert demonstration; written as an episode dict with the benchmark's keys and key order.
+
+The instruction kind is a value (`kinds.Kind`): bring_me runs the v2 path (hand-over rewards, `language.speak`'s
+pieces); a kind with an argument (move_to, change_state) scores (object, argument) pairs by the robot's operators
+(`operators.py`) and speaks with `speech.speak_kind`. A run cycles through its (kind, goal) pairs.
 
 Every random choice of episode `index` comes from one generator seeded by ``(seed, index)``, so an episode does
 not depend on which process made it or on the others. A failed attempt (goal not fillable, plan empty or too
@@ -21,13 +25,16 @@ from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
+from .kinds import DEFAULT_KINDS, Kind, Tasks, load_tasks
+from .operators import arguments, pair_usefulness
 from .relaxed import location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
-from .text import expert_demo, task_description
+from .speech import speak_kind
+from .text import expert_demo, expert_demo_move, kind_sentence, task_description
 from .useful import handed_over, relevant_objects, usefulness
 
-QUEST = "bring_me"
+QUEST = "bring_me"  # the default kind
 MAX_ATTEMPTS = 1000
 
 
@@ -40,30 +47,54 @@ class Generator:
     goals: tuple[int, ...]
     quirks: bool = True  # model the benchmark's heuristic quirks (relaxed.py); False: plain relaxed cost
     order_key: int | None = None  # the quirks' location order: None = drawn per episode; a key = one per run
+    kinds: tuple[str, ...] = DEFAULT_KINDS
+    tasks: Tasks | None = None
 
     @staticmethod
     def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True,
-             order_key: int | None = None) -> "Generator":
-        gen = _load(str(domain_dir) if domain_dir is not None else None, tuple(goals) if goals else None)
+             order_key: int | None = None, kinds=None) -> "Generator":
+        kinds = tuple(kinds) if kinds else DEFAULT_KINDS
+        gen = _load(str(domain_dir) if domain_dir is not None else None, tuple(goals) if goals else None, kinds)
         if quirks and order_key is None:
             return gen
-        return Generator(gen.placement, gen.domain, gen.goals, quirks=quirks, order_key=order_key)
+        return Generator(gen.placement, gen.domain, gen.goals, quirks=quirks, order_key=order_key,
+                         kinds=gen.kinds, tasks=gen.tasks)
+
+    @property
+    def pairs(self) -> tuple[tuple[str, int], ...]:
+        """The (kind, goal) pairs a run cycles through: every goal of the first kind, then of the next."""
+        return tuple((k, g) for k in self.kinds for g in self.goals)
 
     def slot(self, index: int) -> tuple[int, int]:
-        """(goal id, task index) of episode `index`: goals cycle, as in the benchmark's own generator."""
-        return self.goals[index % len(self.goals)], index // len(self.goals)
+        """(goal id, task index) of episode `index`: (kind, goal) pairs cycle, as in the benchmark's own
+        generator (one kind: the goals cycle)."""
+        _, goal, task = self.kind_slot(index)
+        return goal, task
+
+    def kind_slot(self, index: int) -> tuple[str, int, int]:
+        """(kind, goal id, task index) of episode `index`."""
+        pairs = self.pairs
+        kind, goal = pairs[index % len(pairs)]
+        return kind, goal, index // len(pairs)
+
+    def kind(self, name: str) -> Kind:
+        return self.tasks.kind(name)
 
 
-@lru_cache(maxsize=4)
-def _load(domain_dir: str | None, goals: tuple[int, ...] | None) -> Generator:
+@lru_cache(maxsize=8)
+def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[str, ...] = DEFAULT_KINDS
+          ) -> Generator:
     placement = load_placement(domain_dir)
     domain = load_domain(domain_dir) if domain_dir is not None else load_domain()
+    tasks = load_tasks(domain_dir)
+    for k in kinds:
+        tasks.kind(k)  # raises on an unknown kind
     known = goal_ids(domain)
     if goals:
         unknown = [g for g in goals if g not in known]
         if unknown:
             raise ValueError(f"unknown goal ids {unknown}; known: {', '.join(map(str, known))}")
-    return Generator(placement, domain, goals or known)
+    return Generator(placement, domain, goals or known, kinds=kinds, tasks=tasks)
 
 
 def episode_rng(seed: int, index: int) -> np.random.Generator:
@@ -71,16 +102,18 @@ def episode_rng(seed: int, index: int) -> np.random.Generator:
 
 
 def file_name(episode: dict) -> str:
-    return f"task-{QUEST}-{episode['goal_idx']}-{episode['task_idx']}-{episode['level']}.json"
+    return f"task-{episode['_meaning'][0]}-{episode['goal_idx']}-{episode['task_idx']}-{episode['level']}.json"
 
 
 def _pairs(names) -> list:
     return [[n, None] for n in names]
 
 
-def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng, loc_order=None) -> int:
-    """The sub-goal the meant object serves: the one whose remaining plan it shortens most (-1 if none)."""
-    after = handed_over(world, obj)
+def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng, loc_order=None,
+                    after: World | None = None) -> int:
+    """The sub-goal the meant object serves: the one whose remaining plan it shortens most (-1 if none).
+    `after`: the world after the robot's operator on it (default: its hand-over)."""
+    after = handed_over(world, obj) if after is None else after
     best, best_gain = -1, 0
     for k, sg in enumerate(order):
         left = len(sub_plans[k]) - done_per_sub[k]
@@ -93,8 +126,20 @@ def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng,
     return best
 
 
-def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | None:
-    """One try at an episode of goal `goal_id`; None when this scene does not give one."""
+@dataclass(frozen=True)
+class _Cut:
+    """What every kind shares of an attempt: the scene, the goal, the plan, the cut-off and the world then."""
+
+    w0: World
+    goal: object
+    order: object
+    plan: object
+    cut: object
+    done: list
+    cur: World
+
+
+def _plan_and_cut(gen: Generator, goal_id: int, rng: np.random.Generator) -> _Cut | None:
     w0 = sample_scene(gen.placement, rng)
     try:
         goal = fill_goal(goal_id, w0, rng, gen.domain)
@@ -110,11 +155,72 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
     cut = cut_off(plan.sub_plans, [s.quantifier == "forall" for s in plan.order], rng)
     if not cut.keep:
         return None
-    actions = plan.actions
-    done = actions[:cut.done]
+    done = plan.actions[:cut.done]
     cur = apply_plan(w0, done)
     if cur.human_holding is not None:
         return None
+    return _Cut(w0, goal, order, plan, cut, done, cur)
+
+
+def attempt_kind(gen: Generator, kind: Kind, goal_id: int, rng: np.random.Generator) -> dict | None:
+    """One try at an episode of a kind with an argument (move_to, change_state); None when this scene does not
+    give one (as the benchmark, which then samples another scene)."""
+    c = _plan_and_cut(gen, goal_id, rng)
+    if c is None:
+        return None
+    cur, goal, plan, cut = c.cur, c.goal, c.plan, c.cut
+    use = pair_usefulness(kind, cur, goal.subgoals, cut.left, gen.tasks, c.order)
+    if not use.useful:
+        return None
+    args = arguments(kind, cur, goal.subgoals, gen.tasks)
+    spoken = speak_kind(kind, cur, use, args, rng)
+    if spoken is None:
+        return None
+    op = use.ops.get(spoken.meant[0])
+    if op is None:
+        return None  # "object in meaning not correct": no operator for it
+    k = _choose_subgoal(cur, op.obj, plan.order, plan.sub_plans, cut.subgoal_done, rng, c.order, after=op.after)
+    if k < 0:
+        return None
+    particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
+    sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
+    target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
+    if kind.argument == "destination":
+        demo = expert_demo_move(cur, target, arg)
+    else:
+        demo = []  # change_state's expert: the robot's planner (branch plan) is to make it
+    pairs = lambda ps: [[n, a] for n, a in ps]  # noqa: E731
+    return {
+        "goal_idx": goal_id,
+        "task_idx": None,  # set by the caller
+        "initial_object_dict": {o.name: obj_to_dict(o) for o in c.w0},
+        "current_object_dict": {o.name: obj_to_dict(o) for o in cur},
+        "_goal": goal.pddl,
+        "action_list": [a.to_dict() for a in c.done],
+        "_meaning": [kind.name, spoken.meaning.to_dict(), spoken.argument],
+        "utterance": [kind.name, spoken.utterance.to_dict(), spoken.said_argument],
+        "_possible_solution": [a.to_dict() for a in plan.actions],
+        "_objects_in_utterance": pairs(spoken.in_utterance),
+        "_objects_in_meaning": pairs(spoken.meant),
+        "_useful_objects": pairs(use.useful),
+        "level": spoken.level,
+        "_rsa_meaning": [kind.name, spoken.reading.to_dict(), spoken.reading_argument],
+        "_objects_in_rsa_meaning": pairs(spoken.in_reading),
+        "_subgoal": subgoal_pddl(plan.order[k]),
+        "demo_actions": demo,
+        "demo_observations_partially": [],
+        "demo_observations_fully": [],
+        "task_description": task_description(c.done, sentence),
+    }
+
+
+def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | None:
+    """One try at a bring_me episode of goal `goal_id`; None when this scene does not give one."""
+    c = _plan_and_cut(gen, goal_id, rng)
+    if c is None:
+        return None
+    w0, goal, order, plan, cut, done, cur = c.w0, c.goal, c.order, c.plan, c.cut, c.done, c.cur
+    actions = plan.actions
     use = usefulness(cur, goal.subgoals, cut.left, order)
     if not use.useful:
         return None
@@ -166,11 +272,13 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
 
 def generate_episode(gen: Generator, seed: int, index: int, max_attempts: int = MAX_ATTEMPTS) -> dict:
     """Episode number `index` of the run with base `seed`. Raises RuntimeError if no attempt succeeds."""
-    goal_id, task_idx = gen.slot(index)
+    kind_name, goal_id, task_idx = gen.kind_slot(index)
+    kind = gen.kind(kind_name)
     rng = episode_rng(seed, index)
     for _ in range(max_attempts):
-        ep = attempt(gen, goal_id, rng)
+        ep = attempt(gen, goal_id, rng) if not kind.has_argument else attempt_kind(gen, kind, goal_id, rng)
         if ep is not None:
             ep["task_idx"] = task_idx
             return ep
-    raise RuntimeError(f"goal {goal_id}: no episode after {max_attempts} attempts (seed {seed}, index {index})")
+    raise RuntimeError(f"{kind_name} on goal {goal_id}: no episode after {max_attempts} attempts "
+                       f"(seed {seed}, index {index})")

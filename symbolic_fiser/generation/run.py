@@ -12,13 +12,14 @@ import os
 from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
+from .kinds import DEFAULT_KINDS
 from .pipeline import Generator, file_name, generate_episode
 
 _WORKER: dict = {}
 
 
-def _init(domain_dir, goals, seed, quirks=True, order_key=None):
-    _WORKER["gen"] = Generator.load(domain_dir, goals, quirks, order_key)
+def _init(domain_dir, goals, seed, quirks=True, order_key=None, kinds=None):
+    _WORKER["gen"] = Generator.load(domain_dir, goals, quirks, order_key, kinds)
     _WORKER["seed"] = seed
 
 
@@ -32,7 +33,8 @@ def dumps(episode: dict) -> str:
 
 
 def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool, order_key,
-          max_index: int | None, have: Callable[[int], bool] | None) -> Iterator[tuple[int, dict | None]]:
+          max_index: int | None, have: Callable[[int], bool] | None,
+          kinds=None) -> Iterator[tuple[int, dict | None]]:
     """(index, episode) for the first `n` kept episodes in index order; ``(index, None)`` for an index that
     `have` says is already kept (on disk: `generate_to` with resume), which is not generated again."""
     goals = tuple(goals) if goals else None
@@ -45,9 +47,9 @@ def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool,
     pool = None
     if jobs > 1:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        pool = ctx.Pool(jobs, initializer=_init, initargs=(domain, goals, seed, quirks, order_key))
+        pool = ctx.Pool(jobs, initializer=_init, initargs=(domain, goals, seed, quirks, order_key, kinds))
     else:
-        _init(domain, goals, seed, quirks, order_key)
+        _init(domain, goals, seed, quirks, order_key, kinds)
     try:
         start = 0
         while kept < n and start < limit:
@@ -77,12 +79,14 @@ def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool,
 def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
              levels: Iterable[int] | None = None, jobs: int = 1,
              progress: Callable[[int, int], None] | None = None, max_index: int | None = None,
-             quirks: bool = True, order_key: int | None = None) -> list[dict]:
+             quirks: bool = True, order_key: int | None = None, kinds: Iterable[str] | None = None) -> list[dict]:
     """`n` episodes (of the given levels, if any), in index order. `quirks=False`: the plain relaxed cost instead
     of the benchmark's heuristic quirks (relaxed.py). `order_key`: the quirks' location order fixed for the whole
-    run (as in one process of the benchmark's generator) instead of drawn per episode."""
+    run (as in one process of the benchmark's generator) instead of drawn per episode. `kinds`: the instruction
+    kinds (default bring_me); the run cycles through every (kind, goal) pair."""
+    kinds = tuple(kinds) if kinds else None
     kept: list[dict] = []
-    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, max_index, None):
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, max_index, None, kinds):
         kept.append(ep)
         if progress:
             progress(len(kept), n)
@@ -95,7 +99,8 @@ MANIFEST = ".generate-settings"  # in the output folder (JSON; not *.json, which
 def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: Iterable[int] | None = None,
                 levels: Iterable[int] | None = None, jobs: int = 1,
                 progress: Callable[[int, int], None] | None = None, quirks: bool = True,
-                order_key: int | None = None, resume: bool = False) -> tuple[int, int]:
+                order_key: int | None = None, resume: bool = False,
+                kinds: Iterable[str] | None = None) -> tuple[int, int]:
     """Generate into folder `out`, each episode written as it is made (to a temporary name, then renamed: a
     killed run leaves only whole files). Files are named by the episode's goal and task index (and level), and
     episode `index` depends only on ``(seed, index)``; so with `resume`, an index whose file is already there is
@@ -106,6 +111,9 @@ def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: It
     settings = {"domain": Path(domain_dir).name if domain_dir is not None else None, "seed": seed,
                 "goals": sorted(goals) if goals else None, "levels": sorted(levels) if levels else None,
                 "quirks": quirks, "order_key": order_key}
+    kinds = tuple(kinds) if kinds else None
+    if kinds and kinds != DEFAULT_KINDS:  # only then: a folder of a run before kinds existed resumes as it was
+        settings["kinds"] = list(kinds)
     manifest = out / MANIFEST
     if resume and manifest.exists():
         old = json.loads(manifest.read_text())
@@ -114,18 +122,18 @@ def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: It
             raise ValueError(f"{out}: made with other settings ({', '.join(f'{k}={old.get(k)!r}' for k in diff)}); "
                              "resume with the same ones, or use another folder")
     manifest.write_text(json.dumps(settings) + "\n")
-    gen = Generator.load(domain_dir, tuple(goals) if goals else None)
-    on_disk: set[tuple[int, int]] = set()
+    gen = Generator.load(domain_dir, tuple(goals) if goals else None, kinds=kinds)
+    on_disk: set[tuple[str, int, int]] = set()
     if resume:
         for p in out.glob("task-*.json"):
             parts = p.stem.split("-")
-            if len(parts) >= 3 and parts[-3].isdigit() and parts[-2].isdigit():
-                on_disk.add((int(parts[-3]), int(parts[-2])))
+            if len(parts) >= 4 and parts[-3].isdigit() and parts[-2].isdigit():
+                on_disk.add((parts[-4], int(parts[-3]), int(parts[-2])))
         for p in out.glob("*.json.part"):  # a file a killed run was writing: made again
             p.unlink()
-    have = (lambda i: gen.slot(i) in on_disk) if resume else None
+    have = (lambda i: gen.kind_slot(i) in on_disk) if resume else None
     written = skipped = 0
-    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, None, have):
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, None, have, kinds):
         if ep is None:
             skipped += 1
         else:

@@ -1,0 +1,172 @@
+"""The benchmark's instruction kinds (spec section 10) as values, and the choice of (kind, goal) pairs.
+
+A `Kind` is read from the domain's ``tasks.json``: its meaning cost (added to keys − 1 in P(m | g)), whether its
+meanings have the category at the subclass level (the benchmark's enumeration adds those for bring_me only),
+what its argument is (none, a destination, a verb), what naming the argument costs the speaker and whether the
+speaker may leave it out. `Verb` is one of the robot's state operators (change_state): the abilities that allow
+it, the states it needs and sets, the sentence's particle. `parse_goals` reads ``0,4,15``, ``0-10``, ``all`` or a
+named goal set (``v2``); `parse_kinds` reads ``bring_me,move_to``.
+"""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from .placement import DEFAULT_DOMAIN
+
+KIND_NAMES = ("bring_me", "move_to", "change_state")
+DEFAULT_KINDS = ("bring_me",)
+
+
+class TasksError(ValueError):
+    """A tasks file that cannot be used: names the file and the field."""
+
+    def __init__(self, path, field: str, message: str):
+        super().__init__(f"{path}: field {field!r}: {message}")
+
+
+@dataclass(frozen=True)
+class Kind:
+    name: str
+    meaning_cost: float
+    subclass_meanings: bool
+    argument: str  # "none" | "destination" | "verb"
+    say_argument_cost: float
+    unsaid_argument: bool
+
+    @property
+    def has_argument(self) -> bool:
+        return self.argument != "none"
+
+
+@dataclass(frozen=True)
+class Verb:
+    name: str
+    abilities: tuple[str, ...]
+    needs: tuple[tuple[str, object], ...]
+    sets: tuple[tuple[str, object], ...]
+    particle: str
+
+    def applies_to(self, obj) -> bool:
+        """The robot's operator for this verb applies to `obj` (an `Obj`): it has one of the abilities and the
+        states the operator needs."""
+        if not any(a in obj.abilities for a in self.abilities):
+            return False
+        return all(obj.states.get(k) == v for k, v in self.needs)
+
+    def apply(self, obj):
+        """`obj` after the operator: the states it sets, where the object has them."""
+        new = obj
+        for k, v in self.sets:
+            if k in obj.states:
+                new = new.with_state(k, v)
+        return new
+
+    def done(self, obj) -> bool:
+        """The object already has what the verb asks for (the game's success test for the verb)."""
+        return all(obj.states.get(k, v) == v for k, v in self.sets) if self.name == "clean" else \
+            all(obj.states.get(k) == v for k, v in self.sets[:1])
+
+
+@dataclass(frozen=True)
+class Tasks:
+    path: str
+    kinds: dict  # name -> Kind
+    verbs: dict  # name -> Verb (in the file's order)
+    goal_sets: dict  # name -> text ("0-68") or list of ids
+
+    def kind(self, name: str) -> Kind:
+        try:
+            return self.kinds[name]
+        except KeyError:
+            raise ValueError(f"unknown kind {name!r}; known: {', '.join(self.kinds)}") from None
+
+
+def load_tasks(domain: str | Path | None = None) -> Tasks:
+    return _load(str(Path(domain) if domain is not None else DEFAULT_DOMAIN))
+
+
+@lru_cache(maxsize=4)
+def _load(domain: str) -> Tasks:
+    path = Path(domain)
+    if path.is_dir() or not path.suffix:
+        path = path / "tasks.json"
+    try:
+        raw = json.loads(path.read_text())
+    except OSError as e:
+        raise TasksError(path, "<file>", f"cannot read: {e.strerror or e}") from None
+    except json.JSONDecodeError as e:
+        raise TasksError(path, "<json>", f"not valid JSON: {e}") from None
+    kinds = {}
+    for name, k in raw.get("kinds", {}).items():
+        for key in ("meaning_cost", "subclass_meanings", "argument", "say_argument_cost", "unsaid_argument"):
+            if key not in k:
+                raise TasksError(path, f"kinds.{name}.{key}", "missing")
+        if k["argument"] not in ("none", "destination", "verb"):
+            raise TasksError(path, f"kinds.{name}.argument", f"expected none|destination|verb, got {k['argument']!r}")
+        kinds[name] = Kind(name, float(k["meaning_cost"]), bool(k["subclass_meanings"]), k["argument"],
+                           float(k["say_argument_cost"]), bool(k["unsaid_argument"]))
+    if "bring_me" not in kinds:
+        raise TasksError(path, "kinds.bring_me", "missing")
+    verbs = {}
+    for name, v in raw.get("verbs", {}).items():
+        for key in ("abilities", "needs", "sets", "particle"):
+            if key not in v:
+                raise TasksError(path, f"verbs.{name}.{key}", "missing")
+        verbs[name] = Verb(name, tuple(v["abilities"]), tuple((k, x) for k, x in v["needs"]),
+                           tuple((k, x) for k, x in v["sets"]), v["particle"])
+    return Tasks(str(path), kinds, verbs, dict(raw.get("goal_sets", {})))
+
+
+def _ids(text: str, where: str) -> list[int]:
+    out: list[int] = []
+    for part in text.replace(" ", "").split(","):
+        if not part:
+            continue
+        try:
+            if "-" in part[1:]:
+                a, b = part.split("-", 1)
+                lo, hi = int(a), int(b)
+                if hi < lo:
+                    raise ValueError
+                out.extend(range(lo, hi + 1))
+            else:
+                out.append(int(part))
+        except ValueError:
+            raise ValueError(f"{where}: expected goal ids like 0,4,15 or 0-10, got {part!r}") from None
+    return out
+
+
+def parse_goals(spec: str | None, known: tuple[int, ...], tasks: Tasks) -> tuple[int, ...] | None:
+    """Goal ids from a --goals text: ids and ranges (``0,4,15``, ``30-36``), ``all`` (every template the domain
+    has) or a goal set of the tasks file (``v2``); None for no text (the domain's templates). Kept in the order
+    given, without repeats. A named set may list ids the domain does not have yet: those are an error here, as
+    any unknown id, so that a run never quietly makes fewer goals than asked."""
+    if spec is None:
+        return None
+    spec = spec.strip()
+    if spec == "all":
+        return tuple(known)
+    if spec in tasks.goal_sets:
+        s = tasks.goal_sets[spec]
+        ids = _ids(s, f"goal set {spec!r}") if isinstance(s, str) else [int(x) for x in s]
+    else:
+        ids = _ids(spec, "--goals")
+    if not ids:
+        raise ValueError(f"--goals {spec!r}: no goal ids")
+    return tuple(dict.fromkeys(ids))
+
+
+def parse_kinds(spec: str | None, tasks: Tasks) -> tuple[str, ...]:
+    if spec is None:
+        return DEFAULT_KINDS
+    names = [k for k in spec.replace(" ", "").split(",") if k]
+    if spec.strip() == "all":
+        names = list(tasks.kinds)
+    if not names:
+        raise ValueError("--kinds: no kind given")
+    for n in names:
+        tasks.kind(n)  # raises with the known names
+    return tuple(dict.fromkeys(names))
