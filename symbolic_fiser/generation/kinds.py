@@ -1,6 +1,6 @@
 """The benchmark's instruction kinds (spec section 10) as values, and the choice of (kind, goal) pairs.
 
-A `Kind` is read from the domain's ``tasks.json``: its meaning cost (added to keys − 1 in P(m | g)), whether its
+A `Kind` is read from the domain's ``tasks.json`` and ``generation.json``: its meaning cost (added to keys − 1 in P(m | g)), whether its
 meanings have the category at the subclass level (the benchmark's enumeration adds those for bring_me only),
 what its argument is (none, a destination, a verb), what naming the argument costs the speaker and whether the
 speaker may leave it out. `Verb` is one of the robot's state operators (change_state): the abilities that allow
@@ -47,7 +47,8 @@ class Verb:
     abilities: tuple[str, ...]
     needs: tuple[tuple[str, object], ...]
     sets: tuple[tuple[str, object], ...]
-    particle: str
+    particle: str  # as the sentence puts it after the verb or the object: " up", "" (soak)
+    goal: tuple[tuple[str, object], ...] = ()  # the states a change_state task with this verb asks for
 
     def applies_to(self, obj) -> bool:
         """The robot's operator for this verb applies to `obj` (an `Obj`): it has one of the abilities and the
@@ -65,9 +66,9 @@ class Verb:
         return new
 
     def done(self, obj) -> bool:
-        """The object already has what the verb asks for (the game's success test for the verb)."""
-        return all(obj.states.get(k, v) == v for k, v in self.sets) if self.name == "clean" else \
-            all(obj.states.get(k) == v for k, v in self.sets[:1])
+        """The object has what a task with the verb asks for (a state it does not have counts as asked for when
+        the asked value is false: "clean" of a thing that cannot be stained)."""
+        return all(bool(obj.states.get(k, False)) == bool(v) for k, v in self.goal)
 
 
 @dataclass(frozen=True)
@@ -85,39 +86,56 @@ class Tasks:
 
 
 def load_tasks(domain: str | Path | None = None) -> Tasks:
+    """The kinds and verbs of a domain folder: ``tasks.json`` (shared with the language: each kind's argument and
+    meaning cost; each verb's particle and abilities) and ``generation.json`` (the generator's own: subclass
+    meanings, the cost of saying the argument, whether it may go unsaid; the robot's state operators; goal sets)."""
     return _load(str(Path(domain) if domain is not None else DEFAULT_DOMAIN))
 
 
-@lru_cache(maxsize=4)
-def _load(domain: str) -> Tasks:
-    path = Path(domain)
-    if path.is_dir() or not path.suffix:
-        path = path / "tasks.json"
+def _read(path: Path) -> dict:
     try:
-        raw = json.loads(path.read_text())
+        return json.loads(path.read_text())
     except OSError as e:
         raise TasksError(path, "<file>", f"cannot read: {e.strerror or e}") from None
     except json.JSONDecodeError as e:
         raise TasksError(path, "<json>", f"not valid JSON: {e}") from None
+
+
+def _field(path, raw: dict, where: str, key: str):
+    if key not in raw:
+        raise TasksError(path, f"{where}.{key}", "missing")
+    return raw[key]
+
+
+@lru_cache(maxsize=4)
+def _load(domain: str) -> Tasks:
+    folder = Path(domain)
+    if folder.is_file():
+        folder = folder.parent
+    tpath, gpath = folder / "tasks.json", folder / "generation.json"
+    shared, own = _read(tpath), _read(gpath)
     kinds = {}
-    for name, k in raw.get("kinds", {}).items():
-        for key in ("meaning_cost", "subclass_meanings", "argument", "say_argument_cost", "unsaid_argument"):
-            if key not in k:
-                raise TasksError(path, f"kinds.{name}.{key}", "missing")
-        if k["argument"] not in ("none", "destination", "verb"):
-            raise TasksError(path, f"kinds.{name}.argument", f"expected none|destination|verb, got {k['argument']!r}")
-        kinds[name] = Kind(name, float(k["meaning_cost"]), bool(k["subclass_meanings"]), k["argument"],
-                           float(k["say_argument_cost"]), bool(k["unsaid_argument"]))
+    for name, k in _field(tpath, shared, "", "kinds").items():
+        g = _field(gpath, own.get("kinds", {}), "kinds", name)
+        arg = _field(tpath, k, f"kinds.{name}", "argument")
+        if arg not in ("none", "destination", "verb"):
+            raise TasksError(tpath, f"kinds.{name}.argument", f"expected none|destination|verb, got {arg!r}")
+        kinds[name] = Kind(name, float(_field(tpath, k, f"kinds.{name}", "cost")),
+                           bool(_field(gpath, g, f"kinds.{name}", "subclass_meanings")), arg,
+                           float(_field(gpath, g, f"kinds.{name}", "say_argument_cost")),
+                           bool(_field(gpath, g, f"kinds.{name}", "unsaid_argument")))
     if "bring_me" not in kinds:
-        raise TasksError(path, "kinds.bring_me", "missing")
+        raise TasksError(tpath, "kinds.bring_me", "missing")
     verbs = {}
-    for name, v in raw.get("verbs", {}).items():
-        for key in ("abilities", "needs", "sets", "particle"):
-            if key not in v:
-                raise TasksError(path, f"verbs.{name}.{key}", "missing")
-        verbs[name] = Verb(name, tuple(v["abilities"]), tuple((k, x) for k, x in v["needs"]),
-                           tuple((k, x) for k, x in v["sets"]), v["particle"])
-    return Tasks(str(path), kinds, verbs, dict(raw.get("goal_sets", {})))
+    for name, v in _field(tpath, shared, "", "verbs").items():
+        r = _field(gpath, own.get("robot_verbs", {}), "robot_verbs", name)
+        particle = str(_field(tpath, v, f"verbs.{name}", "particle"))
+        verbs[name] = Verb(name, tuple(_field(tpath, v, f"verbs.{name}", "abilities")),
+                           tuple(_field(gpath, r, f"robot_verbs.{name}", "needs").items()),
+                           tuple(_field(gpath, r, f"robot_verbs.{name}", "sets").items()),
+                           f" {particle}" if particle else "",
+                           tuple(_field(tpath, v, f"verbs.{name}", "goal").items()))
+    return Tasks(f"{tpath} + {gpath.name}", kinds, verbs, dict(own.get("goal_sets", {})))
 
 
 def _ids(text: str, where: str) -> list[int]:

@@ -21,6 +21,7 @@ import numpy as np
 from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior, sample_meaning, speaker, surface_text
 from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
+from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
@@ -187,8 +188,11 @@ def attempt_kind(gen: Generator, kind: Kind, goal_id: int, rng: np.random.Genera
     target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
     if kind.argument == "destination":
         demo = expert_demo_move(cur, target, arg)
-    else:
-        demo = []  # change_state's expert: the robot's planner (branch plan) is to make it
+    else:  # the benchmark's change_state expert names tools and appliances that may not be there: plan it
+        plan_ = expert_plan(cur, kind.name, target, arg)
+        if plan_ is None:
+            return None
+        demo = list(plan_.actions)
     pairs = lambda ps: [[n, a] for n, a in ps]  # noqa: E731
     return {
         "goal_idx": goal_id,
