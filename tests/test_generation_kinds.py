@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
-from symbolic_fiser.generation.operators import PairUsefulness, pair_usefulness, positions, robot_ops
+from symbolic_fiser.generation.operators import (PairUsefulness, pair_usefulness, positions, relevant_world,
+                                                 robot_ops)
 from symbolic_fiser.generation.run import dumps, generate, generate_to
 from symbolic_fiser.generation.speech import kind_prior, kind_rsa, speak_kind
 from symbolic_fiser.generation.text import expert_demo_move, kind_sentence
@@ -64,24 +65,32 @@ def test_move_to_operators_and_useful_pairs():
     w = books_world()
     sg = Subgoal("forall", "book", "inside", "box#0", "box")
     assert positions(w, [sg]) == ["box#0"]
-    ops = robot_ops(TASKS.kind("move_to"), w, [sg], {"book#0", "book#1", "book#2", "box#0"}, TASKS)
-    # every book goes into box#0; box#0 is the only position and cannot go into itself
-    assert sorted((o.obj, o.argument) for o in ops) == [("book#0", "box#0"), ("book#1", "box#0"),
-                                                        ("book#2", "box#0")]
-    op = ops[0]
-    assert op.after[op.obj].container == "box#0" and op.after[op.obj].relation == "inside"
+    names, places = relevant_world(w, [sg])
+    # the books and the notebook (same subclass), the box, their containers; places: those that hold things
+    assert names == {"book#0", "book#1", "book#2", "notebook#0", "box#0", "bed", "cabinet", "table"}
+    assert places == ["floor", "table", "bed", "cabinet", "box#0"]
+    ops = robot_ops(TASKS.kind("move_to"), w, [sg], TASKS)
+    pairs = {(o.obj, o.argument) for o in ops}
+    assert ("book#2", "box#0") in pairs and ("book#0", "floor") in pairs and ("notebook#0", "box#0") in pairs
+    assert ("box#0", "box#0") not in pairs and ("box#0", "floor") in pairs
+    op = next(o for o in ops if (o.obj, o.argument) == ("book#2", "box#0"))
+    assert op.after["book#2"].container == "box#0" and op.after["book#2"].relation == "inside"
     use = pair_usefulness(TASKS.kind("move_to"), w, [sg], 14, TASKS)
     assert set(use.useful) == {("book#0", "box#0"), ("book#1", "box#0"), ("book#2", "box#0")}
     for p in use.useful:  # moving a book into the box saves its pick, put and the moves it needed
         assert -use.h_now < use.rewards[p] < 0
+    assert use.rewards[("book#0", "floor")] == -14  # not a position of the goal: pruned, -remaining steps
+    assert set(use.ops) == {p for p in pairs if p[1] == "box#0" and p[0] != "box#0"}
+    # with fewer remaining steps than the relaxed cost, every pruned pair beats -h_now (the benchmark's quirk)
+    short = pair_usefulness(TASKS.kind("move_to"), w, [sg], use.h_now - 1, TASKS)
+    assert ("book#0", "floor") in short.useful and ("notebook#0", "box#0") not in short.useful
 
 
 def test_a_receptacle_goes_only_onto_a_location():
     w = books_world()
     sg = Subgoal("forall", "box", "ontop", "shelf", "shelf")
     sg2 = Subgoal("forall", "book", "inside", "box#1", "box")
-    ops = robot_ops(TASKS.kind("move_to"), w, [sg, sg2], {"box#0", "book#0"}, TASKS)
-    pairs = {(o.obj, o.argument) for o in ops}
+    pairs = {(o.obj, o.argument) for o in robot_ops(TASKS.kind("move_to"), w, [sg, sg2], TASKS)}
     assert ("box#0", "shelf") in pairs and ("box#0", "box#1") not in pairs
     assert ("book#0", "box#1") in pairs and ("book#0", "shelf") in pairs
 
@@ -90,8 +99,7 @@ def test_change_state_operators_follow_the_verbs_data():
     apple = Obj("apple#0", "FOOD", "fruit", "apple", ("sliceable", "cookable", "freezable"), "ontop", "table",
                 {"sliced": False, "cooked": False, "frozen": True})
     w = world(loc("floor"), loc("table"), apple)
-    ops = robot_ops(TASKS.kind("change_state"), w, [Subgoal("forall", "apple", "ontop", "table", "table")],
-                    {"apple#0"}, TASKS)
+    ops = robot_ops(TASKS.kind("change_state"), w, [Subgoal("forall", "apple", "ontop", "table", "table")], TASKS)
     by = {o.argument: o.after["apple#0"].states for o in ops if o.obj == "apple#0"}
     assert set(by) == {"heat", "cool", "slice"}
     assert by["heat"] == {"sliced": False, "cooked": True, "frozen": False}

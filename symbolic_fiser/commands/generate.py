@@ -91,6 +91,7 @@ def run(args) -> int:
         print(f"wrote {written} episodes to {args.out}{again} in {dt:.1f} s "
               f"({dt / max(written, 1):.3f} s per episode, {args.jobs} job(s))")
     if args.compare:
-        from ..generation.fidelity import compare_folders
+        from ..generation.fidelity import compare_folders, compare_kinds
         print(compare_folders(args.out, args.compare))
+        print(compare_kinds(args.out, args.compare))
     return 0
