@@ -77,6 +77,7 @@ class Tasks:
     kinds: dict  # name -> Kind
     verbs: dict  # name -> Verb (in the file's order)
     goal_sets: dict  # name -> text ("0-68") or list of ids
+    state_relevance: dict = None  # state word -> {"movable": [types], "positions": [types]}
 
     def kind(self, name: str) -> Kind:
         try:
@@ -135,7 +136,11 @@ def _load(domain: str) -> Tasks:
                            tuple(_field(gpath, r, f"robot_verbs.{name}", "sets").items()),
                            f" {particle}" if particle else "",
                            tuple(_field(tpath, v, f"verbs.{name}", "goal").items()))
-    return Tasks(f"{tpath} + {gpath.name}", kinds, verbs, dict(own.get("goal_sets", {})))
+    rel = {}
+    for word, r in own.get("state_relevance", {}).items():
+        rel[word] = {"movable": tuple(_field(gpath, r, f"state_relevance.{word}", "movable")),
+                     "positions": tuple(_field(gpath, r, f"state_relevance.{word}", "positions"))}
+    return Tasks(f"{tpath} + {gpath.name}", kinds, verbs, dict(own.get("goal_sets", {})), rel)
 
 
 def _ids(text: str, where: str) -> list[int]:

@@ -4,6 +4,7 @@ pairs (spec sections 5 step 4 and 10), for move_to and change_state; bring_me ke
 - move_to: ``robot-move-obj-from-rec-into|onto-rec``: any scored object that rests somewhere goes directly into or
   onto one of the goal's positions (its target objects and locations), whatever is open; a receptacle only onto a
   location. The argument is the destination.
+- bring_me (for goals the v2 path does not serve): ``robot-move-obj-to-human``, the human then holds it.
 - change_state: ``robot-<verb>``: a scored object, or a location among the positions, with the verb's ability
   (and the states it needs) gets the states the verb sets. The argument is the verb.
 
@@ -22,7 +23,7 @@ from dataclasses import dataclass
 from ..world import World
 from .kinds import Kind, Tasks
 from .relaxed import WorldView, relaxed_cost
-from .useful import INF, relevant_objects
+from .useful import INF, handed_over
 
 
 @dataclass(frozen=True)
@@ -44,11 +45,90 @@ class PairUsefulness:
         return {n: self.rewards[(n, a)] for n, a in self.useful if a == argument}
 
 
-def positions(world: World, subgoals) -> list[str]:
-    """The goal's positions (the benchmark's ``rel_targets['POSITION']``): every object or location a sub-goal's
-    target may be, in the world's order."""
-    names = {t for sg in subgoals for t in sg.candidate_targets(world)}
-    return [o.name for o in world if o.name in names]
+@dataclass(frozen=True)
+class Relevance:
+    """What the benchmark grounds its robot operators on for a goal (goal_sampling.py, goal_utils.py):
+    `names` (``rel_types``: the objects of each sub-goal's subject and target, by type or name, those of the same
+    subclass as a type's first object, their containers two levels up, and what the goal's state words add),
+    `places` (the locations and receptacles among them, and the floor), `movable` (``rel_targets['MOVABLE']``:
+    the objects scored when the robot acts on them) and `positions` (``rel_targets['POSITION']``: the targets,
+    and the places a state word adds), all in the world's order."""
+
+    names: frozenset
+    places: tuple
+    movable: frozenset
+    positions: tuple
+
+
+def _terms(sg) -> tuple[str, str]:
+    x = sg.subject if sg.quantifier == "the" and sg.subject is not None else sg.subject_type
+    y = sg.target if sg.target is not None else (sg.target_type or "")
+    return x, y
+
+
+def _state_words(subgoals) -> set[str]:
+    words = set()
+    for sg in subgoals:
+        words.update(k for k, _ in sg.subject_states)
+        words.update(k for k, _ in sg.target_states)
+        if sg.target_closed:
+            words.add("open")
+    return words
+
+
+def relevance(world: World, subgoals, tasks: Tasks | None = None) -> Relevance:
+    w = world
+
+    def first_subclass(t: str):
+        return w[f"{t}#0"].subclass if f"{t}#0" in w else None
+
+    def matches(o, t: str) -> bool:
+        return o.name == t or (o.type == t and "#" not in t)
+
+    names: set[str] = set()
+    movable: set[str] = set()
+    pos: set[str] = set()
+
+    def rel_types(t: str):
+        sub = first_subclass(t)
+        for o in w:
+            if matches(o, t) or (sub is not None and o.subclass == sub):
+                names.add(o.name)
+
+    def rel_targets(x: str, y: str):
+        sub = first_subclass(x) if x else None
+        for o in w:
+            if x and matches(o, x):
+                (pos if o.is_location else movable).add(o.name)
+            elif y and matches(o, y):
+                if not o.is_location:
+                    movable.add(o.name)
+                pos.add(o.name)
+            elif sub is not None and o.subclass == sub:
+                movable.add(o.name)
+
+    for sg in subgoals:
+        x, y = _terms(sg)
+        rel_types(x)
+        if y:
+            rel_types(y)
+        rel_targets(x, y)
+    extra = (tasks.state_relevance or {}) if tasks is not None else {}
+    for word in sorted(_state_words(subgoals) & set(extra)):
+        for t in extra[word]["movable"]:
+            rel_types(t)
+            rel_targets(t, "")
+        for t in extra[word]["positions"]:
+            rel_types(t)
+            rel_targets("", t)
+    names = _with_containers(w, names)
+    places = tuple(o.name for o in w if (o.is_location or o.is_receptacle) and (o.name in names or o.name == "floor"))
+    return Relevance(frozenset(names), places, frozenset(movable), tuple(o.name for o in w if o.name in pos))
+
+
+def positions(world: World, subgoals, tasks: Tasks | None = None) -> list[str]:
+    """The goal's positions (the benchmark's ``rel_targets['POSITION']``), in the world's order."""
+    return list(relevance(world, subgoals, tasks).positions)
 
 
 def _with_containers(world: World, names: set[str]) -> set[str]:
@@ -63,40 +143,33 @@ def _with_containers(world: World, names: set[str]) -> set[str]:
     return out
 
 
-def relevant_world(world: World, subgoals) -> tuple[set[str], list[str]]:
-    """(objects, places) of the benchmark's relevance-pruned operators (``rel_types``, goal_utils.update_rel_types):
-    for a sub-goal's subject type and its target (a type, an object or a location): the objects of that type or
-    name, those of the same subclass as the type's first object, and their containers (two levels up); places:
-    the locations and receptacles among them, and the floor, in the world's order."""
-    names: set[str] = set()
-    for sg in subgoals:
-        for t in (sg.subject_type, sg.target if sg.target is not None else sg.target_type):
-            first = world[f"{t}#0"] if f"{t}#0" in world else None
-            sub = first.subclass if first is not None else None
-            for o in world:
-                if o.type == t and not o.is_location or o.name == t or (sub is not None and o.subclass == sub):
-                    names.add(o.name)
-    names = _with_containers(world, names)
-    places = [o.name for o in world if (o.is_location or o.is_receptacle) and (o.name in names or o.name == "floor")]
-    return names, places
+def relevant_world(world: World, subgoals, tasks: Tasks | None = None) -> tuple[set[str], list[str]]:
+    """(names, places) of `relevance`."""
+    r = relevance(world, subgoals, tasks)
+    return set(r.names), list(r.places)
 
 
 def arguments(kind: Kind, world: World, subgoals, tasks: Tasks) -> list:
     if kind.argument == "destination":
-        return positions(world, subgoals)
+        return positions(world, subgoals, tasks)
     if kind.argument == "verb":
         return list(tasks.verbs)
     return [None]
 
 
 def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]:
-    """The robot's applicable operators of a kind over the goal's relevant objects and places (`relevant_world`):
-    move_to, every movable relevant object that rests somewhere into/onto every relevant place that holds things
-    (a receptacle only onto a location; its own container too: the operator then changes nothing);
-    change_state, every relevant object or location with each verb its abilities (and states) allow."""
-    names, places = relevant_world(world, subgoals)
+    """The robot's applicable operators of a kind over the goal's relevant objects and places (`relevance`):
+    bring_me, every relevant movable object that rests somewhere handed to the human; move_to, every such object
+    into/onto every relevant place that holds things (a receptacle only onto a location; its own container too:
+    the operator then changes nothing); change_state, every relevant object or location with each verb its
+    abilities (and states) allow."""
+    names, places = relevant_world(world, subgoals, tasks)
     out: list[RobotOp] = []
-    if kind.argument == "destination":
+    if kind.argument == "none":
+        for o in world:
+            if o.name in names and not o.is_location and o.container is not None:
+                out.append(RobotOp(o.name, None, handed_over(world, o.name)))
+    elif kind.argument == "destination":
         for o in world:
             if o.name not in names or o.is_location or o.container is None:
                 continue
@@ -114,30 +187,37 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]
                 if v.applies_to(o):
                     out.append(RobotOp(o.name, v.name, world.with_object(v.apply(o))))
     else:
-        raise ValueError(f"kind {kind.name}: no robot operators here (bring_me: generation.useful)")
+        raise ValueError(f"kind {kind.name}: unknown argument {kind.argument!r}")
     return out
 
 
 def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, tasks: Tasks,
-                    order=None) -> PairUsefulness:
-    h_now = relaxed_cost(WorldView(world), world, subgoals, order)
-    targets, _ = relevant_objects(world, subgoals)
+                    order=None, cost=None) -> PairUsefulness:
+    """The rewards of the kind's (object, argument) pairs and A(g). `cost(world)`: the goal's relaxed cost
+    (default: `relaxed.relaxed_cost` with the location `order`, the v2 cost); a hand-over earns ``1 - h``, the
+    other kinds ``-h``."""
+    if cost is None:
+        def cost(w):
+            return relaxed_cost(WorldView(w), w, subgoals, order)
+    rel = relevance(world, subgoals, tasks)
+    h_now = cost(world)
     ops = robot_ops(kind, world, subgoals, tasks)
     args = arguments(kind, world, subgoals, tasks)
-    places = set(positions(world, subgoals))
+    places = set(rel.positions)
+    bonus = 1 if kind.argument == "none" else 0
     rewards: dict = {}
     by_pair = {}
     for op in ops:
         w = world[op.obj]
-        scored = op.obj in places if w.is_location else op.obj in targets
+        scored = op.obj in places if w.is_location else op.obj in rel.movable
         if kind.argument == "destination":
             scored = scored and op.argument in places
         if not scored:  # the benchmark prunes it before scoring: -remaining steps
             rewards[(op.obj, op.argument)] = -remaining_steps
             continue
-        h = relaxed_cost(WorldView(op.after), op.after, subgoals, order)
+        h = cost(op.after)
         if h:
-            r = -h
+            r = bonus - h
         else:
             r = 0 if all(sg.satisfied(op.after) for sg in subgoals) else -INF
         rewards[(op.obj, op.argument)] = r

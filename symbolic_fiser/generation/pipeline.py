@@ -24,6 +24,7 @@ from ..logic import Domain, load_domain
 from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
+from .general import attempt_general
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
 from .kinds import DEFAULT_KINDS, Kind, Tasks, load_tasks
@@ -50,6 +51,8 @@ class Generator:
     order_key: int | None = None  # the quirks' location order: None = drawn per episode; a key = one per run
     kinds: tuple[str, ...] = DEFAULT_KINDS
     tasks: Tasks | None = None
+    full_domain: Domain | None = None  # every template (the goals outside v2 are filled from it)
+    v2_goals: frozenset = frozenset()  # the goals the v2 path serves (bring_me, move_to)
 
     @staticmethod
     def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True,
@@ -59,7 +62,7 @@ class Generator:
         if quirks and order_key is None:
             return gen
         return Generator(gen.placement, gen.domain, gen.goals, quirks=quirks, order_key=order_key,
-                         kinds=gen.kinds, tasks=gen.tasks)
+                         kinds=gen.kinds, tasks=gen.tasks, full_domain=gen.full_domain, v2_goals=gen.v2_goals)
 
     @property
     def pairs(self) -> tuple[tuple[str, int], ...]:
@@ -90,12 +93,15 @@ def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[st
     tasks = load_tasks(domain_dir)
     for k in kinds:
         tasks.kind(k)  # raises on an unknown kind
-    known = goal_ids(domain)
+    full = domain.goal_space("full")
+    default = goal_ids(domain)
+    known = goal_ids(full)
     if goals:
         unknown = [g for g in goals if g not in known]
         if unknown:
             raise ValueError(f"unknown goal ids {unknown}; known: {', '.join(map(str, known))}")
-    return Generator(placement, domain, goals or known, kinds=kinds, tasks=tasks)
+    return Generator(placement, domain, goals or default, kinds=kinds, tasks=tasks, full_domain=full,
+                     v2_goals=frozenset(default))
 
 
 def episode_rng(seed: int, index: int) -> np.random.Generator:
@@ -279,8 +285,14 @@ def generate_episode(gen: Generator, seed: int, index: int, max_attempts: int = 
     kind_name, goal_id, task_idx = gen.kind_slot(index)
     kind = gen.kind(kind_name)
     rng = episode_rng(seed, index)
+    if goal_id in gen.v2_goals and kind.argument in ("none", "destination"):
+        def one():
+            return attempt(gen, goal_id, rng) if not kind.has_argument else attempt_kind(gen, kind, goal_id, rng)
+    else:
+        def one():
+            return attempt_general(gen, kind, goal_id, rng)
     for _ in range(max_attempts):
-        ep = attempt(gen, goal_id, rng) if not kind.has_argument else attempt_kind(gen, kind, goal_id, rng)
+        ep = one()
         if ep is not None:
             ep["task_idx"] = task_idx
             return ep

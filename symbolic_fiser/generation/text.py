@@ -2,7 +2,7 @@
 robot's expert demonstration. The sentence itself is `symbolic_fiser.language.surface_text`."""
 from __future__ import annotations
 
-from ..actions.human import HumanAction
+from ..actions.human import STATE_EFFECTS, HumanAction
 from ..world import World
 
 INTRO = "\nThe human agent has taken a list of actions towards a goal, which includes:\n"
@@ -15,6 +15,8 @@ def _n(name: str) -> str:
 
 def action_line(a: HumanAction) -> str:
     """One line of the benchmark's task description (object names as ``type k``)."""
+    if a.verb in STATE_EFFECTS:  # toggle, heat, cool, slice, soak, clean: the action's own narration
+        return a.narration()
     if a.verb == "move":
         return f"Human moves to the {a.target}."
     if a.verb in ("open", "close"):

@@ -1,0 +1,150 @@
+"""One episode of any kind on a goal outside v2 (spec section 10): the human plans with the grounded STRIPS domain
+and FF (`human_strips.py`, states and tools included), the robot's operators of the kind are scored with FF's
+cost of the rest of the goal, and the meaning, the utterance and the reading come from `speech.speak_kind` (with
+bring_me as the kind without an argument). The 25 v2 goals keep the v2 path (pipeline.attempt, byte-identical
+output; move_to there scores with relaxed.py's cost and its heuristic quirks).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..language import surface_text
+from ..planning.tasks import expert_plan
+from ..world import World, obj_to_dict
+from .cutoff import cut_off
+from .goals import GoalNotFillable, fill_goal, subgoal_pddl
+from .human_planner import HumanPlan, apply_plan
+from .human_strips import HumanDomain, NoPlan
+from .kinds import Kind
+from .operators import arguments, pair_usefulness, relevance
+from .scene import sample_scene
+from .speech import speak_kind
+from .text import expert_demo, expert_demo_move, kind_sentence, task_description
+
+MAX_EXPANSIONS = 3000  # per sub-goal search: a scene whose plan needs more is resampled
+
+
+class KindNotPossible(ValueError):
+    """The kind can never be posed on this goal (as the benchmark's generator, which then loops forever)."""
+
+
+def _state_on_movables(world: World, subgoals) -> bool:
+    for sg in subgoals:
+        if sg.subject_states and any(not world[x].is_location for x in sg.subjects(world)):
+            return True
+        if sg.target_states and any(not world[t].is_location for t in sg.candidate_targets(world)):
+            return True
+    return False
+
+
+def _plan(domain: HumanDomain, world: World, subgoals, rng) -> HumanPlan:
+    order = [subgoals[i] for i in rng.permutation(len(subgoals))]
+    plans = []
+    for sg in order:
+        ops = domain.plan(domain.state_of(world), domain.clauses([sg]), rng, MAX_EXPANSIONS)
+        acts = tuple(op.action() for op in ops)
+        world = apply_plan(world, acts)
+        plans.append(acts)
+    return HumanPlan(tuple(order), tuple(plans))
+
+
+def _choose_subgoal(domain: HumanDomain, after: World, plan: HumanPlan, done_per_sub, rng) -> int:
+    """The sub-goal whose remaining plan the robot's operator shortens most (-1 if none), each re-planned from
+    the world after the operator (trajectory_generator.get_subgoal)."""
+    best, gain = -1, 0
+    for k, sg in enumerate(plan.order):
+        left = len(plan.sub_plans[k]) - done_per_sub[k]
+        try:
+            new = len(domain.plan(domain.state_of(after), domain.clauses([sg]), rng, MAX_EXPANSIONS))
+        except NoPlan:
+            continue
+        if left - new > gain:
+            best, gain = k, left - new
+    return best
+
+
+def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator) -> dict | None:
+    w0 = sample_scene(gen.placement, rng)
+    try:
+        goal = fill_goal(goal_id, w0, rng, gen.full_domain)
+    except GoalNotFillable:
+        return None
+    subgoals = goal.subgoals
+    if kind.argument == "verb" and not _state_on_movables(w0, subgoals):
+        raise KindNotPossible(f"change_state on goal {goal_id}: the goal has no state on a movable object, so no "
+                              "robot state operator is ever useful (the benchmark's generator loops here)")
+    human = HumanDomain(w0, subgoals)
+    try:
+        plan = _plan(human, w0, subgoals, rng)
+    except NoPlan:
+        return None
+    if len(plan) == 0:
+        return None
+    cut = cut_off(plan.sub_plans, ["forall" in subgoal_pddl(s) for s in plan.order], rng)
+    if not cut.keep:
+        return None
+    done = plan.actions[:cut.done]
+    cur = apply_plan(w0, done)
+    if cur.human_holding is not None:
+        return None
+    rel = relevance(cur, subgoals, gen.tasks)
+    scorer = HumanDomain(cur, subgoals, extra=rel.names)
+    clauses = scorer.clauses()
+
+    def cost(w: World) -> int:
+        return scorer.ff(scorer.state_of(w), clauses)
+
+    use = pair_usefulness(kind, cur, subgoals, cut.left, gen.tasks, cost=cost)
+    if not use.useful:
+        return None
+    args = arguments(kind, cur, subgoals, gen.tasks)
+    spoken = speak_kind(kind, cur, use, args, rng)
+    if spoken is None:
+        return None
+    op = use.ops.get(spoken.meant[0])
+    if op is None:
+        return None
+    k = _choose_subgoal(human, op.after, plan, cut.subgoal_done, rng)
+    if k < 0:
+        return None
+    if kind.argument == "none":
+        sentence = surface_text(spoken.utterance, cur, rng)
+    else:
+        particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
+        sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
+    target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
+    if kind.argument == "none":
+        demo = expert_demo(cur, target)
+    elif kind.argument == "destination":
+        demo = expert_demo_move(cur, target, arg)
+    else:
+        p = expert_plan(cur, kind.name, target, arg)
+        if p is None:
+            return None
+        demo = list(p.actions)
+
+    def pairs(ps):
+        return [[n, a] for n, a in ps]
+
+    return {
+        "goal_idx": goal_id,
+        "task_idx": None,
+        "initial_object_dict": {o.name: obj_to_dict(o) for o in w0},
+        "current_object_dict": {o.name: obj_to_dict(o) for o in cur},
+        "_goal": goal.pddl,
+        "action_list": [a.to_dict() for a in done],
+        "_meaning": [kind.name, spoken.meaning.to_dict(), spoken.argument],
+        "utterance": [kind.name, spoken.utterance.to_dict(), spoken.said_argument],
+        "_possible_solution": [a.to_dict() for a in plan.actions],
+        "_objects_in_utterance": pairs(spoken.in_utterance),
+        "_objects_in_meaning": pairs(spoken.meant),
+        "_useful_objects": pairs(use.useful),
+        "level": spoken.level,
+        "_rsa_meaning": [kind.name, spoken.reading.to_dict(), spoken.reading_argument],
+        "_objects_in_rsa_meaning": pairs(spoken.in_reading),
+        "_subgoal": subgoal_pddl(plan.order[k]),
+        "demo_actions": demo,
+        "demo_observations_partially": [],
+        "demo_observations_fully": [],
+        "task_description": task_description(done, sentence),
+    }
