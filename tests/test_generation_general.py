@@ -1,0 +1,152 @@
+"""The generator on the whole benchmark's goals (spec section 10): the human's STRIPS domain with state actions and
+FF, the benchmark's text of every sub-goal shape, the relevance of state words, and episodes of every kind on
+goals outside v2 (they load, the game replays their expert to the goal)."""
+import json
+
+import numpy as np
+import pytest
+
+from conftest import full_dev_files, needs_full_dev
+from symbolic_fiser.generation.goals import goal_pddl, subgoal_pddl
+from symbolic_fiser.generation.human_planner import apply_plan
+from symbolic_fiser.generation.human_strips import INF, HumanDomain, NoPlan
+from symbolic_fiser.generation.kinds import load_tasks
+from symbolic_fiser.generation.operators import relevance
+from symbolic_fiser.generation.pipeline import Generator, generate_episode
+from symbolic_fiser.logic import read_benchmark_goal, read_benchmark_subgoal
+from symbolic_fiser.logic.subgoal import Subgoal
+from symbolic_fiser.world import Obj
+
+from gen_worlds import loc, thing, world
+
+TASKS = load_tasks()
+
+
+def sink(**st):
+    return Obj("sink", "LOCATION", "inside", "sink", ("has-inside", "dustyable", "stainable", "toggleable",
+                                                      "rag-cleanable"), None, None,
+               {"toggled": False, "dusty": False, "stained": False, **st})
+
+
+def rag(name, where, rel="ontop"):
+    return Obj(name, "TOOL", "cleaning_tool", "rag", ("soakable",), rel, where, {"soaked": False})
+
+
+def shirt(name, where, dusty=True):
+    return Obj(name, "THING", "clothing", "shirt", ("dustyable", "rag-cleanable"), "ontop", where, {"dusty": dusty})
+
+
+def laundry_world():
+    return world(loc("floor"), loc("table"), loc("bed"), sink(), rag("rag#0", "table"),
+                 shirt("shirt#0", "table"), shirt("shirt#1", "bed", dusty=False), thing("book#0", "book", "table"))
+
+
+def test_ff_counts_the_relaxed_plan():
+    w = laundry_world()
+    sg = Subgoal("forall", "shirt", "ontop", "bed", "bed")
+    d = HumanDomain(w, [sg])
+    s = d.state_of(w)
+    # move to table, pick shirt 0, move to bed, put it on the bed (shirt 1 is there already)
+    assert d.ff(s, d.clauses()) == 4
+    ops = d.plan(s, d.clauses(), np.random.default_rng(0))
+    assert len(ops) == 4
+    assert d.ff(d.state_of(apply_plan(w, [op.action() for op in ops])), d.clauses()) == 0
+    unreachable = [[frozenset({("at", "shirt#0", "sink"), ("s", "shirt#0", "dusty", True), ("hold", "book#0")})]]
+    assert d.ff(s, unreachable) == INF
+
+
+def test_the_human_soaks_the_rag_then_cleans_and_places():
+    w = laundry_world()
+    sg = Subgoal("forall", "shirt", "ontop", "bed", "bed", subject_states=(("dusty", False),))
+    d = HumanDomain(w, [sg])
+    assert "rag#0" in d.tracked and "sink" in d.places
+    for seed in range(3):
+        ops = d.plan(d.state_of(w), d.clauses(), np.random.default_rng(seed))
+        acts = [op.action() for op in ops]
+        end = apply_plan(w, acts)  # every action applies to the world (HumanAction checks it)
+        assert sg.satisfied(end)
+        names = [a.name for a in acts]
+        assert "human-toggle-on-location" in names and "human-soak-obj" in names
+        assert names.index("human-soak-obj") < names.index("human-clean-obj-at-location")
+        assert len(acts) <= 14
+    # without a sink to soak the rag in there is no plan
+    dry = world(loc("floor"), loc("table"), loc("bed"), rag("rag#0", "table"), shirt("shirt#0", "table"))
+    dd = HumanDomain(dry, [sg])
+    with pytest.raises(NoPlan):
+        dd.plan(dd.state_of(dry), dd.clauses(), np.random.default_rng(0))
+
+
+def test_state_words_add_what_the_benchmark_adds():
+    w = laundry_world()
+    plain = relevance(w, [Subgoal("forall", "shirt", "ontop", "bed", "bed")], TASKS)
+    clean = relevance(w, [Subgoal("forall", "shirt", "ontop", "bed", "bed", subject_states=(("dusty", False),))],
+                      TASKS)
+    assert "rag#0" not in plain.movable and "rag#0" in clean.movable
+    assert "sink" not in plain.positions and "sink" in clean.positions
+    assert set(plain.positions) == {"bed"}
+
+
+@needs_full_dev
+def test_every_dev_goal_and_subgoal_is_written_as_the_benchmark_writes_it():
+    for p in full_dev_files():
+        d = json.loads(p.read_text())
+        assert subgoal_pddl(read_benchmark_subgoal(d["_subgoal"])) == d["_subgoal"], p.name
+        assert goal_pddl(read_benchmark_goal(d["_goal"])) == d["_goal"], p.name
+
+
+CASES = [("bring_me", 0), ("bring_me", 29), ("move_to", 4), ("move_to", 61), ("change_state", 29),
+         ("change_state", 6), ("change_state", 67)]
+
+
+@pytest.fixture(scope="module")
+def general_episodes():
+    out = []
+    for kind, goal in CASES:
+        gen = Generator.load(None, [goal], kinds=[kind])
+        out.append(generate_episode(gen, 21, 0))
+    return out
+
+
+def test_general_episodes_load_replay_and_follow_the_level_rule(general_episodes, tmp_path):
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.game import GameEnv
+    from symbolic_fiser.generation.run import write
+    from symbolic_fiser.language.speaking import hardness_level
+    for path, raw, (kind, goal) in zip(write(general_episodes, tmp_path), general_episodes, CASES):
+        assert path.name.startswith(f"task-{kind}-{goal}-")
+        ep = load_episode(path)
+        t = ep.truth
+        assert t.kind == kind and t.goal_idx == goal
+        assert [a.to_dict() for a in t.possible_solution[:len(ep.observation.actions)]] == raw["action_list"]
+        assert read_benchmark_subgoal(t.subgoal) in read_benchmark_goal(t.goal)
+        pairs = {k: {tuple(x) for x in raw[k]} for k in ("_useful_objects", "_objects_in_meaning",
+                                                         "_objects_in_utterance", "_objects_in_rsa_meaning")}
+        assert pairs["_objects_in_meaning"] <= pairs["_useful_objects"] & pairs["_objects_in_utterance"]
+        assert raw["level"] == hardness_level(pairs["_useful_objects"], pairs["_objects_in_meaning"],
+                                              pairs["_objects_in_utterance"], pairs["_objects_in_rsa_meaning"])
+        if kind == "change_state":
+            assert raw["utterance"][2] == raw["_meaning"][2] in TASKS.verbs
+        env = GameEnv(path, step_limit=None)
+        env.reset()
+        done, r = False, 0
+        for a in t.demo_actions:
+            _, r, done, _ = env.step(a)
+            if done:
+                break
+        assert done and r > 0, (path.name, t.demo_actions)
+
+
+def test_change_state_on_a_goal_without_states_is_refused():
+    from symbolic_fiser.generation.general import KindNotPossible
+    gen = Generator.load(None, [2], kinds=["change_state"])
+    with pytest.raises(KindNotPossible, match="change_state on goal 2"):
+        generate_episode(gen, 1, 0)
+
+
+def test_goal_all_reaches_the_69_templates():
+    from symbolic_fiser.generation.goals import goal_ids
+    gen = Generator.load(None, None)
+    assert gen.goals == tuple(goal_ids())  # the default stays the 25 v2 goals
+    assert len(gen.goals) == 25
+    full = Generator.load(None, list(range(69)))
+    assert full.goals == tuple(range(69))
