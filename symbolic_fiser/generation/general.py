@@ -87,12 +87,20 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator) -> 
     cur = apply_plan(w0, done)
     if cur.human_holding is not None:
         return None
-    rel = relevance(cur, subgoals, gen.tasks)
-    scorer = HumanDomain(cur, subgoals, extra=rel.names)
+    # the scorer tracks what the robot's scored operators can change: for a hand-over, the object the human then
+    # holds (and must set down); the other kinds act on objects the goal involves or on nothing it reads
+    extra = relevance(cur, subgoals, gen.tasks).movable if kind.argument == "none" else ()
+    scorer = HumanDomain(cur, subgoals, extra=extra)
     clauses = scorer.clauses()
+    used = scorer.used_facts(clauses)
+    now = scorer.state_of(cur)
+    h_now = scorer.ff(now, clauses)
 
     def cost(w: World) -> int:
-        return scorer.ff(scorer.state_of(w), clauses)
+        s = scorer.state_of(w)
+        if not (s ^ now) & used:  # nothing FF reads has changed
+            return h_now
+        return scorer.ff(s, clauses)
 
     use = pair_usefulness(kind, cur, subgoals, cut.left, gen.tasks, cost=cost)
     if not use.useful:

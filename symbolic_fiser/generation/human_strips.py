@@ -510,6 +510,17 @@ class HumanDomain:
                     true_at.add((e, lv - 1))
         return len(plan)
 
+    def used_facts(self, clauses) -> frozenset:
+        """The facts FF can read for these clauses: operators' preconditions and the clauses' facts. A state
+        change outside them leaves `ff` as it is."""
+        out = set()
+        for op in self.ops:
+            out |= op.pre
+        for c in clauses:
+            for a in c:
+                out |= a
+        return frozenset(out)
+
     @staticmethod
     def satisfied(state: frozenset, clauses) -> bool:
         return all(any(a <= state for a in c) for c in clauses)
