@@ -136,11 +136,20 @@ def test_general_episodes_load_replay_and_follow_the_level_rule(general_episodes
         assert done and r > 0, (path.name, t.demo_actions)
 
 
-def test_change_state_on_a_goal_without_states_is_refused():
-    from symbolic_fiser.generation.general import KindNotPossible
-    gen = Generator.load(None, [2], kinds=["change_state"])
-    with pytest.raises(KindNotPossible, match="change_state on goal 2"):
-        generate_episode(gen, 1, 0)
+def test_change_state_only_on_goals_with_states_a_robot_verb_sets_on_movables():
+    from symbolic_fiser.generation.kinds import kind_possible
+    from symbolic_fiser.generation.placement import load_placement
+    gen = Generator.load(None, list(range(69)), kinds=["change_state"])
+    possible = [t.id for t in gen.full_domain.templates
+                if kind_possible(TASKS.kind("change_state"), gen.full_domain.patterns[t.id], load_placement(), TASKS)]
+    # the spec's list (section 10): not 34/45 (open: no robot verb), not 49 (cutlery takes no verb), no location
+    # states (9, 13, 18, 47)
+    assert possible == [1, 4, 5, 6, 11, 15, 16, 21, 22, 23, 29, 48, 50, 51, 67, 68]
+    assert [g for _, g in gen.pairs] == possible
+    assert Generator.load(None, [2, 29], kinds=["bring_me", "change_state"]).pairs == (
+        ("bring_me", 2), ("bring_me", 29), ("change_state", 29))
+    with pytest.raises(ValueError, match="can pose change_state"):
+        Generator.load(None, [2], kinds=["change_state"])
 
 
 def test_goal_all_reaches_the_69_templates():

@@ -27,7 +27,8 @@ def register(subparsers) -> None:
                         "(default: bring_me)")
     p.add_argument("--goals", default=None,
                    help="goal template ids to cycle through: 0,4,15 or ranges 30-36, all (every template of the "
-                        "domain), or a goal set of the domain's tasks.json (v2) (default: all)")
+                        "domain: 69), or a goal set of the domain's generation.json (v2, benchmark) "
+                        "(default: the domain's default goal space, v2)")
     p.add_argument("--levels", type=_ints, default=None, help="keep sampling until N episodes of these levels")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (output does not depend on it)")
     p.add_argument("--compare", metavar="DEV", default=None,
@@ -66,7 +67,7 @@ def run(args) -> int:
     try:
         tasks = load_tasks(args.domain)
         kinds = parse_kinds(args.kinds, tasks)
-        goals = parse_goals(args.goals, goal_ids(load_domain(args.domain)), tasks)
+        goals = parse_goals(args.goals, goal_ids(load_domain(args.domain).goal_space("full")), tasks)
     except ValueError as e:
         print(f"generate: {e}", file=sys.stderr)
         return 2
@@ -75,6 +76,16 @@ def run(args) -> int:
         if not args.quiet and sys.stderr.isatty():
             print(f"\rgenerated {k}/{n}", end="", file=sys.stderr, flush=True)
 
+    try:
+        from ..generation.pipeline import Generator
+        gen = Generator.load(args.domain, goals, kinds=kinds)
+    except (ValueError, RuntimeError) as e:
+        print(f"generate: {e}", file=sys.stderr)
+        return 1
+    if gen.impossible and not args.quiet:
+        left = ", ".join(f"{k} {g}" for k, g in gen.impossible)
+        print(f"generate: leaving out pairs the benchmark cannot pose (change_state needs a state a robot verb sets "
+              f"on a movable object): {left}", file=sys.stderr)
     t0 = time.perf_counter()
     try:
         written, skipped = generate_to(args.domain, args.n, args.seed, args.out, goals, args.levels, args.jobs,

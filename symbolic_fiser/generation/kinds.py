@@ -193,3 +193,55 @@ def parse_kinds(spec: str | None, tasks: Tasks) -> tuple[str, ...]:
     for n in names:
         tasks.kind(n)  # raises with the known names
     return tuple(dict.fromkeys(names))
+
+
+def _term_types(term, placement) -> list[str] | None:
+    """The object types a template term can stand for (None: a location, or not known here)."""
+    from ..logic.formula import Cat, Loc, ObjConst, ObjSlot, Slot, SlotObj
+    if term is None or isinstance(term, Loc):
+        return None
+    if isinstance(term, (ObjSlot, ObjConst)):
+        return [term.type]
+    slot = term.slot if isinstance(term, SlotObj) else term
+    if isinstance(slot, Slot):
+        cls = placement.class_of_subclass(slot.subclass)
+        return placement.subclass_types(cls, slot.subclass) if cls is not None else None
+    if isinstance(slot, Cat):
+        if slot.level == "type":
+            return [slot.name]
+        if slot.level == "subclass":
+            cls = placement.class_of_subclass(slot.name)
+            return placement.subclass_types(cls, slot.name) if cls is not None else None
+    return None
+
+
+def kind_possible(kind: Kind, patterns, placement, tasks: Tasks) -> bool:
+    """Can the benchmark ever pose this kind on a template with these sub-goal patterns? change_state needs a
+    state a robot verb sets (verbs' ``sets``) asked of a movable subject or target whose types can take that verb
+    (their abilities); otherwise no state operator is ever useful and the benchmark's generator loops forever.
+    The other kinds: always. A term whose types are not known here counts as possible."""
+    if kind.argument != "verb":
+        return True
+    settable = {lit: [v for v in tasks.verbs.values() if lit in v.sets] for v0 in tasks.verbs.values()
+                for lit in v0.sets}
+    for p in patterns:
+        for lits, term in ((p.subject_states, p.subject), (p.target_states, p.target)):
+            for lit in lits:
+                verbs = settable.get(lit, [])
+                if not verbs:
+                    continue
+                types = _term_types(term, placement)
+                if types is None:
+                    if term is not None and not _is_location(term):
+                        return True
+                    continue
+                for t in types:
+                    info = placement.types.get(t)
+                    if info is not None and any(any(a in info.abilities for a in v.abilities) for v in verbs):
+                        return True
+    return False
+
+
+def _is_location(term) -> bool:
+    from ..logic.formula import Loc
+    return isinstance(term, Loc)

@@ -27,7 +27,7 @@ from .cutoff import cut_off
 from .general import attempt_general
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
-from .kinds import DEFAULT_KINDS, Kind, Tasks, load_tasks
+from .kinds import DEFAULT_KINDS, Kind, Tasks, kind_possible, load_tasks
 from .operators import arguments, pair_usefulness
 from .relaxed import location_order
 from .placement import Placement, load_placement
@@ -53,6 +53,7 @@ class Generator:
     tasks: Tasks | None = None
     full_domain: Domain | None = None  # every template (the goals outside v2 are filled from it)
     v2_goals: frozenset = frozenset()  # the goals the v2 path serves (bring_me, move_to)
+    impossible: tuple = ()  # (kind, goal) pairs of kinds × goals the benchmark can never pose: left out
 
     @staticmethod
     def load(domain_dir: str | Path | None = None, goals=None, quirks: bool = True,
@@ -62,12 +63,15 @@ class Generator:
         if quirks and order_key is None:
             return gen
         return Generator(gen.placement, gen.domain, gen.goals, quirks=quirks, order_key=order_key,
-                         kinds=gen.kinds, tasks=gen.tasks, full_domain=gen.full_domain, v2_goals=gen.v2_goals)
+                         kinds=gen.kinds, tasks=gen.tasks, full_domain=gen.full_domain, v2_goals=gen.v2_goals,
+                         impossible=gen.impossible)
 
     @property
     def pairs(self) -> tuple[tuple[str, int], ...]:
-        """The (kind, goal) pairs a run cycles through: every goal of the first kind, then of the next."""
-        return tuple((k, g) for k in self.kinds for g in self.goals)
+        """The (kind, goal) pairs a run cycles through: every goal of the first kind, then of the next (without
+        the `impossible` ones)."""
+        skip = set(self.impossible)
+        return tuple((k, g) for k in self.kinds for g in self.goals if (k, g) not in skip)
 
     def slot(self, index: int) -> tuple[int, int]:
         """(goal id, task index) of episode `index`: (kind, goal) pairs cycle, as in the benchmark's own
@@ -100,8 +104,17 @@ def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[st
         unknown = [g for g in goals if g not in known]
         if unknown:
             raise ValueError(f"unknown goal ids {unknown}; known: {', '.join(map(str, known))}")
-    return Generator(placement, domain, goals or default, kinds=kinds, tasks=tasks, full_domain=full,
-                     v2_goals=frozenset(default))
+    goals = goals or default
+    impossible = tuple((k, g) for k in kinds for g in goals
+                       if not kind_possible(tasks.kind(k), full.patterns[g], placement, tasks))
+    if len(impossible) == len(kinds) * len(goals):
+        raise ValueError(f"no goal of {', '.join(map(str, goals))} can pose {', '.join(kinds)} (change_state needs "
+                         "a state a robot verb sets on a movable object: goals "
+                         + ", ".join(str(t.id) for t in full.templates
+                                     if kind_possible(tasks.kind("change_state"), full.patterns[t.id], placement,
+                                                      tasks)) + ")")
+    return Generator(placement, domain, goals, kinds=kinds, tasks=tasks, full_domain=full,
+                     v2_goals=frozenset(default), impossible=impossible)
 
 
 def episode_rng(seed: int, index: int) -> np.random.Generator:
