@@ -61,3 +61,21 @@ def test_the_test_rejects_another_kinds_episodes(reference):
         e["_meaning"] = ["move_to", e["_meaning"][1], None]
     tests, _ = kind_fidelity(other, reference, "move_to", n_perm=500)
     assert min(t.p for t in tests) < 0.05
+
+
+# The goals outside v2 (the STRIPS human): a fast subset of goals here; benchmarks/generator_fidelity.py runs every
+# goal the reference has (docs/generator.md has its figures).
+FAST = {"bring_me": ([4, 6, 15, 17, 19, 20, 29, 34, 48, 49, 61], 4), "change_state": ([6, 15, 16, 29, 48], 6)}
+
+
+@needs_full_dev
+@pytest.mark.parametrize("kind", sorted(FAST))
+def test_goals_outside_v2_match_the_benchmarks_episodes(kind, reference):
+    goals, per = FAST[kind]
+    eps = []
+    for g in goals:
+        eps += generate(None, per, SEED, goals=[g], kinds=[kind])
+    tests, info = kind_fidelity(eps, reference, kind, n_perm=500)
+    assert info["n_reference"] >= 8 and len(info["goals"]) >= 5
+    for t in tests:
+        assert t.p > 0.05, (kind, t.name, t.generated, t.reference, t.p)

@@ -1,0 +1,49 @@
+"""Fidelity of the project's generator per instruction kind against the benchmark's own episodes of every kind
+(../shared/data/hmt-full-dev, spec section 10): for each kind, PER episodes on every goal the reference has for
+that kind, then goal-stratified permutation tests of the level mix and of mean log(1 + |A(g)|), |A(m)|, |A(u)|
+(generation/fidelity.py kind_fidelity).
+
+    python3 benchmarks/generator_fidelity.py [--kinds bring_me,move_to,change_state] [--per 8] [--seed 31]
+                                             [--reference ../shared/data/hmt-full-dev]
+
+Slow (minutes: the goals outside v2 plan the human with STRIPS and FF); tests/test_generation_fidelity_kinds.py
+runs a fast subset.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from symbolic_fiser.generation.fidelity import kind_fidelity, kind_table, load_folder  # noqa: E402
+from symbolic_fiser.generation.run import generate  # noqa: E402
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--kinds", default="bring_me,move_to,change_state")
+    ap.add_argument("--per", type=int, default=8, help="episodes per goal")
+    ap.add_argument("--seed", type=int, default=31)
+    ap.add_argument("--reference", default=str(ROOT.parent / "shared" / "data" / "hmt-full-dev"))
+    ap.add_argument("--perms", type=int, default=1000)
+    args = ap.parse_args(argv)
+    ref = load_folder(args.reference)
+    for kind in args.kinds.split(","):
+        goals = sorted({e["goal_idx"] for e in ref if e["_meaning"][0] == kind})
+        t = time.perf_counter()
+        gen = []
+        for g in goals:
+            gen += generate(None, args.per, args.seed, goals=[g], kinds=[kind])
+        dt = time.perf_counter() - t
+        print(f"{kind}: {len(gen)} episodes on {len(goals)} goals in {dt:.0f} s ({dt / max(len(gen), 1):.2f} s each)")
+        tests, info = kind_fidelity(gen, ref, kind, n_perm=args.perms)
+        print(kind_table(tests, info))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
