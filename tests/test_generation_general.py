@@ -159,3 +159,19 @@ def test_goal_all_reaches_the_69_templates():
     assert len(gen.goals) == 25
     full = Generator.load(None, list(range(69)))
     assert full.goals == tuple(range(69))
+
+
+def test_general_output_does_not_depend_on_the_hash_seed_or_jobs(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    outs = []
+    for hs, jobs in (("1", "1"), ("4242", "2")):
+        out = tmp_path / f"h{hs}"
+        env = dict(os.environ, PYTHONHASHSEED=hs)
+        subprocess.run([sys.executable, "-m", "symbolic_fiser", "generate", "domains/handmethat", "--n", "4",
+                        "--seed", "4", "--kinds", "bring_me,change_state", "--goals", "4,29", "--out", str(out),
+                        "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
+        outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
+    assert outs[0] == outs[1] and len(outs[0]) == 4
