@@ -175,3 +175,23 @@ def test_general_output_does_not_depend_on_the_hash_seed_or_jobs(tmp_path):
                         "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
         outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
     assert outs[0] == outs[1] and len(outs[0]) == 4
+
+
+def test_an_index_without_episode_is_left_out_and_the_run_goes_on(monkeypatch, tmp_path):
+    import symbolic_fiser.generation.run as run
+    from symbolic_fiser.generation.pipeline import NoEpisode
+    real = run.generate_episode
+
+    def flaky(gen, seed, index, *a, **k):
+        if index % 3 == 1:
+            raise NoEpisode(f"no episode for {index}", "bring_me", gen.slot(index)[0], index)
+        return real(gen, seed, index, *a, **k)
+
+    monkeypatch.setattr(run, "generate_episode", flaky)
+    failures: list = []
+    eps = run.generate(None, 4, 5, goals=[30, 54], failures=failures)
+    assert len(eps) == 4 and [f.index for f in failures] == [1, 4]
+    # the kept episodes are those of the indices that gave one, unchanged
+    monkeypatch.setattr(run, "generate_episode", real)
+    every = run.generate(None, 6, 5, goals=[30, 54])
+    assert [run.dumps(e) for e in eps] == [run.dumps(every[i]) for i in (0, 2, 3, 5)]

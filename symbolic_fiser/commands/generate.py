@@ -87,14 +87,22 @@ def run(args) -> int:
         print(f"generate: leaving out pairs the benchmark cannot pose (change_state needs a state a robot verb sets "
               f"on a movable object): {left}", file=sys.stderr)
     t0 = time.perf_counter()
+    failures: list = []
     try:
         written, skipped = generate_to(args.domain, args.n, args.seed, args.out, goals, args.levels, args.jobs,
                                        progress, quirks=not args.plain_heuristic, order_key=args.fixed_order,
-                                       resume=args.resume, kinds=kinds)
+                                       resume=args.resume, kinds=kinds, failures=failures)
     except (ValueError, RuntimeError) as e:
         print(f"\ngenerate: {e}", file=sys.stderr)
         return 1
     dt = time.perf_counter() - t0
+    if failures:
+        if sys.stderr.isatty() and not args.quiet:
+            print(file=sys.stderr)
+        from collections import Counter
+        per = Counter((e.kind, e.goal) for e in failures)
+        left = ", ".join(f"{k} {g} ({c}x)" for (k, g), c in sorted(per.items()))
+        print(f"generate: {len(failures)} indices gave no episode and were left out: {left}", file=sys.stderr)
     if not args.quiet:
         if sys.stderr.isatty():
             print(file=sys.stderr)

@@ -22,6 +22,7 @@ from .speech import speak_kind
 from .text import expert_demo, expert_demo_move, kind_sentence, task_description
 
 MAX_EXPANSIONS = 3000  # per sub-goal search: a scene whose plan needs more is resampled
+EPISODE_BUDGET = 60000  # search expansions per episode over all its tries (tens of seconds at most)
 
 
 class KindNotPossible(ValueError):
@@ -37,25 +38,25 @@ def _state_on_movables(world: World, subgoals) -> bool:
     return False
 
 
-def _plan(domain: HumanDomain, world: World, subgoals, rng) -> HumanPlan:
+def _plan(domain: HumanDomain, world: World, subgoals, rng, budget=None) -> HumanPlan:
     order = [subgoals[i] for i in rng.permutation(len(subgoals))]
     plans = []
     for sg in order:
-        ops = domain.plan(domain.state_of(world), domain.clauses([sg]), rng, MAX_EXPANSIONS)
+        ops = domain.plan(domain.state_of(world), domain.clauses([sg]), rng, MAX_EXPANSIONS, budget)
         acts = tuple(op.action() for op in ops)
         world = apply_plan(world, acts)
         plans.append(acts)
     return HumanPlan(tuple(order), tuple(plans))
 
 
-def _choose_subgoal(domain: HumanDomain, after: World, plan: HumanPlan, done_per_sub, rng) -> int:
+def _choose_subgoal(domain: HumanDomain, after: World, plan: HumanPlan, done_per_sub, rng, budget=None) -> int:
     """The sub-goal whose remaining plan the robot's operator shortens most (-1 if none), each re-planned from
     the world after the operator (trajectory_generator.get_subgoal)."""
     best, gain = -1, 0
     for k, sg in enumerate(plan.order):
         left = len(plan.sub_plans[k]) - done_per_sub[k]
         try:
-            new = len(domain.plan(domain.state_of(after), domain.clauses([sg]), rng, MAX_EXPANSIONS))
+            new = len(domain.plan(domain.state_of(after), domain.clauses([sg]), rng, MAX_EXPANSIONS, budget))
         except NoPlan:
             continue
         if left - new > gain:
@@ -63,7 +64,9 @@ def _choose_subgoal(domain: HumanDomain, after: World, plan: HumanPlan, done_per
     return best
 
 
-def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator) -> dict | None:
+def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, budget=None) -> dict | None:
+    """One try; None when this scene does not give an episode. `budget` (a `human_strips.Budget`): the
+    episode's search expansions over all its tries; BudgetSpent when it runs out."""
     w0 = sample_scene(gen.placement, rng)
     try:
         goal = fill_goal(goal_id, w0, rng, gen.full_domain)
@@ -75,7 +78,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator) -> 
                               "robot state operator is ever useful (the benchmark's generator loops here)")
     human = HumanDomain(w0, subgoals)
     try:
-        plan = _plan(human, w0, subgoals, rng)
+        plan = _plan(human, w0, subgoals, rng, budget)
     except NoPlan:
         return None
     if len(plan) == 0:
@@ -112,7 +115,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator) -> 
     op = use.ops.get(spoken.meant[0])
     if op is None:
         return None
-    k = _choose_subgoal(human, op.after, plan, cut.subgoal_done, rng)
+    k = _choose_subgoal(human, op.after, plan, cut.subgoal_done, rng, budget)
     if k < 0:
         return None
     if kind.argument == "none":

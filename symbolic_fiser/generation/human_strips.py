@@ -45,6 +45,22 @@ class NoPlan(RuntimeError):
     """The goal cannot be reached from this world (or the search ran out of expansions)."""
 
 
+class BudgetSpent(RuntimeError):
+    """The episode's whole search budget (`Budget`) is used up: give up the episode, not just the scene."""
+
+
+@dataclass
+class Budget:
+    """Expansions left for one episode's searches, over all its attempts (deterministic, unlike a time limit)."""
+
+    left: int
+
+    def spend(self, n: int = 1):
+        self.left -= n
+        if self.left < 0:
+            raise BudgetSpent("the episode's search budget is spent")
+
+
 @dataclass(frozen=True, slots=True)
 class Op:
     name: str
@@ -534,7 +550,7 @@ class HumanDomain:
                 yield i, (state - op.dele) | op.add
 
     def plan(self, state: frozenset, clauses, rng: np.random.Generator,
-             max_expansions: int = MAX_EXPANSIONS) -> list[Op]:
+             max_expansions: int = MAX_EXPANSIONS, budget: Budget | None = None) -> list[Op]:
         """Weighted A* (f = h_FF + 0.7 g) with deferred evaluation: a state is queued with its parent's h and
         evaluated when it is expanded (FF is the cost of the search: this evaluates one state per expansion,
         not one per successor). Ties by random keys. The human's plan for the clauses; NoPlan if none."""
@@ -564,6 +580,8 @@ class HumanDomain:
             if hv >= INF:
                 continue
             expansions += 1
+            if budget is not None:
+                budget.spend()
             if expansions > max_expansions:
                 break
             for i, child in self.successors(s):

@@ -24,7 +24,8 @@ from ..logic import Domain, load_domain
 from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
-from .general import attempt_general
+from .general import EPISODE_BUDGET, attempt_general
+from .human_strips import Budget, BudgetSpent
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
 from .kinds import DEFAULT_KINDS, Kind, Tasks, kind_possible, load_tasks
@@ -38,6 +39,15 @@ from .useful import handed_over, relevant_objects, usefulness
 
 QUEST = "bring_me"  # the default kind
 MAX_ATTEMPTS = 1000
+
+
+class NoEpisode(RuntimeError):
+    """No episode for this index: every try failed, or the episode's search budget ran out. A run leaves the
+    index out and goes on (run.py)."""
+
+    def __init__(self, message: str, kind: str, goal: int, index: int):
+        super().__init__(message)
+        self.kind, self.goal, self.index = kind, goal, index
 
 
 @dataclass(frozen=True)
@@ -302,12 +312,18 @@ def generate_episode(gen: Generator, seed: int, index: int, max_attempts: int = 
         def one():
             return attempt(gen, goal_id, rng) if not kind.has_argument else attempt_kind(gen, kind, goal_id, rng)
     else:
+        budget = Budget(EPISODE_BUDGET)
+
         def one():
-            return attempt_general(gen, kind, goal_id, rng)
-    for _ in range(max_attempts):
-        ep = one()
-        if ep is not None:
-            ep["task_idx"] = task_idx
-            return ep
-    raise RuntimeError(f"{kind_name} on goal {goal_id}: no episode after {max_attempts} attempts "
-                       f"(seed {seed}, index {index})")
+            return attempt_general(gen, kind, goal_id, rng, budget)
+    try:
+        for _ in range(max_attempts):
+            ep = one()
+            if ep is not None:
+                ep["task_idx"] = task_idx
+                return ep
+    except BudgetSpent:
+        raise NoEpisode(f"{kind_name} on goal {goal_id}: no episode within the search budget of "
+                        f"{EPISODE_BUDGET} expansions (seed {seed}, index {index})", kind_name, goal_id, index) from None
+    raise NoEpisode(f"{kind_name} on goal {goal_id}: no episode after {max_attempts} attempts "
+                    f"(seed {seed}, index {index})", kind_name, goal_id, index)

@@ -2,7 +2,8 @@
 
 Episode `index` depends only on ``(seed, index)`` (see pipeline.py). With a level filter the run walks the
 indices in order and keeps the first `n` episodes of those levels, so the kept set does not depend on how the
-indices were spread over processes either.
+indices were spread over processes either. An index that gives no episode (`pipeline.NoEpisode`: a goal whose
+tries all fail or whose search budget runs out) is left out and the walk goes on to the next ones.
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Iterator
 
 from .kinds import DEFAULT_KINDS
-from .pipeline import Generator, file_name, generate_episode
+from .pipeline import Generator, NoEpisode, file_name, generate_episode
 
 _WORKER: dict = {}
 
@@ -23,8 +24,11 @@ def _init(domain_dir, goals, seed, quirks=True, order_key=None, kinds=None):
     _WORKER["seed"] = seed
 
 
-def _one(index: int) -> tuple[int, dict]:
-    return index, generate_episode(_WORKER["gen"], _WORKER["seed"], index)
+def _one(index: int) -> tuple[int, dict | NoEpisode]:
+    try:
+        return index, generate_episode(_WORKER["gen"], _WORKER["seed"], index)
+    except NoEpisode as e:  # left out; the run goes on (returned, not raised: it crosses process boundaries)
+        return index, e
 
 
 def dumps(episode: dict) -> str:
@@ -34,13 +38,13 @@ def dumps(episode: dict) -> str:
 
 def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool, order_key,
           max_index: int | None, have: Callable[[int], bool] | None,
-          kinds=None) -> Iterator[tuple[int, dict | None]]:
+          kinds=None, failures: list | None = None) -> Iterator[tuple[int, dict | None]]:
     """(index, episode) for the first `n` kept episodes in index order; ``(index, None)`` for an index that
     `have` says is already kept (on disk: `generate_to` with resume), which is not generated again."""
     goals = tuple(goals) if goals else None
     levels = set(levels) if levels else None
     domain = str(domain_dir) if domain_dir is not None else None
-    limit = max_index if max_index is not None else (n if levels is None else 200 * n + 1000)
+    limit = max_index if max_index is not None else 200 * n + 1000
     kept = 0
     jobs = max(1, int(jobs))
     batch = n if levels is None else max(16, 8 * jobs)
@@ -61,6 +65,10 @@ def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool,
                 if kept >= n:
                     break
                 ep = None if have is not None and have(i) else next(results)[1]
+                if isinstance(ep, NoEpisode):  # no episode for this index: left out, the walk goes on
+                    if failures is not None:
+                        failures.append(ep)
+                    continue
                 if ep is None:  # already on disk, and kept when it was written
                     kept += 1
                     yield i, None
@@ -72,21 +80,23 @@ def _walk(domain_dir, n: int, seed: int, goals, levels, jobs: int, quirks: bool,
             pool.close()
             pool.join()
     if kept < n:
-        raise RuntimeError(f"only {kept} of {n} episodes of levels {sorted(levels or [])} "
-                           f"in the first {limit} indices")
+        what = f" of levels {sorted(levels)}" if levels else ""
+        raise RuntimeError(f"only {kept} of {n} episodes{what} in the first {limit} indices")
 
 
 def generate(domain_dir, n: int, seed: int, goals: Iterable[int] | None = None,
              levels: Iterable[int] | None = None, jobs: int = 1,
              progress: Callable[[int, int], None] | None = None, max_index: int | None = None,
-             quirks: bool = True, order_key: int | None = None, kinds: Iterable[str] | None = None) -> list[dict]:
+             quirks: bool = True, order_key: int | None = None, kinds: Iterable[str] | None = None,
+             failures: list | None = None) -> list[dict]:
     """`n` episodes (of the given levels, if any), in index order. `quirks=False`: the plain relaxed cost instead
     of the benchmark's heuristic quirks (relaxed.py). `order_key`: the quirks' location order fixed for the whole
     run (as in one process of the benchmark's generator) instead of drawn per episode. `kinds`: the instruction
     kinds (default bring_me); the run cycles through every (kind, goal) pair."""
     kinds = tuple(kinds) if kinds else None
     kept: list[dict] = []
-    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, max_index, None, kinds):
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, max_index, None, kinds,
+                       failures):
         kept.append(ep)
         if progress:
             progress(len(kept), n)
@@ -100,7 +110,7 @@ def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: It
                 levels: Iterable[int] | None = None, jobs: int = 1,
                 progress: Callable[[int, int], None] | None = None, quirks: bool = True,
                 order_key: int | None = None, resume: bool = False,
-                kinds: Iterable[str] | None = None) -> tuple[int, int]:
+                kinds: Iterable[str] | None = None, failures: list | None = None) -> tuple[int, int]:
     """Generate into folder `out`, each episode written as it is made (to a temporary name, then renamed: a
     killed run leaves only whole files). Files are named by the episode's goal and task index (and level), and
     episode `index` depends only on ``(seed, index)``; so with `resume`, an index whose file is already there is
@@ -133,7 +143,7 @@ def generate_to(domain_dir, n: int, seed: int, out: str | os.PathLike, goals: It
             p.unlink()
     have = (lambda i: gen.kind_slot(i) in on_disk) if resume else None
     written = skipped = 0
-    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, None, have, kinds):
+    for _, ep in _walk(domain_dir, n, seed, goals, levels, jobs, quirks, order_key, None, have, kinds, failures):
         if ep is None:
             skipped += 1
         else:
