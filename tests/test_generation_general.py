@@ -195,3 +195,34 @@ def test_an_index_without_episode_is_left_out_and_the_run_goes_on(monkeypatch, t
     monkeypatch.setattr(run, "generate_episode", real)
     every = run.generate(None, 6, 5, goals=[30, 54])
     assert [run.dumps(e) for e in eps] == [run.dumps(every[i]) for i in (0, 2, 3, 5)]
+
+
+def _appliance(name, rel, *abil, **st):
+    return Obj(name, "LOCATION", rel, name, (f"has-{rel}", *abil), None, None, dict(st))
+
+
+def test_the_human_heats_in_a_switched_on_microwave_and_cools_in_the_refrigerator():
+    fish = Obj("fish#0", "FOOD", "protein", "fish", ("cookable", "freezable"), "ontop", "table",
+               {"cooked": False, "frozen": False})
+    w = world(loc("floor"), loc("table"),
+              _appliance("microwave", "inside", "openable", "toggleable", open=False, toggled=False),
+              _appliance("refrigerator", "inside", "openable", "toggleable", open=False, toggled=True), fish)
+    for states, verb in (((("cooked", True),), "human-heat-obj"), ((("frozen", True),), "human-cool-obj")):
+        sg = Subgoal("the", "fish", None, None, None, subject="fish#0", subject_states=states)
+        d = HumanDomain(w, [sg])
+        acts = [op.action() for op in d.plan(d.state_of(w), d.clauses(), np.random.default_rng(1))]
+        end = apply_plan(w, acts)
+        assert sg.satisfied(end), [a.name for a in acts]
+        names = [a.name for a in acts]
+        assert verb in names
+        if verb == "human-heat-obj":  # the microwave is opened, switched on; heating switches it off
+            assert "human-toggle-on-location" in names and not end["microwave"].states["toggled"]
+        else:  # the refrigerator is on already
+            assert "human-toggle-on-location" not in names
+    # a toggled movable: switched on where it rests
+    lamp = Obj("lamp#0", "TOOL", "illumination_tool", "lamp", ("toggleable",), "ontop", "table", {"toggled": False})
+    w2 = world(loc("floor"), loc("table"), lamp)
+    sg = Subgoal("forall", "lamp", "ontop", "table", "table", subject_states=(("toggled", True),))
+    d = HumanDomain(w2, [sg])
+    acts = [op.action() for op in d.plan(d.state_of(w2), d.clauses(), np.random.default_rng(0))]
+    assert [a.name for a in acts] == ["human-move", "human-toggle-on-movable-at-location"]
