@@ -11,7 +11,7 @@ from symbolic_fiser.generation.operators import (PairUsefulness, pair_usefulness
                                                  robot_ops)
 from symbolic_fiser.generation.run import dumps, generate, generate_to
 from symbolic_fiser.generation.speech import kind_prior, kind_rsa, speak_kind
-from symbolic_fiser.generation.text import expert_demo_move, kind_sentence
+from symbolic_fiser.generation.text import kind_sentence
 from symbolic_fiser.language import Utterance, literal_objects
 from symbolic_fiser.language.speaking import hardness_level
 from symbolic_fiser.logic import read_benchmark_goal
@@ -187,16 +187,17 @@ def test_sentences_per_kind():
         kind_sentence("bring_me", that, None, w, _Fixed(0), PARTICLES)
 
 
-def test_move_to_expert_opens_once_and_puts_in_or_on():
+def test_the_expert_of_a_kind_is_the_benchmarks_recipe_else_the_planner():
+    from symbolic_fiser.generation.general import kind_expert
     w = books_world()
-    assert expert_demo_move(w, "book#2", "box#0") == [
+    move_to = TASKS.kind("move_to")
+    assert kind_expert(w, move_to, "book#2", "box#0") == [
         "move to cabinet", "open cabinet", "pick up book 2", "move to table", "open box 0", "put book 2 into box 0"]
-    assert expert_demo_move(w, "book#0", "shelf") == ["move to bed", "pick up book 0", "move to shelf",
-                                                      "put book 0 onto shelf"]
-    w2 = w.with_object(w["book#0"].placed("inside", "box#0"))
-    # the box is opened to take the book out; it is not opened again to put the book back in
-    assert expert_demo_move(w2, "book#0", "box#0") == ["move to table", "open box 0", "pick up book 0 from box 0",
-                                                       "move to table", "put book 0 into box 0"]
+    assert kind_expert(w, move_to, "book#0", "shelf") == ["move to bed", "pick up book 0", "move to shelf",
+                                                          "put book 0 onto shelf"]
+    # slicing needs a knife: the scene has none, so neither the recipe nor the planner has a demo
+    apple = Obj("apple#0", "FOOD", "fruit", "apple", ("sliceable",), "ontop", "table", {"sliced": False})
+    assert kind_expert(w.with_object(apple), TASKS.kind("change_state"), "apple#0", "slice") is None
 
 
 # -- move_to episodes end to end ----------------------------------------------------------------------------------

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..language import surface_text
+from ..planning.expert import expert_demo as benchmark_expert
 from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
@@ -19,7 +20,7 @@ from .kinds import Kind
 from .operators import arguments, pair_usefulness, relevance
 from .scene import sample_scene
 from .speech import speak_kind
-from .text import expert_demo, expert_demo_move, kind_sentence, task_description
+from .text import kind_sentence, task_description
 
 MAX_EXPANSIONS = 3000  # per sub-goal search: a scene whose plan needs more is resampled
 EPISODE_BUDGET = 60000  # search expansions per episode over all its tries (tens of seconds at most)
@@ -62,6 +63,17 @@ def _choose_subgoal(domain: HumanDomain, after: World, plan: HumanPlan, done_per
         if left - new > gain:
             best, gain = k, left - new
     return best
+
+
+def kind_expert(world: World, kind: Kind, target: str, argument) -> list[str] | None:
+    """The robot's expert demonstration for one meant pair: the benchmark's recipe (planning.expert, its places
+    and tools as data), or, where the recipe does not apply (a tool or place the scene lacks), the robot
+    planner's shortest plan (planning.tasks.expert_plan); None if neither has one."""
+    demo = benchmark_expert(world, kind.name, target, argument)
+    if demo is not None:
+        return list(demo)
+    p = expert_plan(world, kind.name, target, argument)
+    return list(p.actions) if p is not None else None
 
 
 def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, budget=None) -> dict | None:
@@ -124,15 +136,9 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
         particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
         sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
     target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
-    if kind.argument == "none":
-        demo = expert_demo(cur, target)
-    elif kind.argument == "destination":
-        demo = expert_demo_move(cur, target, arg)
-    else:
-        p = expert_plan(cur, kind.name, target, arg)
-        if p is None:
-            return None
-        demo = list(p.actions)
+    demo = kind_expert(cur, kind, target, arg)
+    if demo is None:
+        return None
 
     def pairs(ps):
         return [[n, a] for n, a in ps]

@@ -21,10 +21,9 @@ import numpy as np
 from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior, sample_meaning, speaker, surface_text
 from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
-from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
-from .general import EPISODE_BUDGET, attempt_general
+from .general import EPISODE_BUDGET, attempt_general, kind_expert
 from .human_strips import Budget, BudgetSpent
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
@@ -34,7 +33,7 @@ from .relaxed import location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
 from .speech import speak_kind
-from .text import expert_demo, expert_demo_move, kind_sentence, task_description
+from .text import expert_demo, kind_sentence, task_description
 from .useful import handed_over, relevant_objects, usefulness
 
 QUEST = "bring_me"  # the default kind
@@ -215,13 +214,9 @@ def attempt_kind(gen: Generator, kind: Kind, goal_id: int, rng: np.random.Genera
     particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
     sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
     target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
-    if kind.argument == "destination":
-        demo = expert_demo_move(cur, target, arg)
-    else:  # the benchmark's change_state expert names tools and appliances that may not be there: plan it
-        plan_ = expert_plan(cur, kind.name, target, arg)
-        if plan_ is None:
-            return None
-        demo = list(plan_.actions)
+    demo = kind_expert(cur, kind, target, arg)
+    if demo is None:
+        return None
     pairs = lambda ps: [[n, a] for n, a in ps]  # noqa: E731
     return {
         "goal_idx": goal_id,

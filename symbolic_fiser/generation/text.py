@@ -60,8 +60,8 @@ def expert_demo(world: World, target: str) -> list[str]:
     return out
 
 
-# -- the sentence and the expert of move_to and change_state (text_interface/text_utils.py print_utterance,
-#    expert_demonstration.py) ---------------------------------------------------------------------------------
+# -- the sentence of move_to and change_state (text_interface/text_utils.py print_utterance); their expert is
+#    planning.expert's recipe (generation.general.kind_expert) ----------------------------------------------------
 MOVE_VERBS = ("move ", "put ")
 LONG_OBJECT = 20  # a change_state object text this long or longer puts the particle right after the verb
 
@@ -89,57 +89,3 @@ def kind_sentence(kind: str, utterance, said_argument, world: World, rng, partic
     else:
         raise ValueError(f"kind_sentence: {kind!r} (bring_me: language.surface_text)")
     return text.capitalize()
-
-
-class _Expert:
-    """The benchmark's expert steps, tracking what it has opened so that nothing is opened twice."""
-
-    def __init__(self, world: World):
-        self.world = world
-        self.opened: set[str] = set()
-        self.out: list[str] = []
-
-    def _open(self, name: str, label: str):
-        o = self.world[name]
-        if o.openable and not o.is_open and name not in self.opened:
-            self.out.append(f"open {label}")
-            self.opened.add(name)
-
-    def fetch(self, target: str):
-        """find_and_pick_up_obj: go where `target` rests, open what is closed, pick it up."""
-        w, name = self.world, self.world.display_name
-        pos = w[w[target].container]
-        if pos.is_location:
-            self.out.append(f"move to {pos.name}")
-            self._open(pos.name, pos.name)
-            self.out.append(f"pick up {name(target)}")
-        else:
-            loc = w[pos.container]
-            self.out.append(f"move to {loc.name}")
-            self._open(loc.name, loc.name)
-            self._open(pos.name, name(pos.name))
-            self.out.append(f"pick up {name(target)} from {name(pos.name)}")
-
-    def place(self, target: str, dest: str):
-        """move_to_pos: go to the destination's location, open it (and the destination), put the target in/on."""
-        w, name = self.world, self.world.display_name
-        d = w[dest]
-        prep = "into" if d.child_relation == "inside" else "onto"
-        if d.is_location:
-            self.out.append(f"move to {dest}")
-            self._open(dest, dest)
-            self.out.append(f"put {name(target)} {prep} {dest}")
-        else:
-            loc = d.container
-            self.out.append(f"move to {loc}")
-            self._open(loc, loc)
-            self._open(dest, name(dest))
-            self.out.append(f"put {name(target)} {prep} {name(dest)}")
-
-
-def expert_demo_move(world: World, target: str, dest: str) -> list[str]:
-    """The benchmark's expert for move_to: fetch the target, take it to the destination, put it in or on."""
-    e = _Expert(world)
-    e.fetch(target)
-    e.place(target, dest)
-    return e.out
