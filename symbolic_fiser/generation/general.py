@@ -88,7 +88,9 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
     if kind.argument == "verb" and not _state_on_movables(w0, subgoals):
         raise KindNotPossible(f"change_state on goal {goal_id}: the goal has no state on a movable object, so no "
                               "robot state operator is ever useful (the benchmark's generator loops here)")
-    human = HumanDomain(w0, subgoals)
+    names = [o.name for o in w0]
+    rank = {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}  # this episode's operator order
+    human = HumanDomain(w0, subgoals, rank=rank)
     try:
         plan = _plan(human, w0, subgoals, rng, budget)
     except NoPlan:
@@ -105,7 +107,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
     # the scorer tracks what the robot's scored operators can change: for a hand-over, the object the human then
     # holds (and must set down); the other kinds act on objects the goal involves or on nothing it reads
     extra = relevance(cur, subgoals, gen.tasks).movable if kind.argument == "none" else ()
-    scorer = HumanDomain(cur, subgoals, extra=extra)
+    scorer = HumanDomain(cur, subgoals, extra=extra, rank=rank)
     clauses = scorer.clauses()
     used = scorer.used_facts(clauses)
     now = scorer.state_of(cur)

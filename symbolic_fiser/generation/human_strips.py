@@ -85,9 +85,13 @@ def _cleaning_types(obj) -> list[str]:
 class HumanDomain:
     """The grounded human domain of one goal on one world (positions of untracked objects are taken from it)."""
 
-    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=()):
-        """`extra`: more objects to track (e.g. every object the robot's operators may hand over or move)."""
+    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), rank=None):
+        """`extra`: more objects to track (e.g. every object the robot's operators may hand over or move).
+        `rank` (name -> int, optional): the operator order, as the benchmark's grounding order (a set's order in
+        its process): places and the alternatives of "some y" in this order, which decides FF's first achievers
+        and the alternative it takes among those reached first; default: the world's order."""
         self.world = world
+        self.rank = rank
         self.subgoals = tuple(subgoals)
         self.robot = robot or load_robot_domain()
         w = world
@@ -139,7 +143,7 @@ class HumanDomain:
             for o in w:
                 if o.is_location and a.places and o.type in a.places:
                     places.add(o.name)
-        self.places = [o.name for o in w if o.is_location and o.name in places]
+        self.places = self._ordered([o.name for o in w if o.is_location and o.name in places])
         # static receptacles: untracked receptacles holding tracked objects (they stay put; their open state can
         # change)
         self.static_recs = {}
@@ -158,6 +162,11 @@ class HumanDomain:
         for i, op in enumerate(self.ops):
             for f in op.pre:
                 self._pre_of.setdefault(f, []).append(i)
+
+    def _ordered(self, names: list[str]) -> list[str]:
+        if self.rank is None:
+            return list(names)
+        return sorted(names, key=lambda n: self.rank.get(n, len(self.rank)))
 
     # -- facts of a world --------------------------------------------------------------------------------------
     def _state_keys(self, o) -> list[str]:
@@ -368,7 +377,7 @@ class HumanDomain:
                 else:
                     out.extend([[a] if a is not None else [] for a in alts] or ([[]] if sg.quantifier == "the" else []))
                 continue
-            cands = sg.candidate_targets(w)
+            cands = self._ordered(sg.candidate_targets(w))
             if sg.target_each:
                 for x in xs:
                     alts = []
