@@ -39,7 +39,7 @@ def task_recognition(episode, decision, outcome) -> dict[str, float | None]:
         return {}
     right = decision.target in set(truth.meant)
     out: dict[str, float | None] = {"object_accuracy": float(right)}
-    if truth.argument is not None:
+    if getattr(truth, "argument", None) is not None:  # a task with an argument (a truth without one: bring-me)
         pairs = {tuple(p) for p in truth.meant_pairs}
         out["argument_accuracy"] = float((decision.target, getattr(decision, "argument", None)) in pairs)
     causes = dict.fromkeys(FAILURES, 0.0)
