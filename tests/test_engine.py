@@ -12,7 +12,7 @@ from symbolic_fiser.episode import load_episode
 from symbolic_fiser.evaluation.loop import simulate
 from symbolic_fiser.game.env import GameEnv
 
-from conftest import full_dev_files, needs_full_dev
+from conftest import dev_files, full_dev_files, needs_dev, needs_full_dev
 
 
 def _by_kind():
@@ -107,6 +107,14 @@ def test_check_engine_on_a_few_episodes_of_each_kind():
             assert r.goal_step == len(demo), (kind, f.name)
             r = check_engine(f, seed=1, length=30)
             assert r.valid_checked > 0
+
+
+@needs_dev
+def test_check_engine_on_v2_bring_me_episodes():
+    for f in dev_files()[::167]:
+        demo = list(load_episode(f).truth.demo_actions)
+        assert check_engine(f, actions=demo).goal_step == len(demo), f.name
+        check_engine(f, seed=2, length=20)
 
 
 def test_transition_is_pure_and_apply_changes_the_state():

@@ -29,6 +29,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field, replace
 
+from ..engine import START
 from ..world import World
 
 #: Where the robot starts: on the floor, with an empty hand. The spec says "no location", but the benchmark's
@@ -36,7 +37,7 @@ from ..world import World
 #: are standing on the floor", and its ``move to floor`` answers "You move from the floor to the floor." So an
 #: object on the floor can be picked up without moving first. The benchmark's expert still always starts with a
 #: ``move to`` (see `EXPERT_START`).
-ROBOT_START: str | None = "floor"
+ROBOT_START: str | None = START
 #: The expert's demonstrations always begin with ``move to <location>``, also ``move to floor``: they are exactly
 #: the shortest plans from *no* location (checked on every dev episode).
 EXPERT_START: str | None = None

@@ -1,5 +1,6 @@
-"""`symbolic-fiser eval PATH... --agent NAME`: success by level over episode files or folders; with `--game`, each
-episode played as the benchmark's game (`--partial`: partially observable; `--steps N`: the step limit)."""
+"""`symbolic-fiser eval PATH... --agent NAME`: success by level over episode files or folders (and by task kind and
+level when they hold two kinds or more); with `--game`, each episode played as the benchmark's game (`--partial`:
+partially observable; `--steps N`: the step limit)."""
 from __future__ import annotations
 
 import json
@@ -9,7 +10,8 @@ import sys
 def register(subparsers) -> None:
     p = subparsers.add_parser("eval", help="evaluate an agent on episode files/folders",
                               description="Run an agent on episodes and report success by level "
-                                          "(within the demo length, and within 40 steps).")
+                                          "(within the demo length, and within 40 steps), and by task kind and "
+                                          "level when the episodes hold several kinds.")
     p.add_argument("paths", nargs="+", metavar="PATH", help="episode JSON files or folders of them")
     p.add_argument("--agent", help="agent name (see `symbolic-fiser agents`); required without --game, whose "
                                     "default is the game's default agent")
