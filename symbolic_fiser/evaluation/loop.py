@@ -1,8 +1,9 @@
-"""The evaluation loop: episodes → agent → simulator → metrics → per-level summary.
+"""The evaluation loop: episodes → agent → engine → metrics → per-level summary.
 
 Each episode is loaded, given to the agent (the `Observation` only; privileged agents also get the `GroundTruth`),
-and the agent's actions are replayed in the `Simulator`: success within the demo length (the primary metric) and
-within 40 steps. A file that cannot be loaded is recorded in ``failures`` and the run goes on; an agent that
+and the agent's actions are replayed through the engine (`engine.replay`: the game's rules, stopping where the game
+would) against the episode's task (`tasks.task_of`): success is the first step at which the task's goal holds,
+within the demo length (the primary metric) and within 40 steps. A file that cannot be loaded is recorded in ``failures`` and the run goes on; an agent that
 raises is recorded there too and its episode counts as not solved. With ``jobs > 1`` episodes are spread over
 processes; results come back in input order, so the output does not depend on ``jobs``.
 """
@@ -16,10 +17,12 @@ from typing import Callable, Iterable, Sequence
 
 import numpy as np
 
-from ..actions.robot import Rollout, Simulator
+from .. import engine
+from ..engine import Replay
 from ..agents import registry
 from ..agents.registry import Decision
 from ..episode import Episode, EpisodeError, load_episode
+from ..tasks import task_of
 from . import metrics as metrics_mod
 from .progress import Progress
 
@@ -29,14 +32,14 @@ LEVELS = ("1", "2", "3", "4")
 
 @dataclass
 class Outcome:
-    """What the agent's actions did in the simulator."""
+    """What the agent's actions did in the engine."""
 
     demo_length: int
-    steps_run: int  # actions executed (at most STEP_LIMIT)
-    success_step: int | None  # 1-based step at which the human first held an object of A(m)
-    wasted_steps: int  # unreadable or not applicable
+    steps_run: int  # actions executed (at most STEP_LIMIT; the run ends at the goal or at "stop", as the game)
+    success_step: int | None  # 1-based step at which the task's goal first held
+    wasted_steps: int  # unreadable or not applicable (also look, questions and the like)
     handed: list[str]  # what the robot gave the human and the human still holds at the end
-    rollout: Rollout = field(repr=False, default_factory=Rollout)
+    rollout: Replay | None = field(repr=False, default=None)  # every step (`engine.Step`) and the final state
 
     @property
     def success_at_demo(self) -> bool:
@@ -58,25 +61,30 @@ class EpisodeRecord:
     errors: list[str]
     decision_info: dict = field(default_factory=dict)
     dialogue: dict | None = None  # a game's turns (`game.Dialogue.to_dict`), for `eval --game`
+    kind: str | None = None  # the task's kind (`tasks.Task.kind`), from the ground truth
+    argument: str | None = None  # the agent's `Decision.argument`
 
     def prediction(self) -> dict:
-        """The agent's output for this episode, with the scores eval gave it (`level` and `metrics` come from the
-        ground truth: they are for `compare` and analysis, never an agent's input)."""
-        row = {"episode": self.episode, "actions": self.actions, "target": self.target, "level": self.level,
-               "metrics": self.metrics, "errors": self.errors}
+        """The agent's output for this episode, with the scores eval gave it (`kind`, `level` and `metrics` come
+        from the ground truth: they are for `compare` and analysis, never an agent's input)."""
+        row = {"episode": self.episode, "actions": self.actions, "target": self.target}
+        if self.argument is not None:
+            row["argument"] = self.argument
+        row.update({"kind": self.kind, "level": self.level, "metrics": self.metrics, "errors": self.errors})
         if self.dialogue is not None:
             row["dialogue"] = self.dialogue
         return row
 
 
-def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT) -> Outcome:
-    sim = Simulator()
-    rollout = sim.run(sim.start(episode.observation.world), actions, episode.truth.meant, limit=limit)
-    final = rollout.final
-    return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(rollout.steps),
-                   success_step=rollout.success_step,
-                   wasted_steps=sum(not s.applied for s in rollout.steps),
-                   handed=list(final.human_holds) if final else [], rollout=rollout)
+def simulate(episode: Episode, actions: list[str], limit: int = STEP_LIMIT, rules: engine.Rules | None = None,
+             task=None) -> Outcome:
+    """Replay `actions` through the engine from the episode's start; the outcome of the episode's task."""
+    rules = rules if rules is not None else engine.Rules(episode.observation.world)
+    task = task if task is not None else task_of(episode.truth)
+    run = engine.replay(rules, task, actions, limit=limit)
+    return Outcome(demo_length=len(episode.truth.demo_actions), steps_run=len(run.steps),
+                   success_step=run.success_step, wasted_steps=sum(not s.applied for s in run.steps),
+                   handed=list(run.final.human), rollout=run)
 
 
 def decide(agent, episode: Episode) -> Decision:
@@ -121,7 +129,7 @@ def evaluate_episode(agent, path: str | Path, paraphrase_seed: int | None = None
     errors.extend(metric_errors)
     ms = (time.perf_counter() - t0) * 1000
     return EpisodeRecord(name, episode.truth.level, list(decision.actions), decision.target, values, ms, errors,
-                         decision.info)
+                         decision.info, kind=episode.truth.kind, argument=decision.argument)
 
 
 def collect_paths(paths: Iterable[str | Path]) -> list[Path]:
@@ -200,7 +208,8 @@ def _mean(values: list) -> float | None:
 
 
 def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[str] | None = None) -> dict:
-    """Per-level means of every metric (or of `metrics`, in that order: the game's), timings and failures."""
+    """Per-level means of every metric (or of `metrics`, in that order: the game's), the same per task kind
+    (``kinds.<kind>.levels.<level>``, "all" among the levels), timings and failures."""
     scored = [r for r in records if r.level is not None]
     if metrics is not None:
         keys = list(metrics)
@@ -216,15 +225,53 @@ def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[s
             out[k] = _mean([r.metrics.get(k) for r in rs]) if rs else None
         return out
 
-    levels = {lv: block([r for r in scored if str(r.level) == lv]) for lv in LEVELS}
-    levels["all"] = block(scored)
+    def by_level(rs: list[EpisodeRecord]) -> dict:
+        out = {lv: block([r for r in rs if str(r.level) == lv]) for lv in LEVELS}
+        out["all"] = block(rs)
+        return out
+
+    levels = by_level(scored)
+    kinds = {k: {"n": len(rs), "levels": by_level(rs)}
+             for k, rs in _by_kind(r for r in scored if r.kind is not None).items()}
     timed = [r.ms for r in scored if r.ms is not None]  # records read back from a file have no timing
     ms = np.array(timed) if timed else np.array([0.0])
     failures = [{"episode": r.episode, "error": e} for r in records for e in r.errors]
-    return {"agent": agent_name, "n": len(scored), "levels": levels,
+    return {"agent": agent_name, "n": len(scored), "levels": levels, "kinds": kinds,
             "ms_per_episode": {"median": round(float(np.median(ms)), 3),
                                "p95": round(float(np.percentile(ms, 95)), 3), "timed": len(timed)},
             "failures": failures}
+
+
+def _by_kind(records) -> dict[str, list[EpisodeRecord]]:
+    """Records grouped by task kind, the kinds in the registry's order (`tasks.KINDS`), any other after them."""
+    from ..tasks import KINDS
+    groups: dict[str, list[EpisodeRecord]] = {}
+    for r in records:
+        groups.setdefault(r.kind, []).append(r)
+    order = [k for k in KINDS if k in groups] + sorted(k for k in groups if k not in KINDS)
+    return {k: groups[k] for k in order}
+
+
+#: the columns of the per-kind table: the one-shot evaluation's, and the game's
+KIND_COLUMNS = ("success_at_demo", "success_at_40", "object_accuracy", "argument_accuracy",
+                "success", "score", "steps", "questions")
+
+
+def kinds_table(summary: dict) -> str | None:
+    """Success (and object / argument accuracy; a game's score, steps, questions) per task kind and level, or
+    None when the run had fewer than two kinds (the overall table says it all)."""
+    kinds = summary.get("kinds") or {}
+    if len(kinds) < 2:
+        return None
+    present = {k for kb in kinds.values() for b in kb["levels"].values() for k in b}
+    keys = [k for k in KIND_COLUMNS if k in present]
+    rows = [["kind", "level", "n"] + keys]
+    for kind, kb in kinds.items():
+        for lv in (*LEVELS, "all"):
+            b = kb["levels"][lv]
+            if b["n"]:
+                rows.append([kind, lv, str(b["n"])] + ["-" if b.get(k) is None else f"{b[k]:.3f}" for k in keys])
+    return text_table(rows)
 
 
 def text_table(rows: list[list[str]]) -> str:
@@ -244,6 +291,9 @@ def format_table(summary: dict) -> str:
         b = levels[lv]
         rows.append([lv, str(b["n"])] + ["-" if b[k] is None else f"{b[k]:.3f}" for k in keys])
     lines = text_table(rows).split("\n")
+    per_kind = kinds_table(summary)
+    if per_kind is not None:
+        lines += ["", "by task kind:", per_kind]
     ms = summary["ms_per_episode"]
     timed = ms.get("timed", summary["n"])
     of = "" if timed == summary["n"] else f" (of the {timed} run now; the rest were resumed from the file)"
