@@ -69,13 +69,13 @@ def test_explain_shows_the_agents_own_decision(capsys):
     from symbolic_fiser.agents.registry import get
     from symbolic_fiser.cli import main
     from symbolic_fiser.episode import load_episode
-    assert main(["explain", str(EPISODE), "--json"]) == 0
+    assert main(["explain", str(EPISODE), "--json", "--goal-space", "v2"]) == 0
     rep = json.loads(capsys.readouterr().out)
-    decision = get("fiser").act(load_episode(EPISODE).observation)
+    decision = get("fiser", goal_space="v2").act(load_episode(EPISODE).observation)
     assert rep["decision"]["target"] == decision.target and rep["decision"]["actions"] == decision.actions
     assert rep["listener"]["table"] == decision.info["listener"]["table"]  # the listener fiser decided with
     assert rep["sentence"]["qsvo"] and rep["sentence"]["top_goals"]
-    assert main(["explain", str(EPISODE)]) == 0
+    assert main(["explain", str(EPISODE), "--goal-space", "v2"]) == 0
     out = capsys.readouterr().out
     assert "After the sentence" in out and "hand over: " + decision.target in out
 

@@ -154,7 +154,7 @@ def test_fiser_decides_a_move_to_with_its_argument():
     from symbolic_fiser.episode import load_episode
     path = FULL_DEV / "task-move_to-25-0-2.json"
     ep = load_episode(path)
-    d = get("fiser").act(ep.observation)
+    d = get("fiser", goal_space="full").act(ep.observation)
     assert d.argument is not None and d.info["listener"]["kind"] == "move_to"
     assert (d.target, d.argument) in set(ep.truth.meant_pairs)
     assert _judge(path, d.actions)
@@ -181,7 +181,7 @@ def test_plan_useful_decides_a_change_state_with_its_verb():
     from symbolic_fiser.episode import load_episode
     path = FULL_DEV / "task-change_state-29-0-2.json"
     ep = load_episode(path)
-    d = get("plan-useful").act(ep.observation)
+    d = get("plan-useful", goal_space="full").act(ep.observation)
     assert d.argument == "toggle"
     assert (d.target, d.argument) in set(ep.truth.meant_pairs)
     assert _judge(path, d.actions)

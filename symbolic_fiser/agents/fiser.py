@@ -40,9 +40,12 @@ MAX_GOALS = 64
 FEW_ORDERS_BELOW = 0.05
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
-#: The goal space move_to and change_state sentences are heard in: the whole benchmark's 69 templates (bring-me
-#: sentences keep the domain's default space, v2's 25, so every v2 figure stays the same).
-TASK_SPACE = "full"
+#: The goal space the command line's agents recognise plans in unless told another (`--goal-space`): the whole
+#: benchmark's 69 templates. "v2" is the v2 benchmark's declared space (its 25 pick-and-place goals): the v2
+#: figures are measured with it, as the v2 data set poses only those goals. A library caller names the space
+#: (`registry.get(name, goal_space="full")`, `FiserAgent(goal_space="full")`); without one an agent uses its
+#: domain's default space (the packaged domain's: v2).
+GOAL_SPACE = "full"
 #: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
 NEAR_TIE = 0.05
 
@@ -259,17 +262,21 @@ class ListenerAgent:
 
     plan_defaults: dict = {}  # plan-recognition options an ablation turns off (the caller's options win)
 
-    def __init__(self, near_tie: float = NEAR_TIE, domain=None, **plan_config: Any):
+    def __init__(self, near_tie: float = NEAR_TIE, domain=None, goal_space: str | None = None,
+                 **plan_config: Any):
+        """`domain`: the domain (default: the packaged HandMeThat one); `goal_space`: the space of its goal
+        templates to recognise plans in ("full", "v2"; default: the domain's own space)."""
         self.near_tie = near_tie
         self.plan_config = {**self.plan_defaults, **plan_config}
         self._domain = domain
-        self._task_domain = None
+        self.goal_space = goal_space
 
     @property
     def domain(self):
-        if self._domain is None:  # parsed once per agent, not once per episode
-            from ..logic import load_domain
-            self._domain = load_domain()
+        if self._domain is None or (self.goal_space is not None and self._domain.space != self.goal_space):
+            from ..logic import load_domain  # parsed once per agent, not once per episode
+            domain = self._domain or load_domain()
+            self._domain = domain if self.goal_space is None else domain.goal_space(self.goal_space)
         return self._domain
 
     def context(self, observation, truth) -> tuple[list, dict, Any]:
@@ -297,13 +304,6 @@ class ListenerAgent:
         return listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
                                   lenient=self.lenient, **extra)
 
-    @property
-    def task_domain(self):
-        """The domain whose goal space a move_to / change_state sentence is heard in (`TASK_SPACE`)."""
-        if self._task_domain is None:
-            self._task_domain = self.domain.goal_space(TASK_SPACE)
-        return self._task_domain
-
     def posterior(self, observation, domain=None):
         """P(goal | the human's actions): plan recognition (`inference.infer_goals`) over `domain`'s goal space
         (None: the agent's domain); an agent may replace it."""
@@ -327,7 +327,7 @@ class ListenerAgent:
         """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
         per component the objects serving its goal (None: no mask), and (posterior, goals kept, the posterior
         index of each component's goal) or None."""
-        post = self.posterior(observation, self.task_domain)
+        post = self.posterior(observation)
         keep, info = self.select_goals(post, truth)
         mixture, serving, goals = task_components(post, keep, kind, self.mask_serving)
         return mixture, info, serving, (post, keep, goals)
@@ -379,15 +379,6 @@ class ListenerAgent:
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")
 class FiserAgent(ListenerAgent):
     name = "fiser"
-
-
-@register("fiser-full", description="fiser hearing every sentence, bring-me too, in the whole benchmark's goal "
-          "space (69 templates; fiser keeps v2's 25 for bring-me, so its v2 figures stay the same)")
-class FiserFullAgent(ListenerAgent):
-    name = "fiser-full"
-
-    def posterior(self, observation, domain=None):
-        return super().posterior(observation, self.task_domain if domain is None else domain)
 
 
 @register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "

@@ -3,7 +3,7 @@ nearest among near-ties), ignoring the sentence. A baseline for the full `fiser`
 
 For a move_to or change_state sentence only the kind is read from it (what the robot is asked to do at all):
 the (object, argument) pair most probably useful (P(pair ∈ A(g)) = Σ_g P(g | actions) [pair useful for g] over the
-most probable goals, as fiser's context keeps them; plan recognition over the whole benchmark's goal space),
+most probable goals, as fiser's context keeps them), plan recognition in the agent's goal space (as fiser's),
 the shortest plan among near-ties."""
 from __future__ import annotations
 
@@ -21,14 +21,15 @@ class PlanUsefulAgent:
     name = "plan-useful"
     privileged = False
 
-    def __init__(self, tie: float = 0.02):
+    def __init__(self, tie: float = 0.02, goal_space: str | None = None):
         self.tie = tie
+        self.domain = load_domain() if goal_space is None else load_domain().goal_space(goal_space)
 
     def act(self, observation, truth=None) -> Decision:
         task = read_task(observation.sentence, observation.world)
         if task is not None:
             return self.act_task(observation, task.kind.name)
-        post = infer_goals(observation)
+        post = infer_goals(observation, self.domain)
         info = {"plan": plan_digest(post)}
         useful = post.useful_objects()
         if not useful:
@@ -41,8 +42,8 @@ class PlanUsefulAgent:
         return Decision(plan.actions, plan.target, info)
 
     def act_task(self, observation, kind: str) -> Decision:
-        from .fiser import CONTEXT_MASS, MAX_GOALS, TASK_SPACE
-        post = infer_goals(observation, load_domain().goal_space(TASK_SPACE))
+        from .fiser import CONTEXT_MASS, MAX_GOALS
+        post = infer_goals(observation, self.domain)
         info = {"plan": plan_digest(post)}
         useful: dict = {}
         for i in post.most_probable(CONTEXT_MASS, MAX_GOALS):  # the goals fiser's listener hears it with

@@ -78,15 +78,27 @@ def entry(name: str) -> AgentEntry:
         raise KeyError(f"unknown agent {name!r}; known agents: {', '.join(names())}") from None
 
 
-def get(name: str, **kwargs):
-    """A new agent instance of the registered `name`."""
+def get(name: str, goal_space: str | None = None, **kwargs):
+    """A new agent instance of the registered `name`. `goal_space` ("full", "v2"): the goal templates the agent
+    recognises plans in, for the agents that recognise plans (the others have no use for it)."""
     e = entry(name)
+    if goal_space is not None and _takes(e.factory, "goal_space"):
+        kwargs["goal_space"] = goal_space
     agent = e.factory(**kwargs)
     if getattr(agent, "name", None) is None:
         agent.name = e.name
     if getattr(agent, "privileged", None) is None:
         agent.privileged = e.privileged
     return agent
+
+
+def _takes(factory, param: str) -> bool:
+    import inspect
+    try:
+        params = inspect.signature(factory).parameters
+    except (TypeError, ValueError):
+        return False
+    return param in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
 
 
 def names() -> list[str]:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import sys
+from ..agents.fiser import GOAL_SPACE  # noqa: E402  (the command line's default goal space)
 
 
 def register(subparsers) -> None:
@@ -11,6 +12,7 @@ def register(subparsers) -> None:
     p.add_argument("episodes", nargs="*", metavar="EPISODE",
                    help="episode files to use instead of the embedded ones")
     p.add_argument("--agent", default=DEFAULT_AGENT, help=f"agent name (default: {DEFAULT_AGENT})")
+    p.add_argument("--goal-space", choices=("full", "v2"), default=GOAL_SPACE, help="the goal templates the agent recognises plans in: full (the whole benchmark's 69, the default) or v2 (the v2 benchmark's 25 pick-and-place goals)")
     p.set_defaults(func=run)
 
 
@@ -42,7 +44,7 @@ def run(args) -> int:
     from ..game.texts import clean
 
     try:
-        agent = registry.get(args.agent)
+        agent = registry.get(args.agent, goal_space=args.goal_space)
     except KeyError as e:
         print(f"error: {e.args[0]}", file=sys.stderr)
         return 2

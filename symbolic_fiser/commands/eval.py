@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import sys
+from ..agents.fiser import GOAL_SPACE  # noqa: E402  (the command line's default goal space)
 
 
 def register(subparsers) -> None:
@@ -22,6 +23,7 @@ def register(subparsers) -> None:
     p.add_argument("--steps", type=int, default=None, metavar="N",
                    help="with --game: the step limit (default 40, the benchmark's)")
     p.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
+    p.add_argument("--goal-space", choices=("full", "v2"), default=GOAL_SPACE, help="the goal templates the agent recognises plans in: full (the whole benchmark's 69, the default) or v2 (the v2 benchmark's 25 pick-and-place goals)")
     p.add_argument("--limit", type=int, default=None, help="only the first N episodes")
     p.add_argument("--out", metavar="predictions.jsonl",
                    help="write one JSON line per episode, each as soon as its episode is done")
@@ -79,10 +81,11 @@ def run(args) -> int:
 
             records, _ = run_eval_into(files, args.agent, args.out, resume=args.resume, jobs=max(1, args.jobs),
                                        progress=args.progress, paraphrase_seed=args.paraphrase, on_start=started,
-                                       episode_fn=episode_fn, game=game)
+                                       episode_fn=episode_fn, game=game, goal_space=args.goal_space)
         else:
             records = run_eval(files, args.agent, jobs=max(1, args.jobs), progress=args.progress,
-                               paraphrase_seed=args.paraphrase, episode_fn=episode_fn)
+                               paraphrase_seed=args.paraphrase, episode_fn=episode_fn,
+                               goal_space=args.goal_space)
     except (KeyError, FileNotFoundError, PredictionsError) as e:
         print(f"error: {e.args[0] if e.args else e}", file=sys.stderr)
         return 2

@@ -24,6 +24,7 @@ class Context:
 Section = Callable[[Context], dict]
 #: The agent whose decision the task-recognition sections show when none is named (`--agent`).
 from ..agents.registry import DEFAULT_AGENT  # noqa: E402
+from ..agents.fiser import GOAL_SPACE  # noqa: E402  (the command line's default goal space)
 SECTIONS: list[tuple[str, Section]] = []
 
 
@@ -121,14 +122,17 @@ add_section("useful", useful_section)
 add_section("orders", orders_section)
 
 
-def build(path, agent: str | None = None) -> Context:
-    """The report's context: the episode, the plan-recognition posterior, and (``extra["agent"]``) the agent whose
-    decision the task-recognition sections show."""
+def build(path, agent: str | None = None, goal_space: str | None = None) -> Context:
+    """The report's context: the episode, the plan-recognition posterior (in `goal_space`; None: the domain's
+    default space), and (``extra["agent"]``) the agent whose decision the task-recognition sections show."""
     from ..episode import load_episode
     from ..inference import infer_goals
+    from ..logic import load_domain
 
     ep = load_episode(path)
-    ctx = Context(ep, infer_goals(ep.observation))
+    domain = load_domain() if goal_space is None else load_domain().goal_space(goal_space)
+    ctx = Context(ep, infer_goals(ep.observation, domain))
+    ctx.extra["goal_space"] = goal_space
     if agent is not None:
         ctx.extra["agent"] = agent
     return ctx
@@ -172,7 +176,7 @@ def run(args) -> int:
         print(f"error: unknown agent {args.agent!r}; known agents: {', '.join(names())}", file=sys.stderr)
         return 2
     try:
-        ctx = build(args.episode, args.agent)
+        ctx = build(args.episode, args.agent, args.goal_space)
     except EpisodeError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -200,5 +204,6 @@ def register(subparsers) -> None:
     p.add_argument("--agent", default=DEFAULT_AGENT,
                    help="whose decision the listener / sentence / decision sections show (default fiser; a "
                         "privileged agent such as goal-oracle is given the episode's truth, as in eval)")
+    p.add_argument("--goal-space", choices=("full", "v2"), default=GOAL_SPACE, help="the goal templates the agent recognises plans in: full (the whole benchmark's 69, the default) or v2 (the v2 benchmark's 25 pick-and-place goals)")
     p.add_argument("--plot", metavar="OUT.png", help="draw the top goals' posterior over the steps (matplotlib)")
     p.set_defaults(func=run)

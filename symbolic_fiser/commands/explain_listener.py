@@ -24,7 +24,7 @@ def decision_of(ctx):
     if "decision" not in ctx.extra:
         from ..agents.registry import get
 
-        agent = get(ctx.extra.get("agent", DEFAULT_AGENT))
+        agent = get(ctx.extra.get("agent", DEFAULT_AGENT), goal_space=ctx.extra.get("goal_space"))
         truth = ctx.episode.truth if getattr(agent, "privileged", False) else None
         ctx.extra["decision"] = agent.act(ctx.episode.observation, truth)
     return ctx.extra["decision"]

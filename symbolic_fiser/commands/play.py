@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import sys
 import textwrap
+from ..agents.fiser import GOAL_SPACE  # noqa: E402  (the command line's default goal space)
 
 
 def register(subparsers) -> None:
@@ -16,6 +17,7 @@ def register(subparsers) -> None:
     p.add_argument("--partial", action="store_true", help="the partially observable game")
     p.add_argument("--steps", type=int, default=40, metavar="N", help="the step limit (default 40)")
     p.add_argument("--opening", action="store_true", help="print the whole opening text (with the look)")
+    p.add_argument("--goal-space", choices=("full", "v2"), default=GOAL_SPACE, help="the goal templates the agent recognises plans in: full (the whole benchmark's 69, the default) or v2 (the v2 benchmark's 25 pick-and-place goals)")
     p.add_argument("--json", metavar="dialogue.json", help="also write the dialogue as JSON")
     p.set_defaults(func=run)
 
@@ -109,7 +111,7 @@ def run(args) -> int:
 
     name = args.agent or registry.DEFAULT_GAME_AGENT
     try:
-        agent = registry.get(name)
+        agent = registry.get(name, goal_space=args.goal_space)
         episode = load_episode(args.episode)
         env = GameEnv(args.episode, fully=not args.partial, step_limit=args.steps)
     except (KeyError, EpisodeError) as e:

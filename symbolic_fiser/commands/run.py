@@ -5,6 +5,7 @@ import json
 import sys
 
 from ..agents.registry import DEFAULT_AGENT
+from ..agents.fiser import GOAL_SPACE  # noqa: E402  (the command line's default goal space)
 
 
 def register(subparsers) -> None:
@@ -12,6 +13,7 @@ def register(subparsers) -> None:
     p.add_argument("episode", metavar="EPISODE", help="an episode JSON file")
     p.add_argument("--agent", default=DEFAULT_AGENT,
                    help=f"agent name (default: {DEFAULT_AGENT}; see `symbolic-fiser agents`)")
+    p.add_argument("--goal-space", choices=("full", "v2"), default=GOAL_SPACE, help="the goal templates the agent recognises plans in: full (the whole benchmark's 69, the default) or v2 (the v2 benchmark's 25 pick-and-place goals)")
     p.add_argument("--json", action="store_true", help="print the decision (actions, target, info) and outcome as JSON")
     p.set_defaults(func=run)
 
@@ -22,7 +24,7 @@ def run(args) -> int:
     from ..evaluation.loop import decide, simulate
 
     try:
-        agent = registry.get(args.agent)
+        agent = registry.get(args.agent, goal_space=args.goal_space)
         episode = load_episode(args.episode)
     except (KeyError, EpisodeError) as e:
         print(f"error: {e.args[0] if isinstance(e, KeyError) else e}", file=sys.stderr)

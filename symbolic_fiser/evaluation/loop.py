@@ -151,9 +151,10 @@ _worker_paraphrase: int | None = None
 _worker_episode_fn = None
 
 
-def _init_worker(agent_name: str, paraphrase_seed: int | None = None, episode_fn=None) -> None:
+def _init_worker(agent_name: str, paraphrase_seed: int | None = None, episode_fn=None,
+                 goal_space: str | None = None) -> None:
     global _worker_agent, _worker_paraphrase, _worker_episode_fn
-    _worker_agent = registry.get(agent_name)
+    _worker_agent = registry.get(agent_name, goal_space=goal_space)
     _worker_paraphrase = paraphrase_seed
     _worker_episode_fn = episode_fn
 
@@ -167,12 +168,14 @@ def _work(path: str) -> EpisodeRecord:
 def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit: int | None = None,
              progress: bool | None = None, paraphrase_seed: int | None = None, skip: Iterable[str] = (),
              on_record: Callable[[EpisodeRecord], None] | None = None,
-             episode_fn: Callable[..., EpisodeRecord] | None = None) -> list[EpisodeRecord]:
+             episode_fn: Callable[..., EpisodeRecord] | None = None,
+             goal_space: str | None = None) -> list[EpisodeRecord]:
     """Evaluate `agent_name` on the episode files of `paths` (the first `limit`), in input order, leaving out
     those whose file name is in `skip` (already done: `eval --resume`). `on_record` is called with each record
     as soon as it is ready, in input order (the predictions file is written that way, so a killed run keeps what
     it finished). `episode_fn(agent, path) -> EpisodeRecord` replaces the one-shot `evaluate_episode` (the game:
-    `evaluation.game.GameEpisode`; picklable, for ``jobs > 1``)."""
+    `evaluation.game.GameEpisode`; picklable, for ``jobs > 1``). `goal_space`: the goal templates the agent
+    recognises plans in (`agents.registry.get`; None: the agent's default, the whole benchmark's)."""
     files = collect_paths(paths)
     if limit is not None:
         files = files[:limit]
@@ -189,12 +192,12 @@ def run_eval(paths: Iterable[str | Path], agent_name: str, jobs: int = 1, limit:
         bar.update()
 
     if jobs <= 1 or len(files) < 2:
-        agent = registry.get(agent_name)
+        agent = registry.get(agent_name, goal_space=goal_space)
         for f in files:
             done(episode_fn(agent, f) if episode_fn is not None else evaluate_episode(agent, f, paraphrase_seed))
     else:
         ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
-        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed, episode_fn)) as pool:
+        with ctx.Pool(jobs, initializer=_init_worker, initargs=(agent_name, paraphrase_seed, episode_fn, goal_space)) as pool:
             for rec in pool.imap(_work, [str(f) for f in files], chunksize=4):
                 done(rec)
     bar.close()

@@ -134,7 +134,8 @@ def record_from_line(row: dict):
 
 def run_eval_into(files, agent: str, path: str | Path, resume: bool = False, jobs: int = 1,
                   progress: bool | None = None, paraphrase_seed: int | None = None,
-                  on_start=None, episode_fn=None, game: dict | None = None) -> tuple[list, int]:
+                  on_start=None, episode_fn=None, game: dict | None = None,
+                  goal_space: str | None = None) -> tuple[list, int]:
     """`run_eval` on `files` (a list of paths, in order) writing each record to the predictions file `path` as it
     is done; with `resume`, the episodes already in the file are not run again. `episode_fn` and `game`: the
     game's episode runner (`run_eval`) and its settings (written on every line, checked on resume). Returns (the records of every
@@ -147,7 +148,7 @@ def run_eval_into(files, agent: str, path: str | Path, resume: bool = False, job
         if on_start is not None:
             on_start(len(done), writer.dropped)
         records = run_eval(files, agent, jobs=jobs, progress=progress, paraphrase_seed=paraphrase_seed,
-                           skip=done, on_record=writer.write, episode_fn=episode_fn)
+                           skip=done, on_record=writer.write, episode_fn=episode_fn, goal_space=goal_space)
     by_name = {r.episode: r for r in records}
     by_name.update({name: record_from_line(row) for name, row in done.items()})
     return [by_name[Path(f).name] for f in files if Path(f).name in by_name], len(done)
