@@ -91,23 +91,150 @@ def _name_order(name: str):
     return (base, int(k) if k.isdigit() else -1, name)
 
 
-def _assignments(variables, world: World, subclass_types, present):
-    """Every filling of the variables that respects the slot rules, as tuples of values."""
+def _symmetry(plan: _GeneralPlan) -> tuple[int, int] | None:
+    """A pair (i, j), i < j, of object-slot variables such that some swap of object slots that maps i to j and
+    the template's sub-goals onto themselves exists (goal 0: basket#a with basket#b and each ``#a`` with its
+    ``#b``): a filling and its swapped twin give the same set of sub-goals, so only the one with the earlier
+    candidate at i (the one the backtracking meets first) need be made. None: no such swap was found."""
+    variables = plan.variables
+    letters: dict = {}  # (kind, type or type slot) -> the letters of its object slots
+    for v in variables:
+        if v.kind == "O":
+            letters.setdefault(("O", v.type), []).append(v.key[2])
+        elif v.kind == "SO":
+            letters.setdefault(("SO", v.slot_var), []).append(v.key[2])
+    index = {v.key: i for i, v in enumerate(variables)}
+    all_letters = sorted({x for ls in letters.values() for x in ls})
+    for a_pos, a in enumerate(all_letters):
+        for b in all_letters[a_pos + 1:]:
+            swap = {}
+            for i, v in enumerate(variables):  # the letter swap a <-> b on every object slot that has both
+                if v.kind == "S":
+                    continue
+                group = ("O", v.type) if v.kind == "O" else ("SO", v.slot_var)
+                if a in letters[group] and b in letters[group] and v.key[2] in (a, b):
+                    other = v.key[:2] + (b if v.key[2] == a else a,)
+                    swap[i] = index[other]
+            if not swap:
+                continue
+            def moved(r):
+                return ("var", swap.get(r[1], r[1])) if r[0] == "var" else r
+            def shape(p, rs):  # the pattern with its slot terms replaced by the variables' refs
+                return repr((p.quantifier, p.relation, p.target_closed, p.subject_states, p.target_states,
+                             p.target_each, rs))
+            same = sorted(shape(p, rs) for p, rs in zip(plan.patterns, plan.refs)) == sorted(
+                shape(p, tuple(moved(r) for r in rs)) for p, rs in zip(plan.patterns, plan.refs))
+            if same:
+                i = min(swap)
+                return i, swap[i]
+    return None
+
+
+@lru_cache(maxsize=256)
+def _compiled(template: Template):
+    """The plan, each pattern's readiness (the last variable it reads: it is resolved as soon as that one is
+    filled; -1 for a pattern that reads none) and the variables it reads, and the symmetry (`_symmetry`)."""
+    plan = _general_plan(template)
+    reads = [tuple(sorted({r[1] for r in rs if r[0] == "var"})) for rs in plan.refs]
+    ready = [max(rd) if rd else -1 for rd in reads]
+    at_level = [tuple(k for k in range(len(plan.patterns)) if ready[k] == i) for i in range(len(plan.variables))]
+    fixed = tuple(k for k in range(len(plan.patterns)) if ready[k] == -1)
+    return plan, tuple(reads), tuple(at_level), fixed, _symmetry(plan)
+
+
+def _value(r, values):
+    return values[r[1]] if r[0] == "var" else r[1]
+
+
+_FAIL = object()
+
+
+def ground_general(template: Template, world: World, subclass_types) -> list:
+    """Every grounded goal of `template` on `world` (one per distinct set of sub-goals, in the backtracking's
+    order: type slots, then object slots, then object slots of type slots; candidates in taxonomy / name order).
+
+    Each sub-goal is resolved as soon as the variables it reads are filled (a sub-goal that can never be met
+    prunes the whole branch) and memoised on those values; a filling whose swapped twin (`_symmetry`) comes
+    earlier is not made (it would repeat the twin's key)."""
+    from .grounding import _make_goal, subgoal_key
+    plan, reads, at_level, fixed, sym = _compiled(template)
+    variables = plan.variables
     n = len(variables)
+    present = world.types_present()
+    labels = tuple(v.label for v in plan.variables)
+    out: dict = {}
+    made: dict = {}
+    memo = [dict() for _ in plan.patterns]
+    prefix = f"{template.id}: "
+    tid, tname = template.id, template.name
+
+    def resolve(k, values):
+        """Pattern k's (sub-goal, key) on the filled values, or _FAIL if it can never be met on the scene."""
+        p = plan.patterns[k]
+        sr, tr, ttr = plan.refs[k]
+        subject = _value(sr, values)
+        target = _value(tr, values)
+        ttype = _value(ttr, values)
+        if target is not None:
+            ttype = _type_of(target)
+        if p.relation is not None and target is None and ttype not in present:
+            return _FAIL  # an existential target with none in the scene: never met
+        if p.quantifier == "the":
+            sub_name, stype = subject, _type_of(subject)
+            if sub_name not in world:
+                return _FAIL
+        else:
+            sub_name, stype = None, subject
+            if p.quantifier == "exists" and stype not in present:
+                return _FAIL
+        key = (p.quantifier, stype, p.relation, target, ttype, p.target_closed, sub_name, p.subject_states,
+               p.target_states, p.target_each)
+        got = made.get(key)
+        if got is None:
+            sg = Subgoal(*key)
+            got = made[key] = (sg, subgoal_key(sg))
+        return got
+
     values: list = [None] * n
-    used_objects: set = set()
+    resolved: list = [None] * len(plan.patterns)
+    for k in fixed:
+        resolved[k] = resolve(k, values)
+        if resolved[k] is _FAIL:
+            return []
     type_candidates = [[t for t in subclass_types.get(v.subclass, ()) if t in present] if v.kind == "S" else None
                        for v in variables]
-    object_candidates = {}
+    object_candidates: dict = {}
+    position: dict = {}  # object -> its position among its type's candidates (the symmetry's order)
 
     def objects_of(t):
         if t not in object_candidates:
             object_candidates[t] = sorted(world.of_type(t), key=_name_order)
+            position.update((o, j) for j, o in enumerate(object_candidates[t]))
         return object_candidates[t]
+
+    used_objects: set = set()
+    sym_i, sym_j = sym if sym is not None else (-1, -1)
+
+    def settle(i) -> bool:
+        for k in at_level[i]:
+            rd = reads[k]
+            mk = tuple(values[r] for r in rd) if len(rd) > 1 else values[rd[0]]
+            got = memo[k].get(mk)
+            if got is None:
+                got = memo[k][mk] = resolve(k, values)
+            if got is _FAIL:
+                return False
+            resolved[k] = got
+        return True
+
+    def leaf():
+        key = prefix + " & ".join(sorted([g[1] for g in resolved]))
+        if key not in out:
+            out[key] = _make_goal(tid, tname, tuple(g[0] for g in resolved), key, labels, tuple(values))
 
     def rec(i):
         if i == n:
-            yield tuple(values)
+            leaf()
             return
         v = variables[i]
         if v.kind == "S":
@@ -117,64 +244,20 @@ def _assignments(variables, world: World, subclass_types, present):
                                            and variables[j].key[2] != "*" and values[j] == t for j in range(i)):
                     continue
                 values[i] = t
-                yield from rec(i + 1)
+                if settle(i):
+                    rec(i + 1)
             return
         t = v.type if v.kind == "O" else values[v.slot_var]
         for o in objects_of(t):
             if o in used_objects:
                 continue
+            if i == sym_j and position[o] < position[values[sym_i]]:
+                continue  # the swapped twin of this filling came first
             used_objects.add(o)
             values[i] = o
-            yield from rec(i + 1)
+            if settle(i):
+                rec(i + 1)
             used_objects.discard(o)
 
-    yield from rec(0)
-
-
-def _value(r, values):
-    return values[r[1]] if r[0] == "var" else r[1]
-
-
-def ground_general(template: Template, world: World, subclass_types) -> list:
-    from .grounding import _make_goal, subgoal_key
-    plan = _general_plan(template)
-    present = world.types_present()
-    labels = tuple(v.label for v in plan.variables)
-    out: dict = {}
-    made: dict = {}
-    prefix = f"{template.id}: "
-    for values in _assignments(plan.variables, world, subclass_types, present):
-        sgs = []
-        ok = True
-        for p, (sr, tr, ttr) in zip(plan.patterns, plan.refs):
-            subject = _value(sr, values)
-            target = _value(tr, values)
-            ttype = _value(ttr, values)
-            if target is not None:
-                ttype = _type_of(target)
-            if p.relation is not None and target is None and ttype not in present:
-                ok = False  # an existential target with none in the scene: never met
-                break
-            if p.quantifier == "the":
-                sub_name, stype = subject, _type_of(subject)
-                if sub_name not in world:
-                    ok = False
-                    break
-            else:
-                sub_name, stype = None, subject
-                if p.quantifier == "exists" and stype not in present:
-                    ok = False
-                    break
-            k = (p.quantifier, stype, p.relation, target, ttype, p.target_closed, sub_name, p.subject_states,
-                 p.target_states, p.target_each)
-            got = made.get(k)
-            if got is None:
-                sg = Subgoal(*k)
-                got = made[k] = (sg, subgoal_key(sg))
-            sgs.append(got)
-        if not ok:
-            continue
-        key = prefix + " & ".join(sorted(g[1] for g in sgs))
-        if key not in out:
-            out[key] = _make_goal(template.id, template.name, tuple(g[0] for g in sgs), key, labels, values)
+    rec(0)
     return list(out.values())
