@@ -218,7 +218,8 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
     def settle(i) -> bool:
         for k in at_level[i]:
             rd = reads[k]
-            mk = tuple(values[r] for r in rd) if len(rd) > 1 else values[rd[0]]
+            mk = (values[rd[0]], values[rd[1]]) if len(rd) == 2 else \
+                values[rd[0]] if len(rd) == 1 else tuple([values[r] for r in rd])
             got = memo[k].get(mk)
             if got is None:
                 got = memo[k][mk] = resolve(k, values)
@@ -230,7 +231,7 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
     def leaf():
         key = prefix + " & ".join(sorted([g[1] for g in resolved]))
         if key not in out:
-            out[key] = _make_goal(tid, tname, tuple(g[0] for g in resolved), key, labels, tuple(values))
+            out[key] = _make_goal(tid, tname, tuple([g[0] for g in resolved]), key, labels, tuple(values))
 
     def rec(i):
         if i == n:
@@ -248,13 +249,18 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
                     rec(i + 1)
             return
         t = v.type if v.kind == "O" else values[v.slot_var]
+        last = i == n - 1
         for o in objects_of(t):
             if o in used_objects:
                 continue
             if i == sym_j and position[o] < position[values[sym_i]]:
                 continue  # the swapped twin of this filling came first
-            used_objects.add(o)
             values[i] = o
+            if last:  # the leaves, inline (most of the work: one call less per grounding)
+                if settle(i):
+                    leaf()
+                continue
+            used_objects.add(o)
             if settle(i):
                 rec(i + 1)
             used_objects.discard(o)
