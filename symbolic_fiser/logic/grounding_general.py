@@ -142,6 +142,15 @@ def _compiled(template: Template):
     return plan, tuple(reads), tuple(at_level), fixed, _symmetry(plan)
 
 
+@lru_cache(maxsize=256)
+def _differs(template: Template) -> tuple[tuple[int, ...], ...]:
+    """Per variable: the earlier type slots whose type it must differ from (same subclass, different index;
+    a free slot "*" differs from nothing)."""
+    vs = _general_plan(template).variables
+    return tuple(tuple(j for j in range(i) if v.kind == "S" and v.key[2] != "*" and vs[j].kind == "S"
+                       and vs[j].subclass == v.subclass and vs[j].key[2] != "*") for i, v in enumerate(vs))
+
+
 def _value(r, values):
     return values[r[1]] if r[0] == "var" else r[1]
 
@@ -158,6 +167,7 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
     earlier is not made (it would repeat the twin's key)."""
     from .grounding import _make_goal, subgoal_key
     plan, reads, at_level, fixed, sym = _compiled(template)
+    differs = _differs(template)
     variables = plan.variables
     n = len(variables)
     present = world.types_present()
@@ -239,10 +249,9 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
             return
         v = variables[i]
         if v.kind == "S":
+            taken = {values[j] for j in differs[i]}
             for t in type_candidates[i]:
-                # same subclass, different index: different types (a free slot "*" differs from nothing)
-                if v.key[2] != "*" and any(variables[j].kind == "S" and variables[j].subclass == v.subclass
-                                           and variables[j].key[2] != "*" and values[j] == t for j in range(i)):
+                if t in taken:  # same subclass, different index: different types
                     continue
                 values[i] = t
                 if settle(i):
