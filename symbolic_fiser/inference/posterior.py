@@ -26,7 +26,8 @@ def ranked_goals(probs, goals, key_rank: np.ndarray | None = None) -> list[int]:
 def key_ranks(goals) -> np.ndarray:
     """Each goal's position among the goals sorted by key (an integer tie key, cheaper to sort than strings)."""
     ranks = np.empty(len(goals), dtype=np.int64)
-    ranks[sorted(range(len(goals)), key=lambda i: goals[i].key)] = np.arange(len(goals))
+    keys = [g.key for g in goals]
+    ranks[sorted(range(len(goals)), key=keys.__getitem__)] = np.arange(len(goals))
     return ranks
 
 

@@ -47,6 +47,7 @@ class CostModel(StateCosts):
         self._fetch: dict[str, Fetch] = {}
         self._access: dict[str, tuple[str | None, frozenset[str]]] = {}
         self._sub: dict[Subgoal, SubgoalCost] = {}
+        self._fetch_lists: dict[str, list[Fetch]] = {}  # type -> its objects' fetch facts in name order
         self._parent = parent if changed is not None else None
         # the types a sub-goal with states reads (static along a trajectory: shared with the parent)
         self._reads: dict = parent._reads if parent is not None else {}
@@ -162,6 +163,14 @@ class CostModel(StateCosts):
 
     def of_type(self, type_: str) -> list[str]:
         return self._by_type.get(type_, [])
+
+    def fetches_by_name(self, type_: str) -> list[Fetch]:
+        """The fetch facts of the objects of `type_`, in name order (cached)."""
+        out = self._fetch_lists.get(type_)
+        if out is None:
+            out = self._fetch_lists[type_] = sorted((self.fetch(x) for x in self.of_type(type_)),
+                                                    key=lambda f: f.name)
+        return out
 
     def candidate_targets(self, sub: Subgoal) -> list[str]:
         return [sub.target] if sub.target is not None else self.of_type(sub.target_type)
@@ -292,9 +301,7 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         if t == held_type:
             used = True
             continue
-        best = min((model.fetch(x) for x in model.of_type(t)),
-                   key=lambda f: (int(f.location != at and f.location not in locations) + len(f.closed - opens),
-                                  f.name))
+        best = _exists_choice(model, t, locations, opens)
         acts += 1
         if best.location is not None:
             locations.add(best.location)
@@ -309,6 +316,22 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
     return acts + len(locations) + len(opens)
+
+
+def _exists_choice(model: CostModel, t: str, locations: set, opens: set) -> Fetch:
+    """The object of type `t` an ∃x sub-goal's relaxed count fetches: the fewest extra moves (its location not
+    yet visited) and opens, ties to the first name. Scanned in name order, so a score of 0 ends the scan."""
+    at = model.human_at
+    best, best_score = None, 0
+    for f in model.fetches_by_name(t):
+        score = (f.location != at and f.location not in locations) + (len(f.closed - opens) if f.closed else 0)
+        if best is None or score < best_score:
+            best, best_score = f, score
+            if score == 0:
+                break
+    if best is None:
+        raise ValueError(f"no object of type {t!r} for an exists sub-goal")
+    return best
 
 
 def type_index(world: World) -> dict[str, list[str]]:
