@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Grounding speed: the whole 25-template grounding of one scene (`ground_all`), per dev episode.
+"""Grounding speed: the whole grounding of one scene (`ground_all`: v2's 25 templates, or --space full's 69), per episode.
 
-    python3 benchmarks/bench_grounding.py [PATH ...] [--repeat 5] [--limit N]
+    python3 benchmarks/bench_grounding.py [PATH ...] [--repeat 5] [--limit N] [--space v2|full]
 
 Prints the median / p95 / max milliseconds per scene (best of --repeat runs per scene, so that a scheduler
 hiccup on a shared machine does not count as grounding time; wall clock and this process's CPU time), the number of groundings per scene, and the time
@@ -28,6 +28,7 @@ def main(argv=None) -> int:
     p.add_argument("paths", nargs="*", default=[str(ROOT.parent / "shared" / "data" / "hmt-v2-dev")])
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--limit", type=int, default=None)
+    p.add_argument("--space", default="v2", help="the goal space: v2 (25 templates) or full (69)")
     args = p.parse_args(argv)
     files = []
     for path in map(Path, args.paths):
@@ -37,7 +38,7 @@ def main(argv=None) -> int:
         print("no episode files", file=sys.stderr)
         return 1
     t0 = time.perf_counter()
-    domain = load_domain()
+    domain = load_domain(space=args.space)
     t_domain = time.perf_counter() - t0
     worlds = [load_episode(f).observation.world for f in files]
     t0 = time.perf_counter()
@@ -64,7 +65,7 @@ def main(argv=None) -> int:
     times.sort()
     p95 = times[min(len(times) - 1, int(0.95 * len(times)))]
     print(f"scenes: {len(worlds)}  (load_domain {t_domain * 1e3:.1f} ms, first ground_all {t_cold * 1e3:.1f} ms)")
-    print(f"ground_all, 25 templates, ms per scene: median {statistics.median(times):.2f}  p95 {p95:.2f}  "
+    print(f"ground_all, {len(domain.templates)} templates, ms per scene: median {statistics.median(times):.2f}  p95 {p95:.2f}  "
           f"max {times[-1]:.2f}  (target 20)")
     cpu.sort()
     print(f"  CPU time of this process (less sensitive to other jobs on the machine): median "

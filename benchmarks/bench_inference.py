@@ -2,6 +2,8 @@
 digest), on one core. Grounding is timed apart (it belongs to the goal language).
 
     python3 benchmarks/bench_inference.py [../shared/data/hmt-v2-dev] [--limit N] [--repeat R]
+
+The whole benchmark's goal space (69 templates) and the whole decision on it: benchmarks/bench_full_space.py.
 """
 from __future__ import annotations
 
