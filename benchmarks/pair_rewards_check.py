@@ -1,7 +1,7 @@
 """How the useful (object, argument) pairs of the true goal (`inference.pair_rewards`) compare with the benchmark's
 A(g) (`_useful_objects`), by kind: precision, recall, exact match, and whether A(m) is inside our useful set.
 
-    python3 benchmarks/pair_rewards_check.py ../shared/data/hmt-full-dev [--space full]
+    python3 benchmarks/pair_rewards_check.py ../shared/data/hmt-full-dev [--scorer listener|relaxed] [--show N]
 
 A structure check (reads the truth; the agents never do): which pairs the benchmark counts as useful.
 """
@@ -18,7 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 from symbolic_fiser import logic  # noqa: E402
 from symbolic_fiser.episode import load_episode, read_episode_json  # noqa: E402
 from symbolic_fiser.inference.likelihood import Trajectory  # noqa: E402
-from symbolic_fiser.inference.pair_rewards import pair_rewards  # noqa: E402
+from symbolic_fiser.inference.pair_rewards import pair_rewards, relaxed_pair_rewards  # noqa: E402
 
 
 class _Goal:
@@ -30,6 +30,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("paths", nargs="+")
     ap.add_argument("--show", type=int, default=0, help="print this many mismatches")
+    ap.add_argument("--scorer", choices=("listener", "relaxed"), default="listener",
+                    help="listener: inference.pair_rewards (what the agents use); relaxed: the earlier "
+                         "relaxed-cost approximation (move_to / change_state)")
     args = ap.parse_args(argv)
     files = []
     for p in map(Path, args.paths):
@@ -44,7 +47,8 @@ def main(argv=None) -> int:
         meant = {(n, a) for n, a in raw["_objects_in_meaning"]}
         goal = _Goal(logic.read_benchmark_goal(ep.truth.goal))
         model = Trajectory(ep.observation).models[-1]
-        ours = set(pair_rewards(model, goal, kind).rewards)
+        score = relaxed_pair_rewards if args.scorer == "relaxed" and kind != "bring_me" else pair_rewards
+        ours = set(score(model, goal, kind).rewards)
         s = stats[kind]
         s["n"] += 1
         s["tp"] += len(ours & truth_g)

@@ -24,8 +24,12 @@ generator's own tables where they apply (`GoalPosterior.reward_mixture`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Callable, Iterator
 
+from ..generation.human_strips import HumanDomain
+from ..generation.kinds import load_tasks
+from ..generation.operators import pair_usefulness
 from ..planning.cost import CostModel, state_spec
 from ..planning.state_needs import load_state_means
 from ..world import World
@@ -118,16 +122,56 @@ def _change_state(world: World, movable, places) -> Iterator[tuple[Pair, World]]
 OPERATORS: dict[str, Callable] = {"move_to": _move_to, "change_state": _change_state}
 
 
+def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRewards:
+    """The benchmark's A(g) and rewards for a move_to / change_state task (meaning.py
+    `get_robot_operators_upon_goal`), computed as the project's generator computes them
+    (generation/operators.py `pair_usefulness`, with its h_FF over the human's STRIPS domain,
+    generation/human_strips.py): the robot operators grounded on the goal's `rel_types`; a scored pair earns
+    −h_FF(after) (0 / −1000 when h_FF is 0), an unscored one −`remaining`; a pair is useful when its reward is
+    above −h_FF(now). `remaining` is the listener's estimate of the human's remaining steps (the benchmark's is
+    the rest of its own plan, which a listener does not see). Only the useful pairs are kept: the benchmark's
+    P(m | g) is 0 for a meaning with an object outside A(g), so the other rewards never count."""
+    tasks = _tasks()
+    k = tasks.kind(kind)
+    scorer = HumanDomain(world, subgoals)
+    clauses = scorer.clauses()
+    used = scorer.used_facts(clauses)
+    now = scorer.state_of(world)
+    h_now = scorer.ff(now, clauses)
+
+    def cost(w: World) -> int:
+        s = scorer.state_of(w)
+        if not (s ^ now) & used:  # nothing FF reads has changed
+            return h_now
+        return scorer.ff(s, clauses)
+
+    use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
+    return PairRewards(kind, {p: float(use.rewards[p]) for p in use.useful}, float(-remaining))
+
+
+@lru_cache(maxsize=None)
+def _tasks():
+    return load_tasks()
+
+
 def pair_rewards(model: CostModel, goal, kind: str) -> PairRewards:
     """The useful pairs of `goal` for `kind` in `model`'s world (where the human stopped), with their rewards.
     bring_me: the cost model's hand-overs ((object, None), reward 1 − cost after); move_to and change_state: the
-    robot operators that lower the goal's relaxed cost, reward −cost after."""
+    benchmark's scoring (`benchmark_pairs`), the human's remaining steps estimated by the cost model's
+    sequential plan cost."""
     remaining = float(model.plan_cost(goal))
     if kind == "bring_me":
         return PairRewards(kind, {(x, None): float(r) for x, r in model.handover(goal).items()}, -remaining)
-    ops = OPERATORS.get(kind)
-    if ops is None:
+    if kind not in OPERATORS:
         raise ValueError(f"unknown task kind {kind!r}: one of bring_me, {', '.join(OPERATORS)}")
+    return benchmark_pairs(model.world, goal.subgoals, kind, int(remaining))
+
+
+def relaxed_pair_rewards(model: CostModel, goal, kind: str) -> PairRewards:
+    """The earlier approximation (kept for comparison in benchmarks/pair_rewards_check.py): the robot operators
+    on `relevant` objects that lower the cost model's relaxed cost, reward −cost after."""
+    remaining = float(model.plan_cost(goal))
+    ops = OPERATORS[kind]
     before = model.relaxed_cost(goal)
     movable, places = relevant(model.world, goal)
     out = {}
