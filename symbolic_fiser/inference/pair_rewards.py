@@ -29,7 +29,7 @@ from typing import Callable, Iterator
 
 from ..generation.human_strips import HumanDomain
 from ..generation.kinds import load_tasks
-from ..generation.operators import pair_usefulness
+from ..generation.operators import pair_usefulness, relevance
 from ..planning.cost import CostModel, state_spec
 from ..planning.state_needs import load_state_means
 from ..world import World
@@ -123,17 +123,19 @@ OPERATORS: dict[str, Callable] = {"move_to": _move_to, "change_state": _change_s
 
 
 def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRewards:
-    """The benchmark's A(g) and rewards for a move_to / change_state task (meaning.py
+    """The benchmark's A(g) and rewards for a task of any kind (meaning.py
     `get_robot_operators_upon_goal`), computed as the project's generator computes them
     (generation/operators.py `pair_usefulness`, with its h_FF over the human's STRIPS domain,
     generation/human_strips.py): the robot operators grounded on the goal's `rel_types`; a scored pair earns
-    −h_FF(after) (0 / −1000 when h_FF is 0), an unscored one −`remaining`; a pair is useful when its reward is
+    −h_FF(after) (1 − h_FF(after) for a hand-over; 0 / −1000 when h_FF is 0), an unscored one −`remaining`; a pair is useful when its reward is
     above −h_FF(now). `remaining` is the listener's estimate of the human's remaining steps (the benchmark's is
     the rest of its own plan, which a listener does not see). Only the useful pairs are kept: the benchmark's
     P(m | g) is 0 for a meaning with an object outside A(g), so the other rewards never count."""
     tasks = _tasks()
     k = tasks.kind(kind)
-    scorer = HumanDomain(world, subgoals)
+    # a hand-over leaves the human holding the object: FF then tracks every object the robot may hand over
+    extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
+    scorer = HumanDomain(world, subgoals, extra=extra)
     clauses = scorer.clauses()
     used = scorer.used_facts(clauses)
     now = scorer.state_of(world)
