@@ -1,7 +1,7 @@
 """The human's state actions as plan-recognition evidence, on tiny hand-made worlds.
 
-A sub-goal that asks for states (sliced, soaked, not dusty, ...) is written here as `StateSub`, a stand-in with
-the fields planning/cost.py reads (`state_spec`): the goal language's own `Subgoal` grows them on branch goals."""
+A sub-goal that asks for states (sliced, soaked, not dusty, ...) is the goal language's own `Subgoal` with
+`subject_states` (the benchmark's scorer, generation/human_strips.py, reads its `subjects`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -11,41 +11,22 @@ import numpy as np
 from symbolic_fiser.inference import infer_goals
 from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
 from symbolic_fiser.planning.cost import CostModel
+from symbolic_fiser.logic.subgoal import Subgoal
 from symbolic_fiser.world import Obj
 
 from inference_helpers import act, goal, loc, move, observe, pick, put_in, scene
 
 
-@dataclass(frozen=True)
-class StateSub:
-    quantifier: str
-    subject_type: str
-    relation: str | None
-    target: str | None
-    target_type: str
-    target_closed: bool = False
-    subject_states: tuple = ()
-    target_states: tuple = ()
-    subject: str | None = None
-
-    @property
-    def qsvo(self):
-        return (self.quantifier, self.subject_type, self.relation, self.target_type)
-
-    def candidate_targets(self, world):
-        return [self.target] if self.target is not None else world.of_type(self.target_type)
-
-
 def sliced(t):
-    return StateSub("forall", t, None, None, "", subject_states=(("sliced", True),))
+    return Subgoal("forall", t, None, None, None, subject_states=(("sliced", True),))
 
 
 def soaked(t):
-    return StateSub("forall", t, None, None, "", subject_states=(("soaked", True),))
+    return Subgoal("forall", t, None, None, None, subject_states=(("soaked", True),))
 
 
 def onto(t, where):
-    return StateSub("forall", t, "ontop", where, where)
+    return Subgoal("forall", t, "ontop", where, where)
 
 
 def _food(name, where):
@@ -146,21 +127,67 @@ def test_cost_to_go_of_a_state_sub_goal_falls_with_progress_and_is_zero_when_don
     assert m0.relaxed_cost(g) == 2 + 1 + 1
 
 
+def _sub(t, relation=None, target=None, **states):
+    from symbolic_fiser.logic.subgoal import Subgoal
+
+    lits = tuple(sorted(states.items()))
+    return Subgoal("forall", t, relation, target, target, subject_states=lits)
+
+
 def test_useful_pairs_per_kind():
     from symbolic_fiser.inference.pair_rewards import pair_rewards
 
     m = CostModel(_kitchen().with_human(at="table"))
-    cs = pair_rewards(m, goal(1, sliced("melon")), "change_state")
+    cs = pair_rewards(m, goal(1, _sub("melon", sliced=True)), "change_state")
+    # slicing a melon saves the knife's fetch and a slice; an apple (same subclass: scored) saves nothing
     assert set(cs.rewards) == {("melon#0", "slice"), ("melon#1", "slice")}
     assert all(r > cs.default for r in cs.rewards.values())
-    mv = pair_rewards(m, goal(3, onto("melon", "countertop")), "move_to")
+    mv = pair_rewards(m, goal(3, _sub("melon", "ontop", "countertop")), "move_to")
     assert set(mv.rewards) == {("melon#0", "countertop"), ("melon#1", "countertop")}
     # moving a melon to where the goal does not want it, or an apple anywhere, is not useful
     assert mv.reward(("apple#0", "countertop")) == mv.default
+    assert mv.reward(("melon#0", "table")) == mv.default
     bm = pair_rewards(m, goal(1, sliced("melon")), "bring_me")
     assert ("knife#0", None) in bm.rewards
-    soak = pair_rewards(CostModel(_kitchen().with_human(at="table")), goal(4, soaked("rag")), "change_state")
+    soak = pair_rewards(CostModel(_kitchen().with_human(at="table")), goal(4, _sub("rag", soaked=True)),
+                        "change_state")
     assert set(soak.rewards) == {("rag#0", "soak")}
+
+
+def test_move_to_rewards_are_the_benchmarks_ff_after_the_robots_move():
+    from symbolic_fiser.inference.pair_rewards import benchmark_pairs
+
+    w = _kitchen().with_human(at="table")
+    subs = (_sub("melon", "ontop", "countertop"),)
+    # relaxed plan now: pick both melons, walk to the countertop, put both = 5; after the robot puts melon#0
+    # there: pick melon#1, walk, put = 3
+    far = benchmark_pairs(w, subs, "move_to", remaining=10)
+    assert far.rewards == {("melon#0", "countertop"): -3.0, ("melon#1", "countertop"): -3.0}
+    assert far.default == -10.0
+    # a pair the benchmark grounds but does not score (a melon onto the table: not one of the goal's positions)
+    # earns -remaining steps; it is useful exactly when that beats -h_FF(now), i.e. a remaining plan shorter than
+    # FF's count (meaning.py: reward > -hff)
+    near = benchmark_pairs(w, subs, "move_to", remaining=4)
+    assert near.rewards[("melon#0", "table")] == -4.0
+    assert ("melon#0", "table") not in far.rewards
+    # objects the goal does not involve are not grounded at all: never useful
+    assert not any(x == "pen#0" for x, _ in near.rewards)
+
+
+def test_change_state_rewards_on_a_state_goal():
+    from symbolic_fiser.inference.pair_rewards import benchmark_pairs
+
+    w = _kitchen().with_human(at="table")
+    subs = (_sub("melon", sliced=True),)
+    got = benchmark_pairs(w, subs, "change_state", remaining=10)
+    # now: pick the knife at the countertop, walk there and back, slice twice; the robot's slice saves one slice
+    h_after = -got.rewards[("melon#0", "slice")]
+    assert got.rewards[("melon#1", "slice")] == -h_after
+    both = w.with_object(w["melon#0"].with_state("sliced", True))
+    last = benchmark_pairs(both, subs, "change_state", remaining=10)
+    # with one melon left, the robot's slice finishes the goal: reward 0
+    assert last.rewards == {("melon#1", "slice"): 0.0}
+    assert h_after > 0
 
 
 def test_a_trajectory_with_state_actions_keeps_order_evidence_and_exact_replay_sound():
