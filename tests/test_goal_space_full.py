@@ -193,3 +193,14 @@ def test_cli_goals_space(tmp_path):
     assert r.returncode == 1 and "no goal space 'v3'" in r.stderr
     r = run("--space", "full", "list")
     assert r.returncode == 0 and "69 templates" in r.stdout
+
+
+def test_a_state_subgoal_survives_the_plan_digest_row():
+    """eval's goal top-1 compares the digest's rows with the truth: a state sub-goal's extra fields must survive."""
+    from symbolic_fiser.evaluation.plan_metrics import subgoal_from_row, subgoal_row
+    from symbolic_fiser.logic.subgoal import Subgoal
+    s = Subgoal("the", "rag", None, None, None, subject="rag#0", subject_states=(("soaked", True),))
+    v2 = Subgoal("forall", "book", "inside", None, "box")
+    assert subgoal_from_row(subgoal_row(s)) == s
+    assert subgoal_row(v2) == ["forall", "book", "inside", None, "box", False]  # a v2 row is as before
+    assert subgoal_from_row(subgoal_row(v2)) == v2

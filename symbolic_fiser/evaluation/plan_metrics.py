@@ -16,7 +16,26 @@ USEFUL_THRESHOLD = 0.5
 
 
 def subgoal_row(s: Subgoal) -> list:
-    return [s.quantifier, s.subject_type, s.relation, s.target, s.target_type, s.target_closed]
+    """A sub-goal as JSON: its six placement fields, then (only for the whole benchmark's sub-goals, so a v2 row
+    is as before) a dict of the fields that differ from their defaults (`subject`, `subject_states`, ...)."""
+    row = [s.quantifier, s.subject_type, s.relation, s.target, s.target_type, s.target_closed]
+    extra = {k: getattr(s, k) for k in _EXTRA if getattr(s, k) != _DEFAULTS[k]}
+    if extra:
+        row.append({k: [list(kv) for kv in v] if k.endswith("_states") else v for k, v in extra.items()})
+    return row
+
+
+_EXTRA = ("subject", "subject_states", "target_states", "target_each")
+_DEFAULTS = {"subject": None, "subject_states": (), "target_states": (), "target_each": False}
+
+
+def subgoal_from_row(row: list) -> Subgoal:
+    """The inverse of `subgoal_row`."""
+    extra = dict(row[6]) if len(row) > 6 else {}
+    for k in ("subject_states", "target_states"):
+        if k in extra:
+            extra[k] = tuple(tuple(kv) for kv in extra[k])
+    return Subgoal(*row[:6], **extra)
 
 
 def plan_digest(posterior, k: int = 5, meant: dict[str, float] | None = None) -> dict:
@@ -43,7 +62,7 @@ def metrics_from_digest(digest: dict, truth) -> dict[str, float | None]:
     if truth is None or truth.goal is None:
         return {k: None for k in ("qsvo_accuracy", "goal_top1", "goal_top5", "useful_precision", "useful_recall")}
     goal, sub = _truth_subgoals(truth)
-    tops = [frozenset(Subgoal(*row) for row in g["subgoals"]) for g in digest["top_goals"]]
+    tops = [frozenset(subgoal_from_row(row) for row in g["subgoals"]) for g in digest["top_goals"]]
     qsvo = digest["qsvo"]
     pred_q = tuple(qsvo[0]["qsvo"]) if qsvo else None
     useful = {x for x, p in digest["useful"].items() if at_least(p, USEFUL_THRESHOLD)}
