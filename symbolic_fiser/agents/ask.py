@@ -29,6 +29,8 @@ from ..game.reader import TextError, TextReader
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
+from .asking.explore import TaskExploreAgent
+from .asking.kinds import TaskAsker
 from .asking.value import DEPTH, INF, evaluate
 from .fiser import FiserAgent
 from .fiser_explore import FETCH, FiserExploreAgent
@@ -65,24 +67,34 @@ class AskingAgent:
     # -- the step-wise protocol ---------------------------------------------------------------------------------
     def begin(self, opening: str, look: str, inv: str) -> None:
         self.searcher = None
+        self.tasker = None
         if not _full_look(look):
             # Partially observable: the robot must look for what it cannot see. It plays `fiser-explore`'s
             # search over the scene belief (docs/game.md, "Where to look"); questions are not among its
             # options (docs/game.md, "Would questions pay here?").
-            self.searcher = FiserExploreAgent(domain=getattr(self.listener, "_domain", None),
-                                              step_limit=self.step_limit)
+            domain = getattr(self.listener, "_domain", None)
+            peek = TextReader(domain)
+            peek.read_opening(opening)
+            kind = peek.request.kind if peek.request is not None else "bring_me"
+            explorer = FiserExploreAgent if kind == "bring_me" else TaskExploreAgent
+            self.searcher = explorer(domain=domain, step_limit=self.step_limit)
             self.searcher.begin(opening, look, inv)
             return
         reader = TextReader(getattr(self.listener, "_domain", None))
         reader.read_opening(opening)
         reader.read_look(look)
         reader.read_inventory(inv)
+        if reader.request is not None and reader.request.kind != "bring_me":
+            # move_to / change_state: the belief over (object, argument) pairs (asking/kinds.py)
+            self.tasker = TaskAsker(self.listener, reader, self.step_limit, self.depth if self.ask else 0)
+            return
         self.start(reader.observation())
         self.reader = reader
         self.fully = True
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
+        self.tasker = None
         self.reader: TextReader | None = None  # `begin` keeps its reader: later looks may show more
         self.fully = False
         self.observation = observation
@@ -102,6 +114,8 @@ class AskingAgent:
     def next_action(self) -> Move:
         if self.searcher is not None:
             return self.searcher.next_action()
+        if self.tasker is not None:
+            return self.tasker.next_action()
         if self.queue:
             return Move(self.queue[0], None)
         return self._decide()
@@ -109,6 +123,9 @@ class AskingAgent:
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
         if self.searcher is not None:
             self.searcher.observe(action, ob, reward, done, look, inv)
+            return
+        if self.tasker is not None:
+            self.tasker.observe(action, ob, reward, done, look, inv)
             return
         self.moves += 1
         self.done = done

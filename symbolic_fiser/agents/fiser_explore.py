@@ -37,6 +37,7 @@ FETCH = 3  # pick up, move to the human, give
           "scene belief; searches by P(meant here) / steps (hand over, open, or go look)")
 class FiserExploreAgent(_TextAgent):
     name = "fiser-explore"
+    finish = FETCH  # the steps to finish once a meant thing is found (pick up, move to the human, give)
 
     def __init__(self, domain=None, seed: int = 0, n_worlds: int = 4, step_limit: int = 40, weigh: str = "actions"):
         super().__init__(domain, seed)
@@ -84,9 +85,13 @@ class FiserExploreAgent(_TextAgent):
                 w = w.with_human(holding=None)
         return w
 
+    def heard_observation(self):
+        """What the listener hears: the reader's observation (a task of another kind hears its description)."""
+        return self.reader.observation()
+
     def listening(self):
         from ..belief import SceneBelief, listen_over_belief
-        obs = self.reader.observation()
+        obs = self.heard_observation()
         key = (tuple(sorted(obs.world.objects)), self.reader.seen, tuple(self.handed),
                tuple(sorted(self.robot_opened)))
         if key != self._key:
@@ -144,7 +149,7 @@ class FiserExploreAgent(_TextAgent):
                     continue
                 p = listening.unseen_in.get(c, 0.0)
                 if p > 0:
-                    out.append({"kind": "open", "what": c, "p": p, "cost": 1 + FETCH, "steps": [f"open {_say(c)}"]})
+                    out.append({"kind": "open", "what": c, "p": p, "cost": 1 + self.finish, "steps": [f"open {_say(c)}"]})
         for loc in self.reader.locations:
             if loc == at:
                 continue
@@ -153,13 +158,13 @@ class FiserExploreAgent(_TextAgent):
                 continue
             o = world[loc] if loc in world else None
             closed = o is not None and o.openable and not o.is_open and loc not in seen
-            out.append({"kind": "look", "what": loc, "p": p, "cost": 1 + int(closed) + FETCH,
+            out.append({"kind": "look", "what": loc, "p": p, "cost": 1 + int(closed) + self.finish,
                         "steps": [f"move to {loc}"]})
         return [o for o in out if o["cost"] <= left]  # one that cannot finish within the game cannot pay
 
     def _certain_observation(self, listening):
         from ..episode import Observation
-        obs = self.reader.observation()
+        obs = self.heard_observation()
         return Observation(obs.episode_id, self.as_spoken(listening.worlds[0]), obs.actions, obs.sentence)
 
     def next_action(self):

@@ -118,7 +118,7 @@ class GameEnv:
         elif action == "inventory":
             result = self._inventory_raw()
         elif "question:" in action.lower():
-            result = answer(action, self._meaning[1], self._world)
+            result = answer(action, self._meaning, self._world)  # the whole meaning (the place question)
             reward = -10
             self._question_cost += 10
             if "can you say it clearly" in action.lower():

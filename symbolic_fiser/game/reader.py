@@ -25,9 +25,10 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..actions.human import HumanAction
+from ..actions.human import STATE_EFFECTS, HumanAction
 from ..episode import Observation
 from ..world import World, make_obj
+from .request import Request, RequestError, read_request
 
 ROBOT_AT_HUMAN = "human"
 _LOST = ("?", "?")  # an object no text places any more (a seen container stopped listing it)  # the robot's position in front of the human ("move to human")
@@ -153,6 +154,21 @@ _HUMAN_ACTS = [(re.compile(p), kind) for p, kind in (
     (rf"Human (opens|closes) the ({_NAME}) at the ([a-z_]+)", "open_r"),
     (r"Human (opens|closes) the ([a-z_]+)", "open_l"),
 )]
+
+
+def _state_patterns() -> list[tuple[re.Pattern, str]]:
+    """The human's state changes, read by inverting the benchmark's narration (`actions.human`'s table of its
+    wording): each ``{}`` of an action's sentence is one argument (an object ``type k`` or a location), in the
+    action's argument order. Longer sentences first, so "cleans up X with T at L" is not read as "X with T"."""
+    from ..actions.human import _STATE_NARRATION
+    out = []
+    for name, template in _STATE_NARRATION.items():
+        body = re.escape(template.rstrip(".")).replace(r"\{\}", "{}")
+        out.append((re.compile(body.replace("{}", rf"({_NAME}|[a-z_]+)")), name))
+    return sorted(out, key=lambda pk: -len(pk[0].pattern))
+
+
+_HUMAN_STATE_ACTS = _state_patterns()
 _HOLDING = "who is currently holding "
 _RESULTS = [(re.compile(p + r"$"), kind) for p, kind in (
     (r"You move from the (?P<a>[a-z_]+) to the (?P<b>[a-z_]+)\.", "move"),
@@ -201,10 +217,12 @@ class TextReader:
         self._states: dict[str, dict] = {}  # name -> states as last printed (absent: never printed)
         self._where: dict[str, tuple[str, str] | None] = {}  # name -> (relation, container); None: held
         self._from_actions: dict[str, tuple[str, str] | None] = {}  # positions the human's sentences imply
-        self._opened_by_human: dict[str, bool] = {}  # open / closed, as the human's last open or close left it
+        self._human_states: dict[str, dict] = {}  # states as the human's last actions left them (open, toggled...)
         self._seen: set[str] = set()
         self.actions: tuple[HumanAction, ...] | None = None  # None: no task text read yet
         self.sentence: str | None = None
+        self.request: Request | None = None  # the sentence's kind, argument and description (None: unread)
+        self.destination: str | None = None  # a move_to's said destination, as a name
         self.robot_at: str | None = None
         self.robot_holding: str | None = None
         self.human_holding: list[str] = []
@@ -235,6 +253,13 @@ class TextReader:
         acts = m.group("acts")
         self.actions = self._read_actions(acts.split(". ") if acts else [])
         self.sentence = m.group("said")
+        try:
+            self.request = read_request(self.sentence)
+        except RequestError:
+            self.request = None
+        self.destination = None
+        if self.request is not None and self.request.kind == "move_to" and self.request.argument is not None:
+            self.destination = self._wrapped(self.request.argument, self.sentence)
 
     def read_inventory(self, inv: str) -> None:
         """``info['inv']`` (or the ob of `inventory`): what the robot holds, then the task."""
@@ -339,6 +364,11 @@ class TextReader:
                 return
         raise TextError("not a result text of the benchmark's environment", text)
 
+    def name_in(self, text: str) -> str:
+        """The name of an object or place as a text writes it ("large green box (box 2)", "sink"; an answer's
+        "box (box#2)")."""
+        return self._wrapped(clean(text))
+
     # -- what was read ----------------------------------------------------------------------------------------
     @property
     def seen(self) -> frozenset[str]:
@@ -372,8 +402,8 @@ class TextReader:
                 continue
             rel, container = where if where is not None else (None, None)
             states = self._states.get(n)
-            if states is None:  # never printed: only what the human's sentences say (open or closed)
-                states = {"open": self._opened_by_human[n]} if n in self._opened_by_human else {}
+            if states is None:  # never printed: only what the human's sentences say (opened, toggled, soaked...)
+                states = self._human_states.get(n, {})
             objects[n] = make_obj(n, td.cls, td.subclass, t, td.abilities, rel, container, dict(states))
         moves = [a for a in self.actions if a.verb == "move"]
         human_at = moves[-1].target if moves else (self.actions[0].location if self.actions else None)
@@ -500,12 +530,12 @@ class TextReader:
         where: dict[str, tuple[str, str] | None] = {}
         for raw in sentences:
             s = raw.strip().rstrip(".")
-            for pattern, kind in _HUMAN_ACTS:
+            for pattern, kind in (*_HUMAN_ACTS, *_HUMAN_STATE_ACTS):
                 m = pattern.fullmatch(s)
                 if m:
                     break
             else:
-                raise TextError("not a human action sentence of a bring-me episode", raw)
+                raise TextError("not a human action sentence of the benchmark", raw)
             g = m.groups()
             if kind == "move":
                 to = self._loc(g[0], raw)
@@ -543,16 +573,36 @@ class TextReader:
                      "arguments": ["h", r, loc]}
                 where[r] = (self.vocab.child_relation(loc), loc)
                 at = loc
-                self._opened_by_human[r] = verb == "opens"
-            else:  # open_l
+                self._human_states.setdefault(r, {})["open"] = verb == "opens"
+            elif kind == "open_l":
                 verb, loc = g[0], self._loc(g[1], raw)
                 d = {"name": f"human-{'open' if verb == 'opens' else 'close'}-location", "arguments": ["h", loc]}
                 at = loc
-                self._opened_by_human[loc] = verb == "opens"
+                self._human_states.setdefault(loc, {})["open"] = verb == "opens"
+            else:  # a state change: the arguments in the action's order (see `_state_patterns`)
+                args = [self._obj(x, raw) if " " in x else self._loc(x, raw) for x in g]
+                d = {"name": kind, "arguments": ["h", *args]}
+                act = HumanAction.from_dict(d)
+                at = act.location
+                if act.target != act.location:  # an object acted on where the human stands: directly in/on it
+                    where[act.target] = (self.vocab.child_relation(at), at)
+                self._human_changed(act)
             out.append(HumanAction.from_dict(d))
         for n, w in where.items():
             self._from_actions[n] = w
         return tuple(out)
+
+    def _human_changed(self, act: HumanAction) -> None:
+        """The states a human state change leaves on its target and on the place it stands at (`STATE_EFFECTS`;
+        a state other than the action's main one only where the object's type has it)."""
+        on_target, on_place = STATE_EFFECTS[act.verb]
+        for name, effects in ((act.target, on_target), (act.location, on_place)):
+            if name == act.location == act.target and effects is on_place:
+                continue
+            keys = self.vocab.types[self._kind[name][0]].state_keys
+            for i, (key, value) in enumerate(effects):
+                if key in keys or (i == 0 and effects is on_target and act.verb != "clean"):
+                    self._human_states.setdefault(name, {})[key] = value
 
     def _loc(self, word: str, sentence: str) -> str:
         self._need_location(word, sentence)

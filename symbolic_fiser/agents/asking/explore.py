@@ -1,0 +1,167 @@
+"""The partially observable game on a move_to or change_state task: `fiser-explore`'s search with the task's plan.
+
+The search is fiser-explore's (agents/fiser_explore.py: the scene belief, the listener over it, options weighed
+by P(meant here) / steps), with three changes:
+
+* the listener hears the request's description as a bring-me sentence (`game.request.Request.listener_sentence`);
+* acting on a known thing x is the task's plan for (x, argument) (`task_plan.plan_task`), not a hand-over, and a
+  thing whose goal already holds is no option (the game would have ended);
+* an unsaid destination: the robot asks "where do you want to place it" first unless the prior over
+  destinations (`kinds.destination_prior`, from the human's own puts) gives one place at least `SURE` (a wrong
+  place costs a whole attempt, and this view cannot weigh its options across places).
+
+Once a meant thing is found, the steps left to finish (the open / look options' cost) are the shortest plan
+among the known candidates' less its first move, at least fiser-explore's.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from ...game.answers import PLACE, TYPE
+from ...game.env import GOAL_STATES
+from ..fiser_explore import FETCH, FiserExploreAgent
+from .kinds import destination_prior, heard_place, place_effects, sure_destination
+from .task_plan import RobotState, plan_task, satisfied
+
+class TaskExploreAgent(FiserExploreAgent):
+    name = "fiser-explore-task"
+
+    def _start(self, opening: str) -> None:
+        super()._start(opening)
+        self.request = self.reader.request
+        self.kind = self.request.kind
+        self.dest = self.reader.destination
+        self.off: set[str] = set()
+        self.asked_place = False
+        self.asked_type = False
+        self.sentence = self.request.listener_sentence
+
+    def heard_observation(self):
+        return replace(self.reader.observation(), sentence=self.sentence)
+
+    def description(self) -> dict:
+        """The description as an {attr: value} dict (its first reading; {} for "it")."""
+        from ...language.listener import read_sentence
+        u, _, _ = read_sentence(self.sentence, self.reader.observation().world)
+        for r in (u.readings() if not u.is_that else [u]):
+            try:
+                return r.to_dict()
+            except ValueError:
+                continue
+        return {}
+
+    def _heard_type(self, text: str) -> None:
+        """Fold the answer to "which type do you mean" into the description the listener hears."""
+        import re
+        from ...game.answers import describe
+        from .belief import clean
+        t = clean(text)
+        m = re.fullmatch(r"I mean the (?P<t>[a-z_]+)\.", t) or re.fullmatch(r"I just want a (?P<s>[a-z_]+)\.", t)
+        if not m:
+            return
+        d = {k: v for k, v in self.description().items() if k not in ("type", "subclass", "class")}
+        if m.groupdict().get("t"):
+            d["type"] = m.group("t")
+        elif m.group("s") in {c.lower() for c in self.reader.vocab.classes}:
+            d["class"] = m.group("s").upper()
+        else:
+            d["subclass"] = m.group("s")
+        self.sentence = f"Bring me {describe(d, self.reader.observation().world)}."
+        self._key = None  # hear again
+
+    @property
+    def argument(self) -> str | None:
+        return self.dest if self.kind == "move_to" else self.request.argument
+
+    def robot_state(self, world) -> RobotState:
+        return RobotState(world, self.here(), self.holding(), frozenset(self.off))
+
+    def _plan(self, world, name: str) -> list[str] | None:
+        if self.argument is None:
+            return None
+        from .kinds import with_off
+        if satisfied(with_off(world, self.off), self.kind, name, self.argument, GOAL_STATES.get(self.argument)):
+            return None
+        return plan_task(self.robot_state(world), self.kind, name, self.argument)
+
+    def _fetch_steps(self, world, name: str) -> list[str]:
+        return self._plan(world, name) or []
+
+    def _reachable(self, world, name: str) -> bool:
+        obj = world[name]
+        return obj.container is not None and bool(self._plan(world, name))
+
+    def next_action(self):
+        from ...game.play import Move
+        if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
+            obs = self.reader.observation()
+            prior = destination_prior(obs.world, obs.actions)
+            self.dest = sure_destination(prior)
+            if self.dest is None:
+                self.asked_place = True
+                return Move(PLACE, {"rule": "the destination is unsaid and uncertain",
+                                    "prior": {d: round(p, 4) for d, p in sorted(prior.items())[:8]}})
+        if not self.queue and not self.asked_type and "type" not in self.description():
+            self.asked_type = True
+            return Move(TYPE, {"rule": "the description names no type: a wrong thing costs a whole attempt"})
+        if not self.queue:
+            self.finish = self._finish_steps()
+        move = super().next_action()
+        if move.action == "stop":
+            return self._search(move.why)
+        return move
+
+    def _search(self, why) -> "Move":
+        """When no option of the belief pays: look everywhere not yet seen (the nearest first: where it stands,
+        then the room's order), then try every known thing the description literally fits."""
+        from ...game.play import Move
+        from ...language.listener import read_sentence
+        from ...language.semantics import literal_objects
+        from ..game_baselines import _say
+        world = self.world()
+        left = self.step_limit - self.steps
+        at, seen = self.here(), self.reader.seen
+        if at in world and world[at].is_location:
+            o = world[at]
+            if o.openable and not o.is_open:
+                return Move(f"open {at}", {"rule": "search: open where it stands", "after": why})
+            for c in world.contents(at):
+                r = world[c]
+                if r.is_receptacle and r.openable and not r.is_open and c not in self.robot_opened:
+                    return Move(f"open {_say(c)}", {"rule": "search: open a receptacle here", "after": why})
+        for loc in self.reader.locations:
+            if loc != at and loc not in seen and left > 1:
+                return Move(f"move to {loc}", {"rule": "search: look where it has not", "after": why})
+        u, _, _ = read_sentence(self.sentence, world)
+        for name in literal_objects(u, world):
+            if name in self.handed or not self._reachable(world, name):
+                continue
+            steps = self._fetch_steps(world, name)
+            if 0 < len(steps) <= left:
+                self.handed.append(name)
+                self.queue = [(a, None) for a in steps[1:]]
+                return Move(steps[0], {"rule": "search: a thing the description fits", "what": name})
+        return Move("stop", {"rule": "searched everywhere", "after": why})
+
+    def _finish_steps(self) -> int:
+        world = self.world()
+        lens = [len(p) for n in world.objects if n not in self.handed and world[n].movable
+                for p in [self._plan(world, n)] if p]
+        return max(FETCH, min(lens) - 1) if lens else FETCH
+
+    def observe(self, action: str, ob: str, reward: float, done: bool, look: str, inv: str) -> None:
+        from ...game import texts
+        from ...game.reader import name_of
+        at = self.here()
+        super().observe(action, ob, reward, done, look, inv)
+        if action == PLACE:
+            self.dest = heard_place(ob, self.reader)
+            return
+        if action == TYPE:
+            self._heard_type(ob)
+            return
+        carried = not any(ob.startswith(t) for t in (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE))
+        if carried and place_effects(action) and at is not None:
+            self.off.add(at)
+        if carried and action.startswith("toggle on "):
+            self.off.discard(name_of(action[len("toggle on "):]))
