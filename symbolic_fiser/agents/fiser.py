@@ -25,7 +25,10 @@ from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
 from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
+from ..language.task_listener import listen_task
+from ..language.task_reading import read_task
 from ..planning.bfs import plan_lengths, plan_handover
+from ..planning.tasks import plan_task
 from ..planning.cost import CostModel
 from ..ranking import at_least, order, snap
 from .registry import Decision, register
@@ -37,6 +40,9 @@ MAX_GOALS = 64
 FEW_ORDERS_BELOW = 0.05
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
+#: The goal space move_to and change_state sentences are heard in: the whole benchmark's 69 templates (bring-me
+#: sentences keep the domain's default space, v2's 25, so every v2 figure stays the same).
+TASK_SPACE = "full"
 #: Objects whose listener score is within this fraction of the best count as tied; the shortest plan wins.
 NEAR_TIE = 0.05
 
@@ -168,6 +174,68 @@ def sentence_subgoals(posterior, keep: Sequence[int], goal_weights, names, score
                            "subgoals": [subgoal_row(s) for s in g.subgoals]} for g, p in heard.top(k) if p > 0]}
 
 
+def task_components(posterior, keep: Sequence[int], kind: str, mask_serving: bool = True):
+    """[(P(g | obs), {(object, argument): reward})] over the goals `keep`, from plan recognition's useful pairs
+    of the kind (`GoalPosterior.pair_rewards`), and per component the objects serving its goal (None: no
+    mask). Goals with no useful pair are left out (their P(m | g) is 0 everywhere)."""
+    total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    mixture, goals = [], []
+    for i in keep:
+        rewards = posterior.pair_rewards(posterior.goals[i], kind).rewards
+        if rewards:
+            mixture.append((float(posterior.probs[i]) / total, {p: float(r) for p, r in rewards.items()}))
+            goals.append(i)
+    serving = None
+    if mask_serving and mixture:
+        serving = [serving_objects(posterior.model, posterior.goals[i]) for i in goals]
+    return mixture, serving
+
+
+def _task_actions(world, kind: str, pair) -> list[str] | None:
+    plan = plan_task(world, kind, [pair])
+    return None if plan is None else plan.actions
+
+
+def choose_task(result, world, min_share: float = 1e-4):
+    """The (object, argument) pair most likely to succeed within the step limit (the expert's plan for a random
+    member of A(m)), as `choose_expected` for hand-overs: E(p) = Σ_m L(m | u) · [p ∈ A(m)] · |{x ∈ A(m):
+    len(x) ≥ len(p)}| / |A(m)|; ties: the shorter plan, the higher listener score, the pair's name. Returns
+    ((object, argument), actions) or None, and the decision's info."""
+    pr = result.meaning_weights
+    by_meaning = pr is not None and result.extension is not None and np.sum(pr) > 0
+    if by_meaning:  # the pairs of the meanings holding the listener's mass
+        pr = np.asarray(pr, dtype=np.float64)
+        rows = np.flatnonzero(at_least(pr, pr.max() * min_share))
+        cols = np.flatnonzero(np.asarray(result.extension[rows], dtype=bool).any(axis=0))
+    else:
+        cols = np.flatnonzero(np.asarray(result.pragmatic) > 0)
+    pairs = [result.pairs[j] for j in cols]
+    if not pairs:
+        return None, {"rule": "expected-success", "near_ties": []}
+    plans = {p: _task_actions(world, result.kind.name, p) for p in pairs}
+    big = 10**6
+    L = np.array([len(plans[p]) if plans[p] is not None else big for p in pairs], dtype=np.float64)
+    score = np.asarray(result.pragmatic, dtype=np.float64)[cols]
+    if by_meaning:
+        E_ = np.asarray(result.extension[rows][:, cols], dtype=np.float64)
+        ge = (L[:, None] >= L[None, :]).astype(np.float64)
+        frac = (E_ @ ge) / np.maximum(E_.sum(axis=1, keepdims=True), 1)
+        w = pr[rows] / pr[rows].sum()
+        value = (w[:, None] * E_ * frac).sum(axis=0)
+    else:
+        value = score.copy()
+    value[L >= big] = 0.0
+    if not value.max() > 0:
+        return None, {"rule": "expected-success", "near_ties": []}
+    keys = [f"{o}|{a}" for o, a in pairs]
+    ranked = order(value, keys, L, -snap(score))
+    best = pairs[ranked[0]]
+    return (best, plans[best]), {"rule": "expected-success", "near_ties": [
+        {"object": pairs[k][0], "argument": pairs[k][1], "value": float(value[k]),
+         "score": float(score[k]), "plan_length": None if L[k] >= big else int(L[k])}
+        for k in ranked[:8]]}
+
+
 def _finish(world, target: str | None, info: dict, t0: float) -> Decision:
     info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
     if target is None:
@@ -194,6 +262,7 @@ class ListenerAgent:
         self.near_tie = near_tie
         self.plan_config = {**self.plan_defaults, **plan_config}
         self._domain = domain
+        self._task_domain = None
 
     @property
     def domain(self):
@@ -227,9 +296,17 @@ class ListenerAgent:
         return listen_observation(observation, mixture, speakers=self.speakers, max_goals=LISTENER_MAX_GOALS,
                                   lenient=self.lenient, **extra)
 
-    def posterior(self, observation):
-        """P(goal | the human's actions): plan recognition (`inference.infer_goals`); an agent may replace it."""
-        return infer_goals(observation, self.domain, **self.plan_config)
+    @property
+    def task_domain(self):
+        """The domain whose goal space a move_to / change_state sentence is heard in (`TASK_SPACE`)."""
+        if self._task_domain is None:
+            self._task_domain = self.domain.goal_space(TASK_SPACE)
+        return self._task_domain
+
+    def posterior(self, observation, domain=None):
+        """P(goal | the human's actions): plan recognition (`inference.infer_goals`) over `domain`'s goal space
+        (None: the agent's domain); an agent may replace it."""
+        return infer_goals(observation, self.domain if domain is None else domain, **self.plan_config)
 
     def select_goals(self, posterior, truth) -> tuple[list[int], dict]:
         """The goals (indices into the posterior) the listener's context keeps, and the info they add."""
@@ -237,10 +314,36 @@ class ListenerAgent:
 
     def act(self, observation, truth=None) -> Decision:
         t0 = time.perf_counter()
+        task = read_task(observation.sentence, observation.world, self.lenient)
+        if task is not None:  # a move_to or change_state sentence; bring-me sentences take the path below
+            return self.act_task(observation, truth, task, t0)
         result, info = self.hear(observation, truth)
         target, why = choose_expected(result, observation.world, self.which, self.near_tie)
         info["decision"] = why
         return _finish(observation.world, target, info, t0)
+
+    def task_context(self, observation, truth, kind: str) -> tuple[list, dict, list | None]:
+        """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
+        and per component the objects serving its goal (None: no mask)."""
+        post = self.posterior(observation, self.task_domain)
+        keep, info = self.select_goals(post, truth)
+        mixture, serving = task_components(post, keep, kind, self.mask_serving)
+        return mixture, info, serving
+
+    def act_task(self, observation, truth, task, t0: float) -> Decision:
+        """Decide a move_to / change_state task: the listener over (description, argument) meanings in the goal
+        context, the (object, argument) pair most likely to succeed, its plan."""
+        world = observation.world
+        mixture, info, serving = self.task_context(observation, truth, task.kind.name)
+        result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
+        info["listener"] = result.to_info()
+        pick, why = choose_task(result, world)
+        info["decision"] = why
+        info["ms"] = round((time.perf_counter() - t0) * 1000, 2)
+        if pick is None:
+            return Decision([], None, dict(info, reason="no candidate object"))
+        (obj, arg), actions = pick
+        return Decision(actions, obj, info, argument=arg)
 
     def hear(self, observation, truth=None):
         """The listener's reading of the observation in its context: (`ListenerResult`, the decision's info so
@@ -263,6 +366,15 @@ class ListenerAgent:
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")
 class FiserAgent(ListenerAgent):
     name = "fiser"
+
+
+@register("fiser-full", description="fiser hearing every sentence, bring-me too, in the whole benchmark's goal "
+          "space (69 templates; fiser keeps v2's 25 for bring-me, so its v2 figures stay the same)")
+class FiserFullAgent(ListenerAgent):
+    name = "fiser-full"
+
+    def posterior(self, observation, domain=None):
+        return super().posterior(observation, self.task_domain if domain is None else domain)
 
 
 @register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
@@ -326,6 +438,9 @@ class FiserNoGoalAgent(ListenerAgent):
         world = observation.world
         return [(1.0, {n: 0.0 for n in world.movables})], {}, None, None
 
+    def task_context(self, observation, truth, kind):
+        return [], {}, None  # no goal: the listener falls back to the words
+
 
 @register("goal-oracle", privileged=True,
           description="the fiser listener given the TRUE goal instead of the posterior (measures the listener)")
@@ -345,6 +460,15 @@ class GoalOracleAgent(ListenerAgent):
         serve = serving_objects(post.model, goal) if self.mask_serving else None
         return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
                 None if serve is None else [serve] * len(mix.components))
+
+    def task_context(self, observation, truth, kind):
+        if truth is None or truth.goal is None:
+            raise ValueError("the goal-oracle agent needs the episode's true goal")
+        from ..logic import read_benchmark_goal
+        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
+        post = infer_goals(observation, goals=[goal], **self.plan_config)
+        mixture, serving = task_components(post, [0], kind, self.mask_serving)
+        return mixture, {}, serving
 
 
 @register("goal-oracle-equal-orders", privileged=True,
