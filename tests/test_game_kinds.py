@@ -124,17 +124,17 @@ def test_the_plan_of_a_meant_pair_reaches_the_goal_in_the_game():
 
 
 @needs_full_dev
-def test_a_finished_pair_holds_and_unplannable_pairs_have_no_plan():
+def test_goals_that_hold_and_pairs_with_no_plan():
     ep = load_episode(FULL_DEV / "task-change_state-48-0-2.json")  # soak a rag
     w = ep.observation.world
     rag = next(o for o, _ in ep.truth.meant_pairs)
-    assert not satisfied(w, "change_state", rag, "soak", "soaked")
-    assert satisfied(w.with_object(w[rag].with_state("soaked", True)), "change_state", rag, "soak", "soaked")
+    assert not satisfied(w, "change_state", rag, "soak")
+    assert satisfied(w.with_object(w[rag].with_state("soaked", True)), "change_state", rag, "soak")
+    assert not satisfied(w, "move_to", rag, "sink") and satisfied(w, "move_to", rag, w[rag].container)
     start = RobotState(w, "floor", None)
     assert plan_task(start, "change_state", rag, "soak")[-1] == f"soak {rag.replace('#', ' ')}"
     assert plan_task(start, "change_state", rag, "heat") is None  # a rag is not cookable
     assert plan_task(RobotState(w, "floor", None), "move_to", rag, rag) is None
-    assert plan_task(RobotState(w, "floor", None), "change_state", rag, "dance") is None
 
 
 def test_destination_prior_counts_the_humans_puts_and_asks_unless_sure():

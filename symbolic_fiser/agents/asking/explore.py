@@ -18,10 +18,9 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ...game.answers import PLACE, TYPE
-from ...game.env import GOAL_STATES
 from ..fiser_explore import FETCH, FiserExploreAgent
 from .kinds import destination_prior, heard_place, place_effects, sure_destination
-from .task_plan import RobotState, plan_task, satisfied
+from .task_plan import RobotState, plan_task, satisfied, with_off
 
 class TaskExploreAgent(FiserExploreAgent):
     name = "fiser-explore-task"
@@ -79,8 +78,7 @@ class TaskExploreAgent(FiserExploreAgent):
     def _plan(self, world, name: str) -> list[str] | None:
         if self.argument is None:
             return None
-        from .kinds import with_off
-        if satisfied(with_off(world, self.off), self.kind, name, self.argument, GOAL_STATES.get(self.argument)):
+        if satisfied(with_off(world, self.off), self.kind, name, self.argument):
             return None
         return plan_task(self.robot_state(world), self.kind, name, self.argument)
 

@@ -27,10 +27,9 @@ import numpy as np
 from ...actions.human import STATE_EFFECTS
 from ...actions.robot import HUMAN
 from ...game.answers import PLACE
-from ...game.env import GOAL_STATES
 from ...world import World
 from .belief import ASKABLE, Belief, MeaningTable, answer_key, clean
-from .task_plan import RobotState, plan_task, satisfied
+from .task_plan import RobotState, plan_task, satisfied, with_off
 
 INF = float("inf")
 
@@ -122,28 +121,21 @@ class PairState:
     wrong: set = field(default_factory=set)  # (object, argument) pairs tried
 
 
-def with_off(world: World, off) -> World:
-    """The world with the places the robot switched off by using them shown off (the game's planning state)."""
-    changed = [world[n].with_state("toggled", False) for n in off if n in world and "toggled" in world[n].states]
-    return world.with_objects(changed) if changed else world
-
-
-def pair_belief(base: Belief, pairs: PairState, state: RobotState, ask_place: bool, rules=None) \
+def pair_belief(base: Belief, pairs: PairState, state: RobotState, ask_place: bool) \
         -> tuple[Belief, np.ndarray]:
     """The pair belief now, and the plan length of each of its columns from `state` (inf: no plan)."""
     table = base.table
     live = np.flatnonzero(base.weights > 0)
     args = [a for a, p in pairs.args.items() if p > 0]
     now = with_off(state.world, state.off)
-    goal_state = GOAL_STATES.get(args[0]) if pairs.kind == "change_state" and args else None
     lengths: dict[tuple[str, str], float] = {}
     cols_needed = {table.names[j] for j in np.flatnonzero(table.extension[live].any(axis=0))} if len(live) else set()
     for a in args:
         for o in cols_needed:
-            if (o, a) in pairs.wrong or satisfied(now, pairs.kind, o, a, goal_state):
+            if (o, a) in pairs.wrong or satisfied(now, pairs.kind, o, a):
                 lengths[(o, a)] = -1.0  # ruled out
                 continue
-            plan = plan_task(state, pairs.kind, o, a, rules)
+            plan = plan_task(state, pairs.kind, o, a)
             lengths[(o, a)] = INF if plan is None else float(len(plan))
     rows, weights = [], []
     for i in live:
@@ -173,11 +165,11 @@ class TaskAsker:
     """The step-wise asking robot on a move_to or change_state task, fully observable (`AskingAgent` hands the
     game to it when the sentence asks for one of those kinds). It reads the texts with the agent's reader."""
 
-    def __init__(self, listener, reader, step_limit: int, depth: int, rules=None):
+    def __init__(self, listener, reader, step_limit: int, depth: int):
         from ...language.listener import read_sentence
         from dataclasses import replace
         from .belief import fallback_belief, listener_belief
-        self.listener, self.reader, self.step_limit, self.depth, self.rules = listener, reader, step_limit, depth, rules
+        self.listener, self.reader, self.step_limit, self.depth = listener, reader, step_limit, depth
         self._fallback_belief, self._listener_belief, self._replace = fallback_belief, listener_belief, replace
         req = reader.request
         self.request = req
@@ -226,15 +218,15 @@ class TaskAsker:
 
     def _belief(self, state: RobotState):
         ask_place = not self.place_known
-        belief, first = pair_belief(self.base, self.pairs, state, ask_place, self.rules)
+        belief, first = pair_belief(self.base, self.pairs, state, ask_place)
         if belief.empty and not self.base.fallback:
             self.base = self._fallback_belief(self.observation.world, self.readings, self.base.heard)
-            belief, first = pair_belief(self.base, self.pairs, state, ask_place, self.rules)
+            belief, first = pair_belief(self.base, self.pairs, state, ask_place)
         if belief.empty and self.pairs.kind == "move_to" and not self.widened:
             self.widened = True
             places = destinations(state.world)
             self.pairs.args = {p: 1.0 / len(places) for p in places}
-            belief, first = pair_belief(self.base, self.pairs, state, ask_place, self.rules)
+            belief, first = pair_belief(self.base, self.pairs, state, ask_place)
         return belief, first
 
     def next_action(self):
@@ -261,7 +253,7 @@ class TaskAsker:
         if v.first < 0:
             return Move("stop", dict(why, chose="stop"))
         o, a = belief.table.names[v.first].split("|", 1)
-        plan = plan_task(state, self.pairs.kind, o, a, self.rules)
+        plan = plan_task(state, self.pairs.kind, o, a)
         if not plan:
             return Move("stop", dict(why, chose="stop", reason=f"no plan for {o} / {a}"))
         self.queue, self.target = list(plan), (o, a)
