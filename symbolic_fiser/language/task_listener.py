@@ -45,6 +45,7 @@ class TaskListenerResult:
     goal_posterior: np.ndarray | None = None
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # over the rows of `extension`
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × pairs
+    meanings: list | None = field(default=None, repr=False)  # the rows' ({attr: value}, argument)
     sentence_error: str | None = None
 
     def ranked(self, which: str = "pragmatic") -> list[tuple[tuple[str, str | None], float]]:
@@ -147,7 +148,8 @@ def listen_task(reading: TaskReading, world: World,
     return TaskListenerResult(kind, reading, pair_keys, Ef @ prior_m[held], Ef @ lit[held], Ef @ pr[held],
                               "pragmatic", n_meanings=len(held_all), n_utterances=len(mix.costs),
                               meaning_posterior=meanings, goal_posterior=goal_posterior,
-                              meaning_weights=pr[held], extension=E, sentence_error=reading.sentence_error)
+                              meaning_weights=pr[held], extension=E, sentence_error=reading.sentence_error,
+                              meanings=[(tm.space.attributes(int(tm.row(k))), tm.argument(int(k))) for k in held])
 
 
 def _fallback(reading: TaskReading, world: World, tm: TaskMeanings, prior_m: np.ndarray, mix) -> TaskListenerResult:

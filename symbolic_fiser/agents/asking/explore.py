@@ -7,8 +7,13 @@ by P(meant here) / steps), with three changes:
 * acting on a known thing x is the task's plan for (x, argument) (`task_plan.plan_task`), not a hand-over, and a
   thing whose goal already holds is no option (the game would have ended);
 * an unsaid destination: the robot asks "where do you want to place it" first unless the prior over
-  destinations (`kinds.destination_prior`, from the human's own puts) gives one place at least `SURE` (a wrong
-  place costs a whole attempt, and this view cannot weigh its options across places).
+  destinations (the task listener's on what the robot knows; without one, `kinds.destination_prior`) gives one
+  place at least `kinds.SURE` (a wrong place costs a whole attempt, and this view cannot weigh its options
+  across places);
+* a description that names no type: the robot asks "which type do you mean" first and hears the description
+  with the type it is told (a wrong thing costs a whole attempt here too);
+* when no option of the belief pays for its steps, it searches: it opens what is closed where it stands, goes
+  where it has not looked, then tries each known thing the description literally fits.
 
 Once a meant thing is found, the steps left to finish (the open / look options' cost) are the shortest plan
 among the known candidates' less its first move, at least fiser-explore's.
@@ -16,6 +21,8 @@ among the known candidates' less its first move, at least fiser-explore's.
 from __future__ import annotations
 
 from dataclasses import replace
+
+import numpy as np
 
 from ...game.answers import PLACE, TYPE
 from ..fiser_explore import FETCH, FiserExploreAgent
@@ -92,8 +99,7 @@ class TaskExploreAgent(FiserExploreAgent):
     def next_action(self):
         from ...game.play import Move
         if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
-            obs = self.reader.observation()
-            prior = destination_prior(obs.world, obs.actions)
+            prior = self.destination_prior()
             self.dest = sure_destination(prior)
             if self.dest is None:
                 self.asked_place = True
@@ -140,6 +146,29 @@ class TaskExploreAgent(FiserExploreAgent):
                 self.queue = [(a, None) for a in steps[1:]]
                 return Move(steps[0], {"rule": "search: a thing the description fits", "what": name})
         return Move("stop", {"rule": "searched everywhere", "after": why})
+
+    def destination_prior(self) -> dict[str, float]:
+        """P(destination) on what the robot knows: the task listener's (`listen_task`, the goals behind the
+        human's actions) when it has a posterior, else `kinds.destination_prior` (the human's own puts)."""
+        from ...language.task_listener import listen_task
+        from ...language.task_reading import read_task
+        from ..fiser import LISTENER_MAX_GOALS
+        obs = self.reader.observation()
+        try:
+            task = read_task(obs.sentence, obs.world, getattr(self.fiser, "lenient", None))
+            if task is not None and task.kind.name == "move_to":
+                mixture, _, serving = self.fiser.task_context(obs, None, "move_to")
+                result = listen_task(task, obs.world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
+                w, rows = result.meaning_weights, result.meanings
+                if w is not None and rows is not None and np.sum(w) > 0:
+                    p: dict[str, float] = {}
+                    for (_, a), x in zip(rows, np.asarray(w, dtype=np.float64)):
+                        p[a] = p.get(a, 0.0) + float(x)
+                    total = sum(p.values())
+                    return {a: x / total for a, x in p.items() if x > 0}
+        except (ValueError, KeyError):
+            pass
+        return destination_prior(obs.world, obs.actions)
 
     def _finish_steps(self) -> int:
         world = self.world()

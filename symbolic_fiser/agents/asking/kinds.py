@@ -1,37 +1,44 @@
 """The asking robot on a task of any kind (move_to, change_state): a belief over (object, argument) pairs.
 
-What was meant is a pair (m, a): the object's meaning m (the `fiser` listener's posterior over descriptions, as
-for bring-me, heard on the sentence's description: `game.request`) and the argument a (move_to: the destination,
-said, or unsaid with a prior from the human's own puts; change_state: the verb, always said). The pair belief's
-rows are (m, a), its columns (o, a) pairs, o ∈ A(m): the table `asking.value.evaluate` weighs, so acting (the
-task's plan for the best column, `task_plan.plan_task`) and asking (the object questions, and for an unsaid
-destination "where do you want to place it") are weighed by expected score as for bring-me.
+What was meant is m = (description, argument) (the argument: the destination for move_to, said or unsaid; the
+verb for change_state, always said), with extension A(m): (object, argument) pairs. The belief is a table of
+such meanings (rows) over pairs (columns, named ``object|argument``), with a weight per row: the table
+`asking.value.evaluate` weighs, so acting (the task's plan for the best pair, `task_plan.plan_task`) and asking
+(the object questions and, when the rows hold more than one destination, "where do you want to place it") are
+weighed by expected score as for bring-me. Its sources, in order:
+
+1. the task listener (`language.task_listener.listen_task`: plan recognition over the whole benchmark's goals,
+   the per-goal RSA listener over the kind's (description, argument) meanings): its posterior rows;
+2. when nothing it held possible is left (or it has no posterior): every meaning the description literally
+   fits (`belief.fallback_belief`) with the argument known (said, answered or the verb), equally weighted; an
+   unsaid destination not yet answered is asked first (there is then no prior over places to weigh it by).
 
 What rules pairs out, each exact:
-* an answer (object questions narrow m; the place question fixes a);
+* an answer: an object question keeps the rows whose answer it is; the place question the rows with that place;
 * a finished attempt: the plan for (o, a) ran to its end and the game did not end, so (o, a) is no goal, and no
-  meaning holding o with that argument was meant;
-* the game has not ended: no pair whose goal holds now (o is in / on a, o has the state) was meant;
+  meaning holding it was meant;
+* the game has not ended: no meaning holding a pair whose goal holds now (o in / on a, o has the states);
 * no plan: a meaning none of whose pairs the robot can plan for is not one the benchmark poses.
-
-When nothing the listener held possible is left, the object belief falls back to every meaning the description
-literally fits (`belief.fallback_belief`), and an unsaid destination to every place.
 """
 from __future__ import annotations
 
+import re
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import replace
 
 import numpy as np
 
 from ...actions.human import STATE_EFFECTS
 from ...actions.robot import HUMAN
-from ...game.answers import PLACE
+from ...game.answers import PLACE, is_question
 from ...world import World
-from .belief import ASKABLE, Belief, MeaningTable, answer_key, clean
+from .belief import ASKABLE, Belief, MeaningTable, answer_key, clean, fallback_belief
 from .task_plan import RobotState, plan_task, satisfied, with_off
 
 INF = float("inf")
+#: an unsaid destination's top prior mass at which the partially observable robot acts without asking where
+#: to put the thing (a wrong place costs a whole attempt, 4 steps or more; the place question 10)
+SURE = 0.9
 
 
 def destinations(world: World, exclude=()) -> list[str]:
@@ -41,66 +48,24 @@ def destinations(world: World, exclude=()) -> list[str]:
 
 
 def destination_prior(world: World, actions, candidates=None) -> dict[str, float]:
-    """P(destination) for an unsaid move_to: every place one pseudo-count, and one more for each time the human
-    itself put something into / onto it (it was doing the goal the request serves)."""
+    """P(destination) for an unsaid move_to without a listener's posterior: every place one pseudo-count, and one
+    more for each time the human itself put something into / onto it (it was doing the goal the request serves)."""
     places = candidates if candidates is not None else destinations(world)
     puts = Counter(a.container for a in actions if a.verb == "put" and a.container in places)
     total = len(places) + sum(puts.values())
     return {p: (1 + puts[p]) / total for p in places}
 
 
-#: the unsaid destination's top prior mass at which the robot acts without asking where to put the thing: a
-#: wrong place costs a whole attempt (4 steps or more) and the place question 10, so below this it asks first
-SURE = 0.9
-
-
 def sure_destination(prior: dict[str, float]) -> str | None:
-    """The destination the robot takes as said (its prior mass at least `SURE`), or None: ask first."""
+    """The destination taken as said (its prior mass at least `SURE`), or None: ask first."""
     if not prior:
         return None
     top = max(prior, key=lambda d: (prior[d], d))
     return top if prior[top] >= SURE else None
 
 
-class PairTable(MeaningTable):
-    """(meaning, argument) rows × (object, argument) columns; the object questions' answers are the object
-    meaning's (from the object table), the place question's the argument's."""
-
-    def __init__(self, base: MeaningTable, rows: list[tuple[int, str]], kind: str, args: list[str],
-                 ask_place: bool):
-        self.base, self.rows, self.kind, self.args = base, rows, kind, args
-        index = {(o, a): j for j, (o, a) in enumerate((o, a) for a in args for o in base.names)}
-        names = tuple(f"{o}|{a}" for a in args for o in base.names)
-        ext = np.zeros((len(rows), len(names)), dtype=bool)
-        for r, (i, a) in enumerate(rows):
-            k = args.index(a)
-            ext[r, k * len(base.names):(k + 1) * len(base.names)] = base.extension[i]
-        self.index = index
-        questions = tuple(ASKABLE) + ((PLACE,) if ask_place else ())
-        super().__init__(names, ext, [[kind, base.meanings[i], a] for i, a in rows], base.world, questions)
-
-    def __post_init__(self):
-        for q in self.questions:
-            if q == PLACE:
-                keys = [answer_key(q, place_answer(a, self.world)) for _, a in self.rows]
-                uniq = list(dict.fromkeys(keys))
-                pos = {k: i for i, k in enumerate(uniq)}
-                self.codes[q] = np.array([pos[k] for k in keys], dtype=np.int64)
-                self.texts[q] = uniq
-            else:
-                base_codes = self.base.codes[q]
-                self.codes[q] = np.array([base_codes[i] for i, _ in self.rows], dtype=np.int64)
-                self.texts[q] = list(self.base.texts[q])
-
-
-def place_answer(dest: str, world: World) -> str:
-    from ...game.answers import answer
-    return answer(PLACE, ["move_to", {}, dest], world)
-
-
 def heard_place(text: str, reader) -> str | None:
     """The destination an answer to the place question names ("Put it at the X."), or None."""
-    import re
     from ...game.reader import TextError
     m = re.fullmatch(r"Put it at the (?P<x>.+?)\.?", clean(text))
     if not m:
@@ -111,48 +76,66 @@ def heard_place(text: str, reader) -> str | None:
         return None
 
 
-@dataclass
-class PairState:
-    """The robot's knowledge of what was meant, apart from the object belief: the arguments with their prior,
-    the pairs tried without ending the game."""
-
-    kind: str
-    args: dict[str, float]
-    wrong: set = field(default_factory=set)  # (object, argument) pairs tried
+def pair_name(obj: str, argument) -> str:
+    return f"{obj}|{argument}"
 
 
-def pair_belief(base: Belief, pairs: PairState, state: RobotState, ask_place: bool) \
-        -> tuple[Belief, np.ndarray]:
-    """The pair belief now, and the plan length of each of its columns from `state` (inf: no plan)."""
-    table = base.table
-    live = np.flatnonzero(base.weights > 0)
-    args = [a for a, p in pairs.args.items() if p > 0]
+def split_pair(name: str) -> tuple[str, str]:
+    o, _, a = name.partition("|")
+    return o, a
+
+
+def listener_table(result, world: World, kind: str) -> Belief | None:
+    """The belief from the task listener's posterior: its rows with mass, their pairs (None: no posterior)."""
+    pr, E, rows = result.meaning_weights, result.extension, getattr(result, "meanings", None)
+    if pr is None or E is None or rows is None or not np.sum(pr) > 0:
+        return None
+    pr = np.asarray(pr, dtype=np.float64)
+    keep = np.flatnonzero(pr > 0)
+    ext = np.asarray(E[keep], dtype=bool)
+    cols = np.flatnonzero(ext.any(axis=0))
+    names = tuple(pair_name(*result.pairs[j]) for j in cols)
+    args = {rows[i][1] for i in keep}
+    questions = tuple(ASKABLE) + ((PLACE,) if kind == "move_to" and len(args) > 1 else ())
+    table = MeaningTable(names, ext[:, cols], [[kind, dict(rows[i][0]), rows[i][1]] for i in keep], world, questions)
+    w = pr[keep]
+    return Belief(table, w / w.sum())
+
+
+def product_table(base: Belief, kind: str, argument: str) -> Belief:
+    """The object belief `base` with one known argument: rows (m, argument), columns (o, argument)."""
+    t = base.table
+    meanings = [[kind, m, argument] for m in t.meanings]
+    table = MeaningTable(tuple(pair_name(o, argument) for o in t.names), t.extension, meanings, t.world, ASKABLE)
+    return Belief(table, base.weights.copy(), base.heard, (), fallback=True)
+
+
+def row_argument(belief: Belief, r: int):
+    return belief.table.meanings[r][2]
+
+
+def narrowed(belief: Belief, kind: str, state: RobotState, wrong: set) -> tuple[Belief, np.ndarray]:
+    """The belief now: rows holding a tried pair or a pair whose goal holds are out, and rows none of whose pairs
+    has a plan; and the plan length of every column from `state` (inf: no plan, or ruled out)."""
+    table = belief.table
+    live = np.flatnonzero(belief.weights > 0)
     now = with_off(state.world, state.off)
-    lengths: dict[tuple[str, str], float] = {}
-    cols_needed = {table.names[j] for j in np.flatnonzero(table.extension[live].any(axis=0))} if len(live) else set()
-    for a in args:
-        for o in cols_needed:
-            if (o, a) in pairs.wrong or satisfied(now, pairs.kind, o, a):
-                lengths[(o, a)] = -1.0  # ruled out
-                continue
-            plan = plan_task(state, pairs.kind, o, a)
-            lengths[(o, a)] = INF if plan is None else float(len(plan))
-    rows, weights = [], []
-    for i in live:
-        objs = [table.names[j] for j in np.flatnonzero(table.extension[i])]
-        for a in args:
-            ls = [lengths.get((o, a), INF) for o in objs]
-            if any(x < 0 for x in ls) or not any(np.isfinite(x) for x in ls):
-                continue  # a pair of it was tried or holds already; or none can be planned
-            rows.append((int(i), a))
-            weights.append(base.weights[i] * pairs.args[a])
-    pt = PairTable(table, rows, pairs.kind, args, ask_place and len(args) > 1)
-    w = np.array(weights, dtype=np.float64)
-    if w.sum() > 0:
-        w = w / w.sum()
-    first = np.array([max(lengths.get((o, a), INF), 0.0) if lengths.get((o, a), INF) >= 0 else INF
-                      for a in args for o in table.names], dtype=np.float64)
-    return Belief(pt, w, base.heard, (), base.fallback), first
+    lengths = np.full(len(table.names), INF)
+    out = np.zeros(len(table.names), dtype=bool)
+    needed = np.flatnonzero(table.extension[live].any(axis=0)) if len(live) else []
+    for j in needed:
+        o, a = split_pair(table.names[j])
+        if (o, a) in wrong or satisfied(now, kind, o, a):
+            out[j] = True
+            continue
+        plan = plan_task(state, kind, o, a)
+        if plan is not None:
+            lengths[j] = float(len(plan))
+    ext = table.extension
+    keep = (belief.weights > 0) & ~(ext & out[None, :]).any(axis=1) & (ext & np.isfinite(lengths)[None, :]).any(axis=1)
+    w = np.where(keep, belief.weights, 0.0)
+    total = w.sum()
+    return Belief(table, w / total if total > 0 else w, belief.heard, belief.wrong, belief.fallback), lengths
 
 
 def place_effects(action: str) -> bool:
@@ -166,105 +149,125 @@ class TaskAsker:
     game to it when the sentence asks for one of those kinds). It reads the texts with the agent's reader."""
 
     def __init__(self, listener, reader, step_limit: int, depth: int):
-        from ...language.listener import read_sentence
-        from dataclasses import replace
-        from .belief import fallback_belief, listener_belief
         self.listener, self.reader, self.step_limit, self.depth = listener, reader, step_limit, depth
-        self._fallback_belief, self._listener_belief, self._replace = fallback_belief, listener_belief, replace
-        req = reader.request
-        self.request = req
-        obs = reader.observation()
-        self.observation = replace(obs, sentence=req.listener_sentence)
-        utterance, _, _ = read_sentence(self.observation.sentence, obs.world)
-        readings = []
-        for r in utterance.readings() if not utterance.is_that else [utterance]:
-            try:
-                readings.append(r.to_dict())
-            except ValueError:
-                continue
-        self.readings = readings or [{}]
-        self.base = self._hear(obs.world)
-        self.place_known = True
-        if req.kind == "move_to":
-            dest = reader.destination
-            if dest is None:
-                dest = sure_destination(destination_prior(obs.world, obs.actions))
-            self.place_known = dest is not None
-            args = {dest: 1.0} if dest is not None else {}
-        else:
-            args = {req.argument: 1.0}
-        self.pairs = PairState(req.kind, args)
+        self.request = req = reader.request
+        self.kind = req.kind
+        self.observation = reader.observation()
+        self.readings = self._readings(req.listener_sentence, self.observation.world)
+        self.dest = reader.destination if req.kind == "move_to" else req.argument  # None: unsaid (so far)
+        self.heard: list[tuple[str, str]] = []  # object questions and their answers
+        self.wrong: set[tuple[str, str]] = set()
         self.off: set[str] = set()
         self.moves = 0
         self.queue: list[str] = []
         self.target: tuple[str, str] | None = None
         self.failed: Counter = Counter()
-        self.widened = False
+        self.belief = self._listen(self.observation.world)
+        self.asked_place = False
 
-    def _hear(self, world: World, heard=()) -> Belief:
-        obs = self._replace(self.observation, world=world)
-        result, _ = self.listener.hear(obs)
-        b = self._listener_belief(result, world)
-        if b is None:
-            return self._fallback_belief(world, self.readings, heard)
-        for q, a in heard:
+    # -- sources ------------------------------------------------------------------------------------------------
+    @staticmethod
+    def _readings(sentence: str, world) -> list[dict]:
+        from ...language.listener import read_sentence
+        utterance, _, _ = read_sentence(sentence, world)
+        out = []
+        for r in utterance.readings() if not utterance.is_that else [utterance]:
+            try:
+                out.append(r.to_dict())
+            except ValueError:
+                continue
+        return out or [{}]
+
+    def _listen(self, world: World) -> Belief | None:
+        """The task listener's belief on `world` (None: it has none), with what was heard so far."""
+        from ...language.task_listener import listen_task
+        from ...language.task_reading import read_task
+        from ..fiser import LISTENER_MAX_GOALS
+        obs = replace(self.observation, world=world)
+        try:
+            task = read_task(obs.sentence, world, getattr(self.listener, "lenient", None))
+            if task is None or task.kind.name != self.kind:
+                return None
+            mixture, _, serving = self.listener.task_context(obs, None, self.kind)
+            result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
+        except (ValueError, KeyError):
+            return None
+        b = listener_table(result, world, self.kind)
+        return None if b is None else self._apply(b)
+
+    def _fallback(self) -> Belief | None:
+        """Every meaning the description literally fits, with the known argument (None: the place is unknown)."""
+        if self.dest is None:
+            return None
+        base = fallback_belief(self.observation.world, self.readings)
+        return self._apply(product_table(base, self.kind, self.dest))
+
+    def _apply(self, b: Belief) -> Belief:
+        """`b` with every answer heard so far."""
+        for q, a in self.heard:
             b = b.hear(q, a)
-        return b
+        return self._at_place(b)
 
+    def _at_place(self, b: Belief) -> Belief:
+        """`b`'s rows with the known destination (all of them while it is unknown)."""
+        if self.dest is None or self.kind != "move_to":
+            return b
+        keep = np.array([row_argument(b, r) == self.dest for r in range(len(b.table))], dtype=bool)
+        return b._with(keep, heard=b.heard, wrong=b.wrong)
+
+    # -- the protocol ---------------------------------------------------------------------------------------
     def state(self) -> RobotState:
         r = self.reader
         return RobotState(r.observation(self.observation.episode_id).world, r.robot_at, r.robot_holding,
                           frozenset(self.off))
 
-    def _belief(self, state: RobotState):
-        ask_place = not self.place_known
-        belief, first = pair_belief(self.base, self.pairs, state, ask_place)
-        if belief.empty and not self.base.fallback:
-            self.base = self._fallback_belief(self.observation.world, self.readings, self.base.heard)
-            belief, first = pair_belief(self.base, self.pairs, state, ask_place)
-        if belief.empty and self.pairs.kind == "move_to" and not self.widened:
-            self.widened = True
-            places = destinations(state.world)
-            self.pairs.args = {p: 1.0 / len(places) for p in places}
-            belief, first = pair_belief(self.base, self.pairs, state, ask_place)
-        return belief, first
+    def _now(self, state: RobotState):
+        if self.belief is not None:
+            b, first = narrowed(self.belief, self.kind, state, self.wrong)
+            if not b.empty:
+                return b, first
+        if self.belief is None or not self.belief.fallback:
+            self.belief = self._fallback()
+            if self.belief is not None:
+                b, first = narrowed(self.belief, self.kind, state, self.wrong)
+                if not b.empty:
+                    return b, first
+        return None, None
 
     def next_action(self):
         from ...game.play import Move
         from .value import evaluate
         if self.queue:
             return Move(self.queue[0], None)
-        if not self.place_known:
-            self.place_known = True  # asked once: an answer it cannot read leaves every place possible
-            return Move(PLACE, {"kind": self.pairs.kind, "chose": "ask",
-                                "reason": f"the destination is unsaid and no place has prior {SURE}"})
         state = self.state()
-        belief, first = self._belief(state)
-        budget = self.step_limit - self.moves
-        why = {"kind": self.pairs.kind, "arguments": {a: round(p, 4) for a, p in self.pairs.args.items()},
-               "pairs": int((belief.weights > 0).sum()), "fallback": belief.fallback}
-        if belief.empty:
+        belief, first = self._now(state)
+        why = {"kind": self.kind, "argument": self.dest}
+        if belief is None:
+            if self.kind == "move_to" and self.dest is None and not self.asked_place:
+                self.asked_place = True
+                return Move(PLACE, dict(why, chose="ask", reason="nothing held possible is left and the place "
+                                                                  "is unsaid"))
             return Move("stop", dict(why, chose="stop", reason="no pair left"))
+        budget = self.step_limit - self.moves
         v = evaluate(belief, first, first, budget, self.depth)
         why.update(act=round(v.act, 3), questions={q: round(x, 3) for q, x in sorted(v.questions.items())},
-                   belief=[{"meaning": m, "p": round(p, 4)} for m, p in belief.top_meanings(5)])
+                   belief=[{"meaning": m, "p": round(p, 4)} for m, p in belief.top_meanings(5)],
+                   fallback=belief.fallback)
         if v.choice is not None:
             return Move(v.choice, dict(why, chose="ask"))
         if v.first < 0:
             return Move("stop", dict(why, chose="stop"))
-        o, a = belief.table.names[v.first].split("|", 1)
-        plan = plan_task(state, self.pairs.kind, o, a)
+        o, a = split_pair(belief.table.names[v.first])
+        plan = plan_task(state, self.kind, o, a)
         if not plan:
             return Move("stop", dict(why, chose="stop", reason=f"no plan for {o} / {a}"))
         self.queue, self.target = list(plan), (o, a)
         return Move(self.queue[0], dict(why, chose="act", target=o, argument=a, plan_length=len(plan)))
 
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
-        from ...game.answers import is_question
-        from ...game.reader import TextError, name_of
         from ...game import texts
+        from ...game.reader import TextError, name_of
         self.moves += 1
-        before = set(self.reader.observation(self.observation.episode_id).world.objects)
         try:
             self.reader.read_result(action, ob)
             if not done:
@@ -276,11 +279,13 @@ class TaskAsker:
             return
         if is_question(action):
             if action == PLACE:
-                d = heard_place(ob, self.reader)
-                if d is not None:
-                    self.pairs.args, self.widened = {d: 1.0}, True
+                self.dest = heard_place(ob, self.reader) or self.dest
+                if self.belief is not None:
+                    self.belief = self._at_place(self.belief)
             else:
-                self.base = self.base.hear(action, ob)
+                self.heard.append((action, ob))
+                if self.belief is not None:
+                    self.belief = self.belief.hear(action, ob)
             return
         carried = not any(ob.startswith(t) for t in (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE))
         if carried and place_effects(action):
@@ -293,16 +298,16 @@ class TaskAsker:
         if not carried and self.target is not None:  # the plan broke: plan again (twice broken: given up)
             self.failed[self.target] += 1
             if self.failed[self.target] >= 2:
-                self.pairs.wrong.add(self.target)
+                self.wrong.add(self.target)
             self.queue, self.target = [], None
         elif planned and not self.queue and self.target is not None:  # the attempt ran out: not the goal
-            self.pairs.wrong.add(self.target)
+            self.wrong.add(self.target)
             self.target = None
-        self._refresh(before)
+        self._refresh()
 
-    def _refresh(self, before: set = frozenset()) -> None:
+    def _refresh(self) -> None:
         """Objects shown for the first time (the contents of a closed receptacle where the robot stood): hear the
-        sentence again on the world with them, and apply again what was heard."""
+        sentence again on the world with them (what was heard applied again)."""
         seen = self.reader.observation(self.observation.episode_id).world
         known = self.observation.world
         new = [seen[n] for n in seen.objects if n not in known]
@@ -310,6 +315,8 @@ class TaskAsker:
         if not new:
             return
         world = known.with_objects(new)
-        self.observation = self._replace(self.observation, world=world)
-        heard = self.base.heard
-        self.base = self._hear(world, heard)
+        self.observation = replace(self.observation, world=world)
+        if self.belief is not None and self.belief.fallback:
+            self.belief = self._fallback()
+        else:
+            self.belief = self._listen(world)
