@@ -2,10 +2,12 @@
 the task planner's plan for a meant pair reaches the goal; fiser-ask plays move_to and change_state in both views."""
 import json
 
+import numpy as np
 import pytest
 
 from symbolic_fiser.actions.human import ACTION_NAMES, STATE_VERBS, HumanAction, _STATE_NARRATION
-from symbolic_fiser.agents.asking.kinds import destination_prior, sure_destination
+from symbolic_fiser.agents.asking.kinds import (destination_prior, destinations, listener_table, narrowed,
+                                                sure_destination)
 from symbolic_fiser.agents.asking.task_plan import RobotState, plan_task, satisfied
 from symbolic_fiser.agents.registry import get
 from symbolic_fiser.episode import load_episode
@@ -173,3 +175,47 @@ def test_solves_a_soak(fully):
     assert env.terminated and "You reach the goal!" in d.turns[-1].ob, actions
     assert actions[-1].startswith("soak ")
     assert not any(a.startswith("give ") for a in actions)
+
+
+class _Result:
+    """A stand-in for the task listener's result: rows (attributes, argument) with weights and pair columns."""
+
+    def __init__(self, rows, weights, pairs, extension):
+        self.meanings, self.meaning_weights, self.pairs = rows, np.asarray(weights, float), pairs
+        self.extension = np.asarray(extension, bool)
+
+
+def _rag_to(places):
+    """A belief: the rag, equally likely meant to go to each of `places`."""
+    ep = load_episode(FULL_DEV / "task-move_to-15-10000-2.json")
+    w = ep.observation.world
+    rag = w.of_type("rag")[0]
+    res = _Result([({"type": "rag"}, p) for p in places], [1.0] * len(places), [(rag, p) for p in places],
+                  np.eye(len(places)))
+    return w, rag, listener_table(res, w, "move_to")
+
+
+@needs_full_dev
+def test_the_place_question_is_weighed_by_expected_score():
+    from symbolic_fiser.agents.asking.value import evaluate
+    for places, asks in ((["sink", "bathtub"], False), (None, True)):
+        ep_world = load_episode(FULL_DEV / "task-move_to-15-10000-2.json").observation.world
+        places = places or [p for p in destinations(ep_world) if ep_world[p].is_location][:10]
+        w, rag, b = _rag_to(places)
+        assert PLACE in b.table.questions
+        _, first = narrowed(b, "move_to", RobotState(w, "floor", None), set())
+        v = evaluate(b, first, first, 40, 2)
+        # two places: trying both costs less than the question (10); ten: asking first pays
+        assert (v.choice == PLACE) is asks, (len(places), v.act, v.questions.get(PLACE))
+
+
+@needs_full_dev
+def test_a_finished_attempt_and_a_goal_that_holds_rule_pairs_out():
+    w, rag, b = _rag_to(["sink", "bed", "table", w0 := "bathtub"])
+    assert load_episode(FULL_DEV / "task-move_to-15-10000-2.json").observation.world[rag].container == w0
+    state = RobotState(w, "floor", None)
+    after, _ = narrowed(b, "move_to", state, {(rag, "sink")})  # tried; and the rag is in the bathtub already
+    assert [m[2] for m, p in zip(b.table.meanings, after.weights) if p > 0] == ["bed", "table"]
+    moved = RobotState(w.with_object(w[rag].placed("ontop", "bed")), "bed", None)
+    after, _ = narrowed(b, "move_to", moved, set())  # the game did not end with the rag on the bed
+    assert [m[2] for m, p in zip(b.table.meanings, after.weights) if p > 0] == ["sink", "table", "bathtub"]
