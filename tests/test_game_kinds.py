@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from symbolic_fiser.actions.human import ACTION_NAMES, STATE_VERBS, HumanAction, _STATE_NARRATION
+from symbolic_fiser.actions.human import STATE_VERBS, HumanAction, _STATE_NARRATION
 from symbolic_fiser.agents.asking.kinds import (destination_prior, destinations, listener_table, narrowed,
                                                 sure_destination)
 from symbolic_fiser.agents.asking.task_plan import RobotState, plan_task, satisfied
@@ -17,7 +17,7 @@ from symbolic_fiser.game.play import play
 from symbolic_fiser.game.reader import TextError, TextReader
 from symbolic_fiser.game.request import Request, RequestError, read_request
 
-from conftest import DEV, FULL_DEV, full_dev_files, needs_full_dev
+from conftest import FULL_DEV, full_dev_files, needs_full_dev
 
 #: one action of every state-changing name, with arguments of the right kinds (objects "type#k", locations)
 STATE_ACTIONS = [

@@ -10,6 +10,11 @@ domain's data. In the partially observable game (the opening look shows only whe
 `fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py). It does not ask there: by
 `benchmarks/asking_bound.py` no question strategy could add more than 1.7 points on any level (docs/game.md).
 
+A move_to or change_state request (`game.request`) is played over (object, argument) pairs: fully observable by
+`asking.kinds.TaskAsker` (the task listener's posterior, the same weighing of acting and asking, the place
+question among the questions), partially observable by `asking.explore.TaskExploreAgent` (fiser-explore's search
+with the task's plan; docs/game.md, "Every kind").
+
 * `fiser-ask`: the rule above (questions weighed `value.DEPTH` deep).
 * `fiser-ask-never`: the same robot that never asks: it hands over in the best order and tries again after a
   wrong hand-over (the value of asking apart from retrying).
@@ -26,6 +31,7 @@ from ..game import texts
 from ..game.play import Move
 from ..game.answers import is_question
 from ..game.reader import TextError, TextReader
+from ..game.request import RequestError, read_request
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
@@ -153,6 +159,12 @@ class AskingAgent:
     def act(self, observation, truth=None) -> Decision:
         """The one-shot interface (no game to ask in): the first hand-over the robot would make without asking."""
         t0 = time.perf_counter()
+        try:
+            kind = read_request(observation.sentence).kind
+        except RequestError:
+            kind = "bring_me"
+        if kind != "bring_me":  # a move_to / change_state request: fiser's own decision over pairs
+            return self.listener.act(observation, truth)
         self.start(observation)
         v = evaluate(self.belief, *self.lengths(), self.step_limit - self.moves, 0)
         info = {"act": round(v.act, 3), "one_shot": "no questions: the first hand-over of the best order",

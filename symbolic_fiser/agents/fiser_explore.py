@@ -149,7 +149,8 @@ class FiserExploreAgent(_TextAgent):
                     continue
                 p = listening.unseen_in.get(c, 0.0)
                 if p > 0:
-                    out.append({"kind": "open", "what": c, "p": p, "cost": 1 + self.finish, "steps": [f"open {_say(c)}"]})
+                    out.append({"kind": "open", "what": c, "p": p, "cost": 1 + self.finish,
+                                "steps": [f"open {_say(c)}"]})
         for loc in self.reader.locations:
             if loc == at:
                 continue

@@ -32,7 +32,7 @@ from ...actions.human import STATE_EFFECTS
 from ...actions.robot import HUMAN
 from ...game.answers import PLACE, is_question
 from ...world import World
-from .belief import ASKABLE, Belief, MeaningTable, answer_key, clean, fallback_belief
+from .belief import ASKABLE, Belief, MeaningTable, clean, fallback_belief
 from .task_plan import RobotState, plan_task, satisfied, with_off
 
 INF = float("inf")
