@@ -120,14 +120,15 @@ def test_reader_follows_random_play(fully):
             world = r.observation().world
             unknown = r.unknown_states
             # the game's state (test only: the robot never reads it)
+            st = env.state  # the engine's state
             for o in world:
-                assert (o.relation, o.container) == env._where.get(o.name, (None, None)), (f.name, a, o.name)
+                assert (o.relation, o.container) == (st.where(o.name) or (None, None)), (f.name, a, o.name)
                 if o.name not in unknown:
-                    assert o.states == env._shown[o.name], (f.name, a, o.name)
-            assert r.robot_holding == env._holding
-            assert r.robot_at == ("human" if env._at == "h" else env._at)
+                    assert o.states == st.shown[o.name], (f.name, a, o.name)
+            assert r.robot_holding == st.holding
+            assert r.robot_at == ("human" if st.at == "h" else st.at)
             if fully or r.robot_at == "human":
-                assert sorted(r.human_holding) == sorted(env._human)
+                assert sorted(r.human_holding) == sorted(st.human)
             if done:
                 break
 
