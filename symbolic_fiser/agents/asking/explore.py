@@ -40,6 +40,8 @@ class TaskExploreAgent(FiserExploreAgent):
         self.off: set[str] = set()
         self.asked_place = False
         self.asked_type = False
+        self.guessed = False  # the destination is the prior's, not said or answered
+        self.tried_with: dict[str | None, list[str]] = {}  # destination -> the things tried with it
         self.sentence = self.request.listener_sentence
 
     def heard_observation(self):
@@ -98,9 +100,15 @@ class TaskExploreAgent(FiserExploreAgent):
 
     def next_action(self):
         from ...game.play import Move
+        if (not self.queue and self.kind == "move_to" and self.guessed and not self.asked_place
+                and self.tried_with.get(self.dest)):
+            # an attempt with the guessed place failed: the thing or the place was wrong; ask which
+            self.asked_place = True
+            return Move(PLACE, {"rule": "an attempt with the guessed destination did not reach the goal"})
         if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
             prior = self.destination_prior()
             self.dest = sure_destination(prior)
+            self.guessed = self.dest is not None
             if self.dest is None:
                 self.asked_place = True
                 return Move(PLACE, {"rule": "the destination is unsaid and uncertain",
@@ -112,7 +120,9 @@ class TaskExploreAgent(FiserExploreAgent):
             self.finish = self._finish_steps()
         move = super().next_action()
         if move.action == "stop":
-            return self._search(move.why)
+            move = self._search(move.why)
+        if len(self.handed) > sum(map(len, self.tried_with.values())):  # an attempt began: note its place
+            self.tried_with.setdefault(self.dest, []).append(self.handed[-1])
         return move
 
     def _search(self, why) -> "Move":
@@ -182,7 +192,11 @@ class TaskExploreAgent(FiserExploreAgent):
         at = self.here()
         super().observe(action, ob, reward, done, look, inv)
         if action == PLACE:
-            self.dest = heard_place(ob, self.reader)
+            heard = heard_place(ob, self.reader)
+            if heard is not None and heard != self.dest:  # what was tried with another place may be meant
+                self.handed = [n for n in self.handed if n not in self.tried_with.get(self.dest, [])]
+                self._key = None
+            self.dest, self.guessed = heard or self.dest, heard is None and self.guessed
             return
         if action == TYPE:
             self._heard_type(ob)

@@ -62,7 +62,7 @@ def satisfied(world: World, kind: str, obj: str, argument: str | None) -> bool:
 def plan_task(state: RobotState, kind: str, obj: str, argument: str | None) -> list[str] | None:
     """The shortest plan for the pair (obj, argument) of a task of `kind` from `state` (None: no plan)."""
     w = with_off(state.world, state.off)
-    if obj not in w:
+    if obj not in w or (kind == "move_to" and argument not in w):  # not known, or not where a text placed it
         return None
     named = _Named(w.objects, w.human_at, w.human_holding)
     plan = _plan_task(named, kind, [(obj, argument)], state.at, state.holding)
