@@ -219,3 +219,15 @@ def test_a_finished_attempt_and_a_goal_that_holds_rule_pairs_out():
     moved = RobotState(w.with_object(w[rag].placed("ontop", "bed")), "bed", None)
     after, _ = narrowed(b, "move_to", moved, set())  # the game did not end with the rag on the bed
     assert [m[2] for m, p in zip(b.table.meanings, after.weights) if p > 0] == ["sink", "table", "bathtub"]
+
+
+@needs_full_dev
+def test_partially_observable_asks_where_after_an_attempt_with_a_guessed_place_fails():
+    path = FULL_DEV / "task-move_to-19-0-2.json"  # "Can you put it over there.": a scrub brush to the shelf
+    env, d = _play(path, fully=False)
+    actions = [t.action for t in d.turns]
+    assert env.terminated and "You reach the goal!" in d.turns[-1].ob, actions
+    first_put = next(i for i, a in enumerate(actions) if a.startswith("put "))
+    if not actions[first_put].endswith(" shelf"):  # it guessed a place, and the guess was wrong
+        assert actions[first_put + 1] == PLACE, actions
+    assert actions[-1].endswith(" shelf")

@@ -11,7 +11,8 @@ by P(meant here) / steps), with three changes:
   place at least `kinds.SURE` (a wrong place costs a whole attempt, and this view cannot weigh its options
   across places);
 * a description that names no type: the robot asks "which type do you mean" first and hears the description
-  with the type it is told (a wrong thing costs a whole attempt here too);
+  with the type it is told (a wrong thing costs a whole attempt here too); when the meaning has no type ("Not any
+  specific type."), it asks "can you say it clearly" once and hears the description it is given;
 * when no option of the belief pays for its steps, it searches: it opens what is closed where it stands, goes
   where it has not looked, then tries each known thing the description literally fits.
 
@@ -24,7 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from ...game.answers import PLACE, TYPE
+from ...game.answers import CLEARLY, PLACE, TYPE
 from ..fiser_explore import FETCH, FiserExploreAgent
 from .kinds import destination_prior, heard_place, place_effects, sure_destination
 from .task_plan import RobotState, plan_task, satisfied, with_off
@@ -40,6 +41,8 @@ class TaskExploreAgent(FiserExploreAgent):
         self.off: set[str] = set()
         self.asked_place = False
         self.asked_type = False
+        self.no_type = False  # the answer to the type question: the meaning names no type
+        self.asked_clearly = False
         self.guessed = False  # the destination is the prior's, not said or answered
         self.tried_with: dict[str | None, list[str]] = {}  # destination -> the things tried with it
         self.sentence = self.request.listener_sentence
@@ -65,6 +68,7 @@ class TaskExploreAgent(FiserExploreAgent):
         from .belief import clean
         t = clean(text)
         m = re.fullmatch(r"I mean the (?P<t>[a-z_]+)\.", t) or re.fullmatch(r"I just want a (?P<s>[a-z_]+)\.", t)
+        self.no_type = t == "Not any specific type."
         if not m:
             return
         d = {k: v for k, v in self.description().items() if k not in ("type", "subclass", "class")}
@@ -76,6 +80,15 @@ class TaskExploreAgent(FiserExploreAgent):
             d["subclass"] = m.group("s")
         self.sentence = f"Bring me {describe(d, self.reader.observation().world)}."
         self._key = None  # hear again
+
+    def _heard_clearly(self, text: str) -> None:
+        """The answer to "can you say it clearly" ("I mean the ... .") is the description the listener hears."""
+        import re
+        from .belief import clean
+        m = re.fullmatch(r"I mean (?P<d>the .+)\.", clean(text))
+        if m:
+            self.sentence = f"Bring me {m.group('d')}."
+            self._key = None
 
     @property
     def argument(self) -> str | None:
@@ -116,6 +129,9 @@ class TaskExploreAgent(FiserExploreAgent):
         if not self.queue and not self.asked_type and "type" not in self.description():
             self.asked_type = True
             return Move(TYPE, {"rule": "the description names no type: a wrong thing costs a whole attempt"})
+        if not self.queue and self.no_type and not self.asked_clearly:
+            self.asked_clearly = True
+            return Move(CLEARLY, {"rule": "the meaning has no type: its whole description, once"})
         if not self.queue:
             self.finish = self._finish_steps()
         move = super().next_action()
@@ -200,6 +216,9 @@ class TaskExploreAgent(FiserExploreAgent):
             return
         if action == TYPE:
             self._heard_type(ob)
+            return
+        if action == CLEARLY:
+            self._heard_clearly(ob)
             return
         carried = not any(ob.startswith(t) for t in (texts.CANNOT, texts.CANNOT_MEAN, texts.NOT_ABLE))
         if carried and place_effects(action) and at is not None:
