@@ -82,8 +82,10 @@ class AskingAgent:
             peek = TextReader(domain)
             peek.read_opening(opening)
             kind = peek.request.kind if peek.request is not None else "bring_me"
-            explorer = FiserExploreAgent if kind == "bring_me" else TaskExploreAgent
-            self.searcher = explorer(domain=domain, step_limit=self.step_limit)
+            if kind == "bring_me":
+                self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit)
+            else:
+                self.searcher = TaskExploreAgent(domain=domain, step_limit=self.step_limit, asks=self.ask)
             self.searcher.begin(opening, look, inv)
             return
         reader = TextReader(getattr(self.listener, "_domain", None))

@@ -31,7 +31,14 @@ from .kinds import destination_prior, heard_place, place_effects, sure_destinati
 from .task_plan import RobotState, plan_task, satisfied, with_off
 
 class TaskExploreAgent(FiserExploreAgent):
+    """`asks`: whether it asks its questions (fiser-ask-never's search does not: an unsaid destination is then
+    the prior's most likely place)."""
+
     name = "fiser-explore-task"
+
+    def __init__(self, *args, asks: bool = True, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.asks = asks
 
     def _start(self, opening: str) -> None:
         super()._start(opening)
@@ -113,6 +120,12 @@ class TaskExploreAgent(FiserExploreAgent):
 
     def next_action(self):
         from ...game.play import Move
+        if not self.asks:
+            if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
+                prior = self.destination_prior()
+                self.asked_place = True  # not asked: the most likely place
+                self.dest = max(prior, key=lambda d: (prior[d], d)) if prior else None
+            return self._explore_step()
         if (not self.queue and self.kind == "move_to" and self.guessed and not self.asked_place
                 and self.tried_with.get(self.dest)):
             # an attempt with the guessed place failed: the thing or the place was wrong; ask which
@@ -132,6 +145,9 @@ class TaskExploreAgent(FiserExploreAgent):
         if not self.queue and self.no_type and not self.asked_clearly:
             self.asked_clearly = True
             return Move(CLEARLY, {"rule": "the meaning has no type: its whole description, once"})
+        return self._explore_step()
+
+    def _explore_step(self):
         if not self.queue:
             self.finish = self._finish_steps()
         move = super().next_action()

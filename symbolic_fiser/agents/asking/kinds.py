@@ -243,7 +243,7 @@ class TaskAsker:
         belief, first = self._now(state)
         why = {"kind": self.kind, "argument": self.dest}
         if belief is None:
-            if self.kind == "move_to" and self.dest is None and not self.asked_place:
+            if self.kind == "move_to" and self.dest is None and not self.asked_place and self.depth > 0:
                 self.asked_place = True
                 return Move(PLACE, dict(why, chose="ask", reason="nothing held possible is left and the place "
                                                                   "is unsaid"))
