@@ -38,6 +38,7 @@ FETCH = 3  # pick up, move to the human, give
 class FiserExploreAgent(_TextAgent):
     name = "fiser-explore"
     finish = FETCH  # the steps to finish once a meant thing is found (pick up, move to the human, give)
+    listener_name = "fiser"  # the listener it hears the sentence with (a registered agent)
 
     def __init__(self, domain=None, seed: int = 0, n_worlds: int = 4, step_limit: int = 40, weigh: str = "actions"):
         super().__init__(domain, seed)
@@ -51,7 +52,7 @@ class FiserExploreAgent(_TextAgent):
     def fiser(self):
         if self._fiser is None:
             from .registry import get
-            self._fiser = get("fiser")
+            self._fiser = get(self.listener_name)
         return self._fiser
 
     def _start(self, opening: str) -> None:

@@ -105,7 +105,7 @@ class TaskExploreAgent(FiserExploreAgent):
         return RobotState(world, self.here(), self.holding(), frozenset(self.off))
 
     def _plan(self, world, name: str) -> list[str] | None:
-        if self.argument is None:
+        if self.kind == "move_to" and self.argument is None:
             return None
         if satisfied(with_off(world, self.off), self.kind, name, self.argument):
             return None
