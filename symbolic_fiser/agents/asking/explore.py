@@ -1,7 +1,8 @@
-"""The partially observable game on a move_to or change_state task: `fiser-explore`'s search with the task's plan.
+"""The partially observable game on a move_to or change_state task: `fiser-explore`'s search with the task's plan
+(and, in the `fiser-ask-full` variant, on bring-me too).
 
 The search is fiser-explore's (agents/fiser_explore.py: the scene belief, the listener over it, options weighed
-by P(meant here) / steps), with three changes:
+by P(meant here) / steps), with these changes:
 
 * the listener hears the request's description as a bring-me sentence (`game.request.Request.listener_sentence`);
 * acting on a known thing x is the task's plan for (x, argument) (`task_plan.plan_task`), not a hand-over, and a
@@ -29,6 +30,7 @@ from ...game.answers import CLEARLY, PLACE, TYPE
 from ..fiser_explore import FETCH, FiserExploreAgent
 from .kinds import destination_prior, heard_place, place_effects, sure_destination
 from .task_plan import RobotState, plan_task, satisfied, with_off
+
 
 class TaskExploreAgent(FiserExploreAgent):
     """`asks`: whether it asks its questions (fiser-ask-never's search does not: an unsaid destination is then
