@@ -120,15 +120,14 @@ def test_reader_follows_random_play(fully):
             world = r.observation().world
             unknown = r.unknown_states
             # the game's state (test only: the robot never reads it)
-            st = env.state  # the engine's state
             for o in world:
-                assert (o.relation, o.container) == (st.where(o.name) or (None, None)), (f.name, a, o.name)
+                assert (o.relation, o.container) == (env.state.where(o.name) or (None, None)), (f.name, a, o.name)
                 if o.name not in unknown:
-                    assert o.states == st.shown[o.name], (f.name, a, o.name)
-            assert r.robot_holding == st.holding
-            assert r.robot_at == ("human" if st.at == "h" else st.at)
+                    assert o.states == env.state.shown[o.name], (f.name, a, o.name)
+            assert r.robot_holding == env.state.holding
+            assert r.robot_at == ("human" if env.state.at == "h" else env.state.at)
             if fully or r.robot_at == "human":
-                assert sorted(r.human_holding) == sorted(st.human)
+                assert sorted(r.human_holding) == sorted(env.state.human)
             if done:
                 break
 

@@ -341,3 +341,89 @@ def test_expert_plan_is_the_demo_for_every_full_dev_hand_over():
         demo = list(ep.truth.demo_actions)
         assert demo in [expert_plan(ep.observation.world, "bring_me", o).actions for o, _ in ep.truth.meant_pairs], \
             path.name
+
+
+@needs_full_dev
+def test_the_job_places_lose_no_plan_every_location_would_give():
+    """The grounding lets the robot go only to the job's places (and one free surface); with every location of
+    the scene the shortest plans have the same lengths."""
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.planning.bfs import search
+    checked = 0
+    for path in full_dev_files()[::4]:
+        ep = load_episode(path)
+        w, t = ep.observation.world, ep.truth
+        for o, a in pairs_of(t):
+            job = Job(TaskKind(t.kind), o, a)
+            for tool in tools_for(w, job) or [None]:
+                for at in ("floor", None):
+                    lengths = []
+                    for every in (False, True):
+                        task = job_task(w, job, tool, robot_at=at, every_place=every)
+                        ops = None if task is None else search(task)
+                        lengths.append(None if ops is None else len(ops))
+                    assert lengths[0] == lengths[1], (path.name, o, a, tool, at)
+                    checked += 1
+    assert checked > 50
+
+
+def test_the_job_places_lose_nothing_on_tiny_worlds():
+    from symbolic_fiser.planning.bfs import search
+    cases = [
+        (world(human="box#0", **{"apple#0": apple("box#0", "inside"), "box#0": box(None, open=True)}),
+         [Job(TaskKind.BRING_ME, "apple#0"), Job(TaskKind.MOVE_TO, "apple#0", "table")]),
+        (world(closed=(), **{"apple#0": apple("refrigerator", "inside"), "knife#0": knife("cabinet", "inside")}),
+         [Job(TaskKind.CHANGE_STATE, "apple#0", v) for v in ("slice", "heat", "cool")]),
+        (world(**{"shirt#0": shirt("box#0", "inside"), "box#0": box("bed", open=True), "rag#0": rag("dishwasher",
+                                                                                                 "inside")}),
+         [Job(TaskKind.CHANGE_STATE, "shirt#0", "clean"), Job(TaskKind.MOVE_TO, "shirt#0", "oven")]),
+    ]
+    for w, jobs in cases:
+        for job in jobs:
+            for tool in tools_for(w, job) or [None]:
+                for at in ("floor", "human", None):
+                    a, b = (search(job_task(w, job, tool, robot_at=at, every_place=e)) for e in (False, True))
+                    assert a is not None and len(a) == len(b), (job, tool, at)
+
+
+@needs_full_dev
+def test_plans_for_random_jobs_reach_their_goal_in_the_game_at_the_last_step():
+    """Random jobs of every kind in full-dev scenes, made the game's goal (the file's meaning replaced): every
+    plan found is played in GameEnv, and the goal is reached exactly at its last step (not before: the planner's
+    goal test is the game's), each step applying."""
+    import random
+
+    from symbolic_fiser.episode import episode_from_dict, read_episode_json
+    from symbolic_fiser.game import GameEnv
+    rng = random.Random(24)
+    played = {k: 0 for k in TaskKind}
+    for path in full_dev_files()[::6]:
+        raw0 = read_episode_json(path)
+        w = episode_from_dict(raw0, path=path).observation.world
+        movables, locations = list(w.movables), list(w.locations)
+        jobs = [Job(TaskKind.BRING_ME, rng.choice(movables)),
+                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice(locations)),
+                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice([m for m in movables
+                                                                        if w[m].is_receptacle] or locations))]
+        domain = load_robot_domain()
+        for verb in ("slice", "heat", "cool", "soak", "clean", "toggle", "open"):
+            a = domain.actions.get(verb)
+            fits = [m for m in movables if (a.applies_to(w[m].abilities, w[m].is_receptacle) if a
+                                            else domain.switches[verb][0] in w[m].abilities)]
+            if fits:
+                jobs.append(Job(TaskKind.CHANGE_STATE, rng.choice(fits), verb))
+        for job in jobs:
+            p = plan_job(w, job)
+            if p is None or not p.actions:
+                continue
+            raw = {**raw0, "_meaning": [job.kind.value, {}, job.argument],
+                   "_objects_in_meaning": [[job.obj, job.argument]]}
+            env = GameEnv(path, fully=True, step_limit=None, raw=raw)
+            env.reset()
+            for i, a in enumerate(p.actions):
+                ob, reward, done, _ = env.step(a)
+                assert not ob.startswith("You are not able") and "understand" not in ob, (path.name, job, a, ob)
+                assert done == (i == len(p.actions) - 1), (path.name, job, p.actions, i)
+            assert reward > 0
+            played[job.kind] += 1
+    assert min(played.values()) >= 5, played

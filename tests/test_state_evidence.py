@@ -180,3 +180,116 @@ def test_a_trajectory_with_state_actions_keeps_order_evidence_and_exact_replay_s
     # is not the planner's (the walk), and nothing crashes
     ev = OrderEvidence(post.trajectory, (Subgoal("forall", "melon", "ontop", "countertop", "countertop"),))
     assert np.isfinite(ev({}))
+
+
+# -- the real episodes of the whole benchmark ---------------------------------------------------------------------
+from conftest import full_dev_files, needs_full_dev  # noqa: E402
+
+
+def _full_domain():
+    from symbolic_fiser import logic
+
+    return logic.load_domain().goal_space("full")
+
+
+def _state_episodes(k):
+    from symbolic_fiser.actions.human import STATE_EFFECTS
+    from symbolic_fiser.episode import load_episode
+
+    out = []
+    for f in full_dev_files():
+        ep = load_episode(f)
+        if any(a.verb in STATE_EFFECTS for a in ep.observation.actions):
+            out.append(ep)
+    return out[:: max(1, len(out) // k)][:k]
+
+
+@needs_full_dev
+def test_fast_equals_reference_on_real_state_episodes():
+    """On real episodes with state actions, over the truth's template's groundings and a spread of others."""
+    from symbolic_fiser import logic
+
+    domain = _full_domain()
+    for ep in _state_episodes(4):
+        goals = logic.ground_all(domain, ep.observation.world)
+        tid = next(g.template_id for g in goals
+                   if frozenset(g.subgoals) == frozenset(logic.read_benchmark_goal(ep.truth.goal)))
+        chosen = [g for g in goals if g.template_id == tid][:60] + goals[:: max(1, len(goals) // 60)]
+        traj = Trajectory(ep.observation)
+        cfg = ModelConfig()
+        np.testing.assert_allclose(loglik_matrix_fast(chosen, traj, cfg), loglik_matrix(chosen, traj, cfg),
+                                   rtol=0, atol=1e-9, err_msg=ep.observation.name if hasattr(ep.observation, "name")
+                                   else "")
+
+
+@needs_full_dev
+def test_incremental_state_subgoal_facts_equal_fresh_cost_models():
+    """The cost facts of sub-goals with states, inherited along a real trajectory with state actions
+    (`CostModel.state_reads`), equal those of a fresh cost model at every state."""
+    from symbolic_fiser import logic
+    from symbolic_fiser.inference.likelihood import GoalIndex, SubgoalStates
+
+    domain = _full_domain()
+    checked = 0
+    for ep in _state_episodes(5):
+        goals = logic.ground_all(domain, ep.observation.world)[::40]
+        traj = Trajectory(ep.observation)
+        idx = GoalIndex(goals, reads=traj.models[0].state_reads)
+        assert idx.stateful
+        states = SubgoalStates(traj, idx)
+        for k in reversed(range(traj.n + 1)):
+            fresh = CostModel(traj.states[k])
+            assert states.costs(k) == [fresh.subgoal(s) for s in idx.subgoals], (k, traj.actions[k - 1])
+            checked += 1
+    assert checked >= 20
+
+
+def test_posterior_exposes_useful_pairs_and_subgoal_arguments():
+    actions = [pick("knife#0", "countertop"), move("countertop", "table"), _slice("melon#0", "knife#0", "table"),
+               move("table", "countertop")]
+    post, _ = _posterior(actions)
+    pairs = post.useful_pairs("change_state")
+    assert next(iter(pairs)) == ("melon#1", "slice") and pairs[("melon#1", "slice")] > 0.8
+    top = post.top(1)[0][0]
+    (sub, arg, w), = post.subgoal_arguments(top, "change_state")
+    assert arg == "slice" and w == 1.0
+    g3 = next(g for g in post.goals if g.template_id == 3)
+    assert [a for _, a, _ in post.subgoal_arguments(g3, "move_to")] == ["countertop"]
+
+
+#: templates grounded beside the truth's in the every-file test: states on things (4, 48, 67), on a location and a
+#: concrete object (15), toggles (29), sliced fruit (1), and a v2 pick-and-place goal (3)
+_RIVALS = (1, 3, 4, 15, 29, 48, 67)
+
+
+@needs_full_dev
+def test_the_posterior_runs_on_every_full_dev_file():
+    """Every hmt-full-dev episode (all kinds): the posterior over its truth's template and a fixed set of other
+    templates is a distribution, holds the truth, and the kind's useful pairs and the sub-goals' arguments come
+    out. (The whole 69-template space on every file is benchmarks/plan_recognition_full.py: minutes.)"""
+    from symbolic_fiser import logic
+    from symbolic_fiser.episode import load_episode
+
+    domain = _full_domain()
+    ranks = []
+    files = full_dev_files()
+    assert len(files) == 121
+    for f in files:
+        ep = load_episode(f)
+        world = ep.observation.world
+        made: dict = {}
+        goals = [g for tid in sorted({ep.truth.goal_idx, *_RIVALS})
+                 for g in logic.ground(domain.template(tid), world, domain, made)]
+        post = infer_goals(ep.observation, goals=goals)
+        assert np.isfinite(post.probs).all() and abs(post.probs.sum() - 1) < 1e-9, f.name
+        truth = frozenset(logic.read_benchmark_goal(ep.truth.goal))
+        order = post._ranked()
+        rank = next(r for r, i in enumerate(order) if frozenset(goals[i].subgoals) == truth)
+        ranks.append(rank)
+        top = post.top(1)[0][0]
+        post.summary()
+        assert abs(sum(w for w, _ in post.reward_mixture(top).components) - 1) < 1e-9
+        assert post.subgoal_arguments(top, ep.truth.kind)
+        post.pair_rewards(top, ep.truth.kind)
+    # not a tuned figure, a floor far below what the model reaches (benchmarks/plan_recognition_full.py)
+    assert sum(r < 5 for r in ranks) >= 0.8 * len(ranks)

@@ -2,7 +2,7 @@
 robot's expert demonstration. The sentence itself is `symbolic_fiser.language.surface_text`."""
 from __future__ import annotations
 
-from ..actions.human import HumanAction
+from ..actions.human import STATE_EFFECTS, HumanAction
 from ..world import World
 
 INTRO = "\nThe human agent has taken a list of actions towards a goal, which includes:\n"
@@ -15,6 +15,8 @@ def _n(name: str) -> str:
 
 def action_line(a: HumanAction) -> str:
     """One line of the benchmark's task description (object names as ``type k``)."""
+    if a.verb in STATE_EFFECTS:  # toggle, heat, cool, slice, soak, clean: the action's own narration
+        return a.narration()
     if a.verb == "move":
         return f"Human moves to the {a.target}."
     if a.verb in ("open", "close"):
@@ -56,3 +58,34 @@ def expert_demo(world: World, target: str) -> list[str]:
         out.append(f"pick up {name(target)} from {name(pos.name)}")
     out += ["move to human", f"give {name(target)} to human"]
     return out
+
+
+# -- the sentence of move_to and change_state (text_interface/text_utils.py print_utterance); their expert is
+#    planning.expert's recipe (generation.general.kind_expert) ----------------------------------------------------
+MOVE_VERBS = ("move ", "put ")
+LONG_OBJECT = 20  # a change_state object text this long or longer puts the particle right after the verb
+
+
+def _pick(rng, options):
+    return options[int(rng.integers(len(options)))]
+
+
+def kind_sentence(kind: str, utterance, said_argument, world: World, rng, particles: dict) -> str:
+    """The sentence of a move_to or change_state utterance. `particles`: verb -> particle (" up", "", ...)."""
+    from ..language.surface import POLITENESS, container_text, description_text
+    obj = "it" if utterance.is_that else description_text(utterance, world)
+    prefix = _pick(rng, POLITENESS)
+    if kind == "move_to":
+        if said_argument is None:
+            text = f"{prefix}put {obj} over there."
+        else:
+            text = f"{prefix}{_pick(rng, MOVE_VERBS)}{obj} to the {container_text(world, said_argument)}."
+    elif kind == "change_state":
+        verb, particle = said_argument, particles[said_argument]
+        if len(obj) >= LONG_OBJECT:
+            text = f"{prefix}{verb}{particle} {obj}."
+        else:
+            text = f"{prefix}{verb} {obj}{particle}."
+    else:
+        raise ValueError(f"kind_sentence: {kind!r} (bring_me: language.surface_text)")
+    return text.capitalize()

@@ -35,7 +35,8 @@ class StateNeed(NamedTuple):
 class Appliance:
     types: tuple[str, ...]
     relation: str  # inside | ontop | any
-    switch_on: bool  # must be toggled on before the verb (heating and soaking switch it off again)
+    switch_on: bool  # must be toggled on before the verb
+    switches_off: bool = False  # the verb switches it off again (heating, soaking)
 
 
 @dataclass(frozen=True)
@@ -72,9 +73,13 @@ class StateMeans:
         """The tool types `verb` on `obj` needs in the hand (None: no tool). For clean: the object's own
         ``<type>-cleanable`` abilities."""
         if verb == "clean":
-            s = self.cleaning_suffix
-            return tuple(a[: -len(s)] for a in obj.abilities if a.endswith(s))
+            return _cleaning_tools(obj.abilities, self.cleaning_suffix)
         return self.tools.get(verb)
+
+
+@lru_cache(maxsize=4096)
+def _cleaning_tools(abilities: tuple[str, ...], suffix: str) -> tuple[str, ...]:
+    return tuple(a[: -len(suffix)] for a in abilities if a.endswith(suffix))
 
 
 def _bool(word: str) -> bool:
@@ -98,7 +103,7 @@ def load_state_means(path: str | None = None) -> StateMeans:
         raise ValueError(f"{p}: cannot read the state means: {e}") from None
     try:
         verbs = {(state, _bool(val)): (hv, rv) for state, by in raw["verbs"].items() for val, (hv, rv) in by.items()}
-        appliances = {v: Appliance(tuple(a["types"]), a["relation"], bool(a["switch_on"]))
+        appliances = {v: Appliance(tuple(a["types"]), a["relation"], bool(a["switch_on"]), bool(a["switches_off"]))
                       for v, a in raw["appliances"].items()}
         return StateMeans(verbs, {v: tuple(t) for v, t in raw["tools"].items()}, raw["cleaning_tool_suffix"],
                           appliances, frozenset(raw["on_location"]),
