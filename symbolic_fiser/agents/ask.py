@@ -10,6 +10,11 @@ domain's data. In the partially observable game (the opening look shows only whe
 `fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py). It does not ask there: by
 `benchmarks/asking_bound.py` no question strategy could add more than 1.7 points on any level (docs/game.md).
 
+A move_to or change_state request (`game.request`) is played over (object, argument) pairs: fully observable by
+`asking.kinds.TaskAsker` (the task listener's posterior, the same weighing of acting and asking, the place
+question among the questions), partially observable by `asking.explore.TaskExploreAgent` (fiser-explore's search
+with the task's plan; docs/game.md, "Every kind").
+
 * `fiser-ask`: the rule above (questions weighed `value.DEPTH` deep).
 * `fiser-ask-never`: the same robot that never asks: it hands over in the best order and tries again after a
   wrong hand-over (the value of asking apart from retrying).
@@ -25,11 +30,14 @@ from ..actions.robot import HUMAN, ROBOT_START, Simulator
 from ..game.play import Move
 from ..game.answers import is_question
 from ..game.reader import TextError, TextReader
+from ..game.request import RequestError, read_request
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief
+from .asking.explore import TaskExploreAgent
+from .asking.kinds import TaskAsker
 from .asking.value import DEPTH, INF, evaluate
-from .fiser import FiserAgent
+from .fiser import FiserAgent, FiserFullAgent
 from .fiser_explore import FETCH, FiserExploreAgent
 from .registry import Decision, register
 
@@ -53,33 +61,50 @@ class AskingAgent:
     ask = True
     depth = DEPTH
 
+    #: the listener (fully observable) and the partially observable search of a bring-me request
+    listener_class = FiserAgent
+    bring_me_search = FiserExploreAgent
+
     def __init__(self, step_limit: int = STEP_LIMIT, domain=None, **plan_config):
         self.step_limit = step_limit
-        self.listener = FiserAgent(domain=domain, **plan_config)
+        self.listener = self.listener_class(domain=domain, **plan_config)
         self.sim = Simulator()
         self.searcher = None  # the partially observable game's search (`fiser-explore`), made in `begin`
 
     # -- the step-wise protocol ---------------------------------------------------------------------------------
     def begin(self, opening: str, look: str, inv: str) -> None:
         self.searcher = None
+        self.tasker = None
         if not _full_look(look):
             # Partially observable: the robot must look for what it cannot see. It plays `fiser-explore`'s
             # search over the scene belief (docs/game.md, "Where to look"); questions are not among its
             # options (docs/game.md, "Would questions pay here?").
-            self.searcher = FiserExploreAgent(domain=getattr(self.listener, "_domain", None),
-                                              step_limit=self.step_limit)
+            domain = getattr(self.listener, "_domain", None)
+            peek = TextReader(domain)
+            peek.read_opening(opening)
+            kind = peek.request.kind if peek.request is not None else "bring_me"
+            if kind == "bring_me" and self.bring_me_search is FiserExploreAgent:
+                self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit)
+            else:
+                self.searcher = TaskExploreAgent(domain=domain, step_limit=self.step_limit, asks=self.ask)
+                self.searcher.listener_name = self.listener_class.name
             self.searcher.begin(opening, look, inv)
             return
         reader = TextReader(getattr(self.listener, "_domain", None))
         reader.read_opening(opening)
         reader.read_look(look)
         reader.read_inventory(inv)
+        if reader.request is not None and reader.request.kind != "bring_me":
+            # move_to / change_state: the belief over (object, argument) pairs (asking/kinds.py)
+            self.tasker = TaskAsker(self.listener, reader, self.step_limit, self.depth if self.ask else 0)
+            return
         self.start(reader.observation())
         self.reader = reader
         self.fully = True
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
+        self.tasker = None
         self.reader: TextReader | None = None  # `begin` keeps its reader: later looks may show more
         self.fully = False
         self.observation = observation
@@ -99,6 +124,8 @@ class AskingAgent:
     def next_action(self) -> Move:
         if self.searcher is not None:
             return self.searcher.next_action()
+        if self.tasker is not None:
+            return self.tasker.next_action()
         if self.queue:
             return Move(self.queue[0], None)
         return self._decide()
@@ -106,6 +133,9 @@ class AskingAgent:
     def observe(self, action: str, ob: str, reward: float, done: bool, look: str = "", inv: str = "") -> None:
         if self.searcher is not None:
             self.searcher.observe(action, ob, reward, done, look, inv)
+            return
+        if self.tasker is not None:
+            self.tasker.observe(action, ob, reward, done, look, inv)
             return
         self.moves += 1
         self.done = done
@@ -133,6 +163,12 @@ class AskingAgent:
     def act(self, observation, truth=None) -> Decision:
         """The one-shot interface (no game to ask in): the first hand-over the robot would make without asking."""
         t0 = time.perf_counter()
+        try:
+            kind = read_request(observation.sentence).kind
+        except RequestError:
+            kind = "bring_me"
+        if kind != "bring_me":  # a move_to / change_state request: fiser's own decision over pairs
+            return self.listener.act(observation, truth)
         self.start(observation)
         v = evaluate(self.belief, *self.lengths(), self.step_limit - self.moves, 0)
         info = {"act": round(v.act, 3), "one_shot": "no questions: the first hand-over of the best order",
@@ -266,3 +302,12 @@ class FiserAskAgent(AskingAgent):
 class FiserAskNeverAgent(AskingAgent):
     name = "fiser-ask-never"
     ask = False
+
+
+@register("fiser-ask-full", description="variant of fiser-ask for the whole benchmark: bring-me sentences heard in "
+          "the whole benchmark's goal space (fiser-full), and partially observable the task search with its "
+          "questions for bring-me too (fiser-ask keeps v2's listener and fiser-explore, so its v2 figures stay)")
+class FiserAskFullAgent(AskingAgent):
+    name = "fiser-ask-full"
+    listener_class = FiserFullAgent
+    bring_me_search = TaskExploreAgent

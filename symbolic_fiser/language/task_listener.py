@@ -46,6 +46,7 @@ class TaskListenerResult:
     meaning_weights: np.ndarray | None = field(default=None, repr=False)  # L_depth(m | u), rows of `extension`
     literal_weights: np.ndarray | None = field(default=None, repr=False)  # L_0(m | u), rows of `extension`
     extension: np.ndarray | None = field(default=None, repr=False)  # meanings × pairs
+    meanings: list | None = field(default=None, repr=False)  # the rows' ({attr: value}, argument)
     sentence_error: str | None = None
     in_utterance: np.ndarray | None = field(default=None, repr=False)  # per pair: in A(u)
 
@@ -172,7 +173,8 @@ def listen_task(reading: TaskReading, world: World,
                               "pragmatic", in_utterance=_in_utterance(reading, world, pair_keys), n_meanings=len(held_all), n_utterances=len(mix.costs),
                               meaning_posterior=meanings, goal_posterior=goal_posterior,
                               meaning_weights=pr[held], literal_weights=lit[held], extension=E,
-                              sentence_error=reading.sentence_error)
+                              sentence_error=reading.sentence_error,
+                              meanings=[(tm.space.attributes(int(tm.row(k))), tm.argument(int(k))) for k in held])
 
 
 def _in_utterance(reading: TaskReading, world: World, pairs) -> np.ndarray:
