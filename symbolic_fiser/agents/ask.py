@@ -37,7 +37,7 @@ from .asking.belief import Belief, fallback_belief, listener_belief
 from .asking.explore import TaskExploreAgent
 from .asking.kinds import TaskAsker
 from .asking.value import DEPTH, INF, evaluate
-from .fiser import FiserAgent, FiserFullAgent
+from .fiser import FiserAgent
 from .fiser_explore import FETCH, FiserExploreAgent
 from .registry import Decision, register
 
@@ -64,9 +64,12 @@ class AskingAgent:
     #: the listener (fully observable) and the partially observable search of a bring-me request
     listener_class = FiserAgent
     bring_me_search = FiserExploreAgent
+    goal_space: str | None = None  # the listener's and the search's goal space (None: the domain's default)
 
     def __init__(self, step_limit: int = STEP_LIMIT, domain=None, **plan_config):
         self.step_limit = step_limit
+        plan_config.setdefault("goal_space", self.goal_space)
+        self.goal_space = plan_config["goal_space"]
         self.listener = self.listener_class(domain=domain, **plan_config)
         self.sim = Simulator()
         self.searcher = None  # the partially observable game's search (`fiser-explore`), made in `begin`
@@ -84,9 +87,11 @@ class AskingAgent:
             peek.read_opening(opening)
             kind = peek.request.kind if peek.request is not None else "bring_me"
             if kind == "bring_me" and self.bring_me_search is FiserExploreAgent:
-                self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit)
+                self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit,
+                                                  goal_space=self.goal_space)
             else:
-                self.searcher = TaskExploreAgent(domain=domain, step_limit=self.step_limit, asks=self.ask)
+                self.searcher = TaskExploreAgent(domain=domain, step_limit=self.step_limit, asks=self.ask,
+                                                 goal_space=self.goal_space)
                 self.searcher.listener_name = self.listener_class.name
             self.searcher.begin(opening, look, inv)
             return
@@ -304,10 +309,8 @@ class FiserAskNeverAgent(AskingAgent):
     ask = False
 
 
-@register("fiser-ask-full", description="variant of fiser-ask for the whole benchmark: bring-me sentences heard in "
-          "the whole benchmark's goal space (fiser-full), and partially observable the task search with its "
-          "questions for bring-me too (fiser-ask keeps v2's listener and fiser-explore, so its v2 figures stay)")
+@register("fiser-ask-full", description="variant of fiser-ask: partially observable, a bring-me request is searched "
+          "for with the task search and its questions (fiser-ask uses fiser-explore's search there); slow")
 class FiserAskFullAgent(AskingAgent):
     name = "fiser-ask-full"
-    listener_class = FiserFullAgent
     bring_me_search = TaskExploreAgent

@@ -40,8 +40,10 @@ class FiserExploreAgent(_TextAgent):
     finish = FETCH  # the steps to finish once a meant thing is found (pick up, move to the human, give)
     listener_name = "fiser"  # the listener it hears the sentence with (a registered agent)
 
-    def __init__(self, domain=None, seed: int = 0, n_worlds: int = 4, step_limit: int = 40, weigh: str = "actions"):
+    def __init__(self, domain=None, seed: int = 0, n_worlds: int = 4, step_limit: int = 40, weigh: str = "actions",
+                 goal_space: str | None = None):
         super().__init__(domain, seed)
+        self.goal_space = goal_space  # the listener's goal space (`agents.registry.get`)
         self.n_worlds = n_worlds
         self.step_limit = step_limit
         self.weigh = weigh
@@ -52,7 +54,7 @@ class FiserExploreAgent(_TextAgent):
     def fiser(self):
         if self._fiser is None:
             from .registry import get
-            self._fiser = get(self.listener_name)
+            self._fiser = get(self.listener_name, goal_space=self.goal_space)
         return self._fiser
 
     def _start(self, opening: str) -> None:
