@@ -33,7 +33,7 @@ from ..game.reader import TextError, TextReader
 from ..game.request import RequestError, read_request
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
-from .asking.belief import Belief, fallback_belief, listener_belief
+from .asking.belief import Belief, fallback_belief, listener_belief, sentence_readings
 from .asking.explore import TaskExploreAgent
 from .asking.kinds import TaskAsker
 from .asking.value import DEPTH, INF, evaluate
@@ -115,7 +115,7 @@ class AskingAgent:
         self.observation = observation
         world = observation.world
         result, _ = self.listener.hear(observation)
-        self.readings = self._readings(observation)
+        self.readings = sentence_readings(observation.sentence, observation.world)
         belief = listener_belief(result, world)
         self.belief: Belief = belief if belief is not None else fallback_belief(world, self.readings)
         self.state = self.sim.start(world, ROBOT_START)
@@ -228,16 +228,6 @@ class AskingAgent:
         if belief.empty and not belief.fallback:  # nothing the listener held possible fits: every meaning
             belief = fallback_belief(self.observation.world, self.readings, belief.heard, belief.wrong)
         self.belief = belief
-
-    def _readings(self, observation) -> list[dict]:
-        utterance, _, _ = read_sentence(observation.sentence, observation.world)
-        out = []
-        for r in utterance.readings() if not utterance.is_that else [utterance]:
-            try:
-                out.append(r.to_dict())
-            except ValueError:
-                continue
-        return out or [{}]
 
     def lengths(self) -> tuple[np.ndarray, np.ndarray]:
         """Plan lengths per object of the belief's table: from where the robot is, and from the human."""

@@ -108,16 +108,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
     # holds (and must set down); the other kinds act on objects the goal involves or on nothing it reads
     extra = relevance(cur, subgoals, gen.tasks).movable if kind.argument == "none" else ()
     scorer = HumanDomain(cur, subgoals, extra=extra, rank=rank)
-    clauses = scorer.clauses()
-    used = scorer.used_facts(clauses)
-    now = scorer.state_of(cur)
-    h_now = scorer.ff(now, clauses)
-
-    def cost(w: World) -> int:
-        s = scorer.state_of(w)
-        if not (s ^ now) & used:  # nothing FF reads has changed
-            return h_now
-        return scorer.ff(s, clauses)
+    cost = scorer.ff_from(cur)
 
     use = pair_usefulness(kind, cur, subgoals, cut.left, gen.tasks, cost=cost)
     if not use.useful:

@@ -546,6 +546,22 @@ class HumanDomain:
                 out |= a
         return frozenset(out)
 
+    def ff_from(self, world: World):
+        """A function world -> h_FF of the domain's goal clauses, for worlds one step from `world`: one that
+        changes nothing FF reads (`used_facts`) gets `world`'s h_FF without a new search."""
+        clauses = self.clauses()
+        used = self.used_facts(clauses)
+        now = self.state_of(world)
+        h_now = self.ff(now, clauses)
+
+        def cost(w: World) -> int:
+            s = self.state_of(w)
+            if not (s ^ now) & used:  # nothing FF reads has changed
+                return h_now
+            return self.ff(s, clauses)
+
+        return cost
+
     @staticmethod
     def satisfied(state: frozenset, clauses) -> bool:
         return all(any(a <= state for a in c) for c in clauses)

@@ -136,16 +136,7 @@ def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRe
     # a hand-over leaves the human holding the object: FF then tracks every object the robot may hand over
     extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
     scorer = HumanDomain(world, subgoals, extra=extra)
-    clauses = scorer.clauses()
-    used = scorer.used_facts(clauses)
-    now = scorer.state_of(world)
-    h_now = scorer.ff(now, clauses)
-
-    def cost(w: World) -> int:
-        s = scorer.state_of(w)
-        if not (s ^ now) & used:  # nothing FF reads has changed
-            return h_now
-        return scorer.ff(s, clauses)
+    cost = scorer.ff_from(world)
 
     use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
     return PairRewards(kind, {p: float(use.rewards[p]) for p in use.useful}, float(-remaining))

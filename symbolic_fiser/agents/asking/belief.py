@@ -176,6 +176,20 @@ def fallback_table(world: World, readings: Sequence[Mapping[str, object]]) -> Me
                         [space.attributes(int(i)) for i in rows], world)
 
 
+def sentence_readings(sentence: str, world: World) -> list[dict]:
+    """The concrete descriptions (the benchmark's dicts) a sentence may stand for on `world`: the readings of
+    what the listener reads ("clean" both ways, every level of the category word); [{}] ("that") when none."""
+    from ...language.listener import read_sentence
+    utterance, _, _ = read_sentence(sentence, world)
+    out = []
+    for r in utterance.readings() if not utterance.is_that else [utterance]:
+        try:
+            out.append(r.to_dict())
+        except ValueError:
+            continue
+    return out or [{}]
+
+
 def fallback_belief(world: World, readings, heard=(), wrong=()) -> Belief:
     """The fallback belief: `fallback_table`'s meanings that agree with every answer `heard` and hold no object
     of `wrong`, equally weighted."""

@@ -32,7 +32,7 @@ from ...actions.human import STATE_EFFECTS
 from ...actions.robot import HUMAN
 from ...game.answers import PLACE, is_question
 from ...world import World
-from .belief import ASKABLE, Belief, MeaningTable, clean, fallback_belief
+from .belief import ASKABLE, Belief, MeaningTable, clean, fallback_belief, sentence_readings
 from .task_plan import RobotState, plan_task, satisfied, with_off
 
 INF = float("inf")
@@ -153,7 +153,7 @@ class TaskAsker:
         self.request = req = reader.request
         self.kind = req.kind
         self.observation = reader.observation()
-        self.readings = self._readings(req.listener_sentence, self.observation.world)
+        self.readings = sentence_readings(req.listener_sentence, self.observation.world)
         self.dest = reader.destination if req.kind == "move_to" else req.argument  # None: unsaid (so far)
         self.heard: list[tuple[str, str]] = []  # object questions and their answers
         self.wrong: set[tuple[str, str]] = set()
@@ -166,18 +166,6 @@ class TaskAsker:
         self.asked_place = False
 
     # -- sources ------------------------------------------------------------------------------------------------
-    @staticmethod
-    def _readings(sentence: str, world) -> list[dict]:
-        from ...language.listener import read_sentence
-        utterance, _, _ = read_sentence(sentence, world)
-        out = []
-        for r in utterance.readings() if not utterance.is_that else [utterance]:
-            try:
-                out.append(r.to_dict())
-            except ValueError:
-                continue
-        return out or [{}]
-
     def _listen(self, world: World) -> Belief | None:
         """The task listener's belief on `world` (None: it has none), with what was heard so far."""
         from ...language.task_listener import listen_task
