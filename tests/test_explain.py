@@ -107,3 +107,35 @@ def test_explain_shows_the_rerankers_gate_and_the_symbolic_side(capsys):
     assert rep["sentence"]["qsvo"]
     assert main(["explain", str(EPISODE), "--agent", "fiser-rerank"]) == 0
     assert "the symbolic choice" in capsys.readouterr().out
+
+
+def test_plot_labels_tell_goals_of_one_template_apart():
+    from symbolic_fiser.commands.plot_labels import goal_labels
+
+    keys = ["37: exists alarm inside backpack#1 & exists notebook inside backpack#1 & exists pen inside backpack#1",
+            "37: exists marker inside backpack#1 & exists notebook inside backpack#1 & exists pen inside backpack#1",
+            "3: forall book inside box#1"]
+    labels, shared = goal_labels(keys[:2])
+    assert labels == ["37: exists alarm inside backpack#1", "37: exists marker inside backpack#1"]
+    assert shared == "exists notebook inside backpack#1 & exists pen inside backpack#1"
+    labels, shared = goal_labels(keys)
+    assert shared == "" and len(set(labels)) == 3 and labels[2] == "3: forall book inside box#1"
+
+
+def test_plot_labels_stay_unique_when_cut():
+    from symbolic_fiser.commands.plot_labels import goal_labels
+
+    keys = ["5: " + "x" * 100 + "a", "5: " + "x" * 100 + "b"]  # one sub-goal each, alike for 100 characters
+    labels, _ = goal_labels(keys, width=40)
+    assert len(set(labels)) == 2 and all(len(lab) <= 40 for lab in labels)
+
+
+def test_plot_labels_name_each_human_action():
+    from symbolic_fiser.commands.explain import build
+    from symbolic_fiser.commands.plot_labels import plot_labels
+
+    ctx = build(EPISODE)
+    labels = plot_labels(ctx.posterior, [0])
+    acts = ctx.episode.observation.actions
+    assert len(labels.xticks) == len(acts) + 1 and labels.xticks[0] == "prior"
+    assert labels.xticks[1].startswith("1. ") and len(labels.xticks[1]) > 4

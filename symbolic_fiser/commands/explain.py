@@ -151,17 +151,23 @@ def plot(ctx: Context, out: str, k: int = 5) -> None:
     except ImportError:
         raise SystemExit("--plot needs matplotlib: pip install 'symbolic-fiser[plot]' (or pip install matplotlib)")
     post = ctx.posterior
-    order = np.argsort(-post.probs, kind="stable")[:k]
+    from ..inference.posterior import ranked_goals
+    from .plot_labels import _cut, plot_labels
+
+    order = list(ranked_goals(post.probs, post.goals)[:k])
     probs = np.exp(np.stack([s.log_probs for s in post.history]))
-    fig, ax = plt.subplots(figsize=(9, 4.5))
+
+    labels = plot_labels(post, order)
+    fig, ax = plt.subplots(figsize=(max(9.0, 0.45 * len(labels.xticks) + 4), 5.5))
     xs = np.arange(len(post.history))
-    for i in order:
-        ax.plot(xs, probs[:, i], marker="o", label=post.goals[i].key[:70])
-    ax.set_xticks(xs, ["prior"] + [str(s.index + 1) for s in post.history[1:]])
+    for i, label in zip(order, labels.legend):
+        ax.plot(xs, probs[:, i], marker="o", label=label)
+    ax.set_xticks(xs, labels.xticks, rotation=40, ha="right", fontsize=7)
     ax.set_xlabel("human action")
     ax.set_ylabel("P(goal | actions so far)")
     ax.set_ylim(0, 1.02)
-    ax.legend(fontsize=7, loc="upper left")
+    title = "shared: " + _cut(labels.shared, 90) if labels.shared else None
+    ax.legend(fontsize=7, loc="upper left", title=title, title_fontsize=7)
     ax.set_title(ctx.episode.id)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
