@@ -30,7 +30,7 @@ def main():
     domain = ROOT / "domains" / "handmethat"
     tasks = load_tasks(domain)
     goals = parse_goals(args.goals, goal_ids(load_domain(domain).goal_space("full")), tasks)
-    gen = Generator.load(domain, goals, kinds=parse_kinds(args.kinds, tasks))
+    gen = Generator.load(domain, goals, kinds=parse_kinds(args.kinds))
     try:
         generate_episode(gen, seed, 10 ** 6)  # warm caches (domain, grammar)
     except NoEpisode:

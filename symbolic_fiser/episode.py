@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from .actions.human import ActionError, HumanAction, rewind
+from .kinds import KIND_NAMES
 from .world import CLASSES, World, make_obj, world_from_dict
 
 SENTENCE_MARK = "Human stops and says, '"
@@ -274,18 +275,14 @@ def _pairs(raw: Mapping, key: str, path) -> tuple[tuple[str, str | None], ...]:
     return tuple(out)
 
 
-#: the task kinds an episode's meaning may have (spec section 10)
-KINDS = ("bring_me", "move_to", "change_state")
-
-
 def _meaning(raw: Mapping, key: str, path):
     value = raw.get(key)
     if value is None:
         return None
     if not (isinstance(value, list) and len(value) in (2, 3) and isinstance(value[1], dict)):
         raise EpisodeError(path, key, "expected [kind, {attribute: value}, argument]")
-    if value[0] not in KINDS:
-        raise EpisodeError(path, key, f"unknown task kind {value[0]!r} (one of {', '.join(KINDS)})")
+    if value[0] not in KIND_NAMES:
+        raise EpisodeError(path, key, f"unknown task kind {value[0]!r} (one of {', '.join(KIND_NAMES)})")
     if len(value) == 3 and value[2] is not None and not isinstance(value[2], str):
         raise EpisodeError(path, key, f"the argument is a name or a verb, got {value[2]!r}")
     return value

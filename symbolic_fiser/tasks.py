@@ -1,13 +1,14 @@
-"""A task kind is a type behind one goal test (spec section 4; the benchmark's `get_meaning_goal`).
+"""The engine's goal test of each task kind (spec section 4; the benchmark's `get_meaning_goal`).
 
-`task_for(meaning, meant_pairs)` builds, once per episode, one of
+A task kind is a value of the one registry (`kinds.Kind`); what the engine hangs off it is its goal test, a type
+here (`GOAL_TESTS`). `task_for(meaning, meant_pairs)` builds, once per episode, one of
 
 * `BringMe`: the human holds any object of A(m);
 * `MoveTo`: any object of A(m) is inside or on top of the destination (`argument`);
 * `ChangeState`: any object of A(m) has the states the verb asks for (`argument`; the table is the domain's
   ``task_states.txt``: "slice" → sliced, "clean" → neither stained nor dusty).
 
-Each has `kind` (the benchmark's name), `argument` (None, the destination or the verb), `meant` (A(m), the
+Each has `kind` (the registry's `Kind`), `argument` (None, the destination or the verb), `meant` (A(m), the
 success set, in the file's order) and `achieved(state)`, read on any state with the engine's three questions
 (`engine.State`): ``human`` (what the human holds), ``where(o)`` ((relation, container) or None) and ``has(o,
 state)`` (a boolean state of the planning state). Callers ask a task what it can do, never which string it is.
@@ -18,6 +19,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import ClassVar, Iterable, Mapping, Protocol, Sequence
+
+from .kinds import BRING_ME, CHANGE_STATE, KIND_NAMES, MOVE_TO, Kind, kind_of
 
 
 class TaskError(ValueError):
@@ -36,11 +39,14 @@ class GoalState(Protocol):
 class Task:
     """What every task kind has: the success set and its argument."""
 
-    kind: ClassVar[str] = ""
-    #: whether the argument is where the object goes (the human's answer to "where do you want to place it")
-    has_destination: ClassVar[bool] = False
+    kind: ClassVar[Kind]
     meant: tuple[str, ...]
     argument: str | None = None
+
+    @property
+    def has_destination(self) -> bool:
+        """The argument is where the object goes (the human's answer to "where do you want to place it")."""
+        return self.kind.argument == "destination"
 
     @property
     def success_set(self) -> frozenset[str]:
@@ -56,7 +62,7 @@ class Task:
 
 @dataclass(frozen=True)
 class BringMe(Task):
-    kind: ClassVar[str] = "bring_me"
+    kind: ClassVar[Kind] = BRING_ME
 
     def achieved(self, state: GoalState) -> bool:
         return not self.success_set.isdisjoint(state.human)
@@ -64,8 +70,7 @@ class BringMe(Task):
 
 @dataclass(frozen=True)
 class MoveTo(Task):
-    kind: ClassVar[str] = "move_to"
-    has_destination: ClassVar[bool] = True
+    kind: ClassVar[Kind] = MOVE_TO
 
     def achieved(self, state: GoalState) -> bool:
         places = (("inside", self.argument), ("ontop", self.argument))
@@ -76,21 +81,22 @@ class MoveTo(Task):
 class ChangeState(Task):
     """`wanted`: the (state, value) pairs the verb asks for, every one of them on the same object."""
 
-    kind: ClassVar[str] = "change_state"
+    kind: ClassVar[Kind] = CHANGE_STATE
     wanted: tuple[tuple[str, bool], ...] = ()
 
     def achieved(self, state: GoalState) -> bool:
         return any(all(state.has(o, s) == v for s, v in self.wanted) for o in self.meant)
 
 
-KINDS: dict[str, type[Task]] = {k.kind: k for k in (BringMe, MoveTo, ChangeState)}
+#: the engine's goal test of each kind
+GOAL_TESTS: dict[Kind, type[Task]] = {k.kind: k for k in (BringMe, MoveTo, ChangeState)}
 
 
 def destination(meaning) -> str | None:
     """Where the meant task puts its object (a `MoveTo`'s argument), None for the other kinds (and for a meaning
     that names no kind)."""
-    kind = KINDS.get(meaning[0]) if isinstance(meaning, (list, tuple)) and meaning else None
-    if kind is None or not kind.has_destination or len(meaning) < 3:
+    named = isinstance(meaning, (list, tuple)) and meaning and meaning[0] in KIND_NAMES
+    if not named or kind_of(meaning[0]).argument != "destination" or len(meaning) < 3:
         return None
     return meaning[2]
 
@@ -121,9 +127,9 @@ def _read_task_states(path: str) -> Mapping[str, tuple[tuple[str, bool], ...]]:
 def task_for(meaning, meant: Iterable[str] | Iterable[tuple[str, str | None]], states=None) -> Task:
     """The task of an episode's `_meaning` ([kind, {attr: value}, argument]) and A(m) (names, or
     `GroundTruth.meant_pairs`). Raises TaskError for a kind or verb it does not know."""
-    if not (isinstance(meaning, (list, tuple)) and meaning and meaning[0] in KINDS):
-        raise TaskError(f"task {meaning[:1]!r}: expected one of {sorted(KINDS)}")
-    kind = KINDS[meaning[0]]
+    if not (isinstance(meaning, (list, tuple)) and meaning and meaning[0] in KIND_NAMES):
+        raise TaskError(f"task {meaning[:1]!r}: expected one of {sorted(KIND_NAMES)}")
+    kind = GOAL_TESTS[kind_of(meaning[0])]
     argument = meaning[2] if len(meaning) > 2 else None
     names = tuple(m[0] if isinstance(m, (list, tuple)) else m for m in meant)
     if kind is BringMe:

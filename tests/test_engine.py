@@ -7,6 +7,7 @@ import pytest
 
 from symbolic_fiser import engine as E
 from symbolic_fiser import tasks
+from symbolic_fiser.kinds import KIND_NAMES
 from symbolic_fiser.engine_check import EngineContractError, check_engine
 from symbolic_fiser.episode import load_episode
 from symbolic_fiser.evaluation.loop import simulate
@@ -39,9 +40,9 @@ class _S:
 
 
 def test_every_kind_is_built_by_one_factory_and_tests_its_goal():
-    assert set(tasks.KINDS) == {"bring_me", "move_to", "change_state"}
+    assert {k.name for k in tasks.GOAL_TESTS} == {"bring_me", "move_to", "change_state"}
     b = tasks.task_for(["bring_me", {"type": "apple"}, None], [["apple#0", None], ["apple#1", None]])
-    assert isinstance(b, tasks.BringMe) and b.kind == "bring_me" and b.argument is None
+    assert isinstance(b, tasks.BringMe) and b.kind.name == "bring_me" and b.argument is None
     assert b.success_set == {"apple#0", "apple#1"}
     assert b.achieved(_S(human=["pear#0", "apple#1"])) and not b.achieved(_S(human=["pear#0"]))
     m = tasks.task_for(["move_to", {"type": "apple"}, "box#1"], [("apple#0", "box#1")])
@@ -86,7 +87,7 @@ def test_appliances_and_tools_come_from_the_domain():
 @needs_full_dev
 def test_every_kind_the_expert_reaches_the_goal_at_its_last_step_through_the_engine():
     groups = _by_kind()
-    assert set(groups) == set(tasks.KINDS)
+    assert set(groups) == set(KIND_NAMES)
     for kind, files in groups.items():
         for f in files:
             ep = load_episode(f)

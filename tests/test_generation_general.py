@@ -11,6 +11,7 @@ from symbolic_fiser.generation.goals import goal_pddl, subgoal_pddl
 from symbolic_fiser.generation.human_planner import apply_plan
 from symbolic_fiser.generation.human_strips import INF, HumanDomain, NoPlan
 from symbolic_fiser.generation.kinds import load_tasks
+from symbolic_fiser.kinds import CHANGE_STATE
 from symbolic_fiser.generation.operators import relevance
 from symbolic_fiser.generation.pipeline import Generator, generate_episode
 from symbolic_fiser.logic import read_benchmark_goal, read_benchmark_subgoal
@@ -141,7 +142,7 @@ def test_change_state_only_on_goals_with_states_a_robot_verb_sets_on_movables():
     from symbolic_fiser.generation.placement import load_placement
     gen = Generator.load(None, list(range(69)), kinds=["change_state"])
     possible = [t.id for t in gen.full_domain.templates
-                if kind_possible(TASKS.kind("change_state"), gen.full_domain.patterns[t.id], load_placement(), TASKS)]
+                if kind_possible(CHANGE_STATE, gen.full_domain.patterns[t.id], load_placement(), TASKS)]
     # the spec's list (section 10): not 34/45 (open: no robot verb), not 49 (cutlery takes no verb), no location
     # states (9, 13, 18, 47)
     assert possible == [1, 4, 5, 6, 11, 15, 16, 21, 22, 23, 29, 48, 50, 51, 67, 68]

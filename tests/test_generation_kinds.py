@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
+from symbolic_fiser.kinds import KINDS, kind_of
 from symbolic_fiser.generation.operators import (PairUsefulness, pair_usefulness, positions, relevant_world,
                                                  robot_ops)
 from symbolic_fiser.generation.run import dumps, generate, generate_to
@@ -36,15 +37,15 @@ def test_goal_and_kind_specs():
     for bad in ("4-x", "9-3", "a", ","):
         with pytest.raises(ValueError):
             parse_goals(bad, KNOWN, TASKS)
-    assert parse_kinds(None, TASKS) == ("bring_me",)
-    assert parse_kinds("move_to,bring_me,move_to", TASKS) == ("move_to", "bring_me")
-    assert parse_kinds("all", TASKS) == ("bring_me", "move_to", "change_state")
-    with pytest.raises(ValueError, match="unknown kind 'give'"):
-        parse_kinds("give", TASKS)
+    assert parse_kinds(None) == ("bring_me",)
+    assert parse_kinds("move_to,bring_me,move_to") == ("move_to", "bring_me")
+    assert parse_kinds("all") == ("bring_me", "move_to", "change_state")
+    with pytest.raises(ValueError, match="unknown task kind 'give'"):
+        parse_kinds("give")
 
 
 def test_kinds_as_data():
-    k = TASKS.kinds
+    k = {k.name: k for k in KINDS}
     assert (k["bring_me"].meaning_cost, k["move_to"].meaning_cost, k["change_state"].meaning_cost) == (0, 2, 4)
     assert k["move_to"].unsaid_argument and not k["change_state"].unsaid_argument
     assert k["bring_me"].subclass_meanings and not k["move_to"].subclass_meanings
@@ -69,20 +70,20 @@ def test_move_to_operators_and_useful_pairs():
     # the books and the notebook (same subclass), the box, their containers; places: those that hold things
     assert names == {"book#0", "book#1", "book#2", "notebook#0", "box#0", "bed", "cabinet", "table"}
     assert places == ["floor", "table", "bed", "cabinet", "box#0"]
-    ops = robot_ops(TASKS.kind("move_to"), w, [sg], TASKS)
+    ops = robot_ops(kind_of("move_to"), w, [sg], TASKS)
     pairs = {(o.obj, o.argument) for o in ops}
     assert ("book#2", "box#0") in pairs and ("book#0", "floor") in pairs and ("notebook#0", "box#0") in pairs
     assert ("box#0", "box#0") not in pairs and ("box#0", "floor") in pairs
     op = next(o for o in ops if (o.obj, o.argument) == ("book#2", "box#0"))
     assert op.after["book#2"].container == "box#0" and op.after["book#2"].relation == "inside"
-    use = pair_usefulness(TASKS.kind("move_to"), w, [sg], 14, TASKS)
+    use = pair_usefulness(kind_of("move_to"), w, [sg], 14, TASKS)
     assert set(use.useful) == {("book#0", "box#0"), ("book#1", "box#0"), ("book#2", "box#0")}
     for p in use.useful:  # moving a book into the box saves its pick, put and the moves it needed
         assert -use.h_now < use.rewards[p] < 0
     assert use.rewards[("book#0", "floor")] == -14  # not a position of the goal: pruned, -remaining steps
     assert set(use.ops) == {p for p in pairs if p[1] == "box#0" and p[0] != "box#0"}
     # with fewer remaining steps than the relaxed cost, every pruned pair beats -h_now (the benchmark's quirk)
-    short = pair_usefulness(TASKS.kind("move_to"), w, [sg], use.h_now - 1, TASKS)
+    short = pair_usefulness(kind_of("move_to"), w, [sg], use.h_now - 1, TASKS)
     assert ("book#0", "floor") in short.useful and ("notebook#0", "box#0") not in short.useful
 
 
@@ -90,7 +91,7 @@ def test_a_receptacle_goes_only_onto_a_location():
     w = books_world()
     sg = Subgoal("forall", "box", "ontop", "shelf", "shelf")
     sg2 = Subgoal("forall", "book", "inside", "box#1", "box")
-    pairs = {(o.obj, o.argument) for o in robot_ops(TASKS.kind("move_to"), w, [sg, sg2], TASKS)}
+    pairs = {(o.obj, o.argument) for o in robot_ops(kind_of("move_to"), w, [sg, sg2], TASKS)}
     assert ("box#0", "shelf") in pairs and ("box#0", "box#1") not in pairs
     assert ("book#0", "box#1") in pairs and ("book#0", "shelf") in pairs
 
@@ -99,7 +100,7 @@ def test_change_state_operators_follow_the_verbs_data():
     apple = Obj("apple#0", "FOOD", "fruit", "apple", ("sliceable", "cookable", "freezable"), "ontop", "table",
                 {"sliced": False, "cooked": False, "frozen": True})
     w = world(loc("floor"), loc("table"), apple)
-    ops = robot_ops(TASKS.kind("change_state"), w, [Subgoal("forall", "apple", "ontop", "table", "table")], TASKS)
+    ops = robot_ops(kind_of("change_state"), w, [Subgoal("forall", "apple", "ontop", "table", "table")], TASKS)
     by = {o.argument: o.after["apple#0"].states for o in ops if o.obj == "apple#0"}
     assert set(by) == {"heat", "cool", "slice"}
     assert by["heat"] == {"sliced": False, "cooked": True, "frozen": False}
@@ -117,7 +118,7 @@ def test_move_to_meanings_have_no_subclass_level_and_unsaid_utterances():
     w = books_world()
     use = _use({("book#0", "box#0"): -3, ("book#1", "box#0"): -3, ("book#2", "box#0"): -5,
                 ("book#0", "box#1"): -6})
-    kind = TASKS.kind("move_to")
+    kind = kind_of("move_to")
     prior = kind_prior(kind, w, use, ["box#0", "box#1"])
     assert prior.p.sum() == pytest.approx(1.0) and (prior.p > 0).all()
     assert not (prior.space.level[prior.desc] == 2).any()  # no "paper_product" meanings
@@ -150,7 +151,7 @@ def test_change_state_speaker_always_says_the_verb():
     a1 = Obj("apple#1", "FOOD", "fruit", "apple", ("sliceable",), "ontop", "bed", {"sliced": True})
     w = world(loc("floor"), loc("table"), loc("bed"), a0, a1, thing("book#0", "book", "table"))
     use = _use({("apple#0", "slice"): -2})
-    kind = TASKS.kind("change_state")
+    kind = kind_of("change_state")
     for s in range(20):
         sp = speak_kind(kind, w, use, list(TASKS.verbs), np.random.default_rng(s))
         assert sp.argument == "slice" and sp.said_argument == "slice"
@@ -190,14 +191,14 @@ def test_sentences_per_kind():
 def test_the_expert_of_a_kind_is_the_benchmarks_recipe_else_the_planner():
     from symbolic_fiser.generation.general import kind_expert
     w = books_world()
-    move_to = TASKS.kind("move_to")
+    move_to = kind_of("move_to")
     assert kind_expert(w, move_to, "book#2", "box#0") == [
         "move to cabinet", "open cabinet", "pick up book 2", "move to table", "open box 0", "put book 2 into box 0"]
     assert kind_expert(w, move_to, "book#0", "shelf") == ["move to bed", "pick up book 0", "move to shelf",
                                                           "put book 0 onto shelf"]
     # slicing needs a knife: the scene has none, so neither the recipe nor the planner has a demo
     apple = Obj("apple#0", "FOOD", "fruit", "apple", ("sliceable",), "ontop", "table", {"sliced": False})
-    assert kind_expert(w.with_object(apple), TASKS.kind("change_state"), "apple#0", "slice") is None
+    assert kind_expert(w.with_object(apple), kind_of("change_state"), "apple#0", "slice") is None
 
 
 # -- move_to episodes end to end ----------------------------------------------------------------------------------
@@ -259,4 +260,4 @@ def test_generate_command_with_kinds(tmp_path, capsys):
     assert main(["generate", str(DEFAULT_DOMAIN), "--n", "4", "--seed", "2", "--kinds", "move_to",
                  "--goals", "30-31", "--out", str(out), "--quiet", "--resume"]) == 1
     assert main(["generate", str(DEFAULT_DOMAIN), "--n", "1", "--kinds", "fetch", "--out", str(out)]) == 2
-    assert "unknown kind" in capsys.readouterr().err
+    assert "unknown task kind" in capsys.readouterr().err

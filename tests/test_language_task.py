@@ -5,12 +5,12 @@ import pytest
 from conftest import full_dev_files, needs_full_dev
 from language_world import kitchen_objects
 
+from symbolic_fiser.kinds import BRING_ME, CHANGE_STATE, MOVE_TO, kind_of
 from symbolic_fiser.language import SentenceError, Utterance, UtteranceError, parse_sentence
 from symbolic_fiser.language.lenient_task import read_task_leniently
 from symbolic_fiser.language.parser import parse_task
 from symbolic_fiser.language.reading import read_task, task_readings
-from symbolic_fiser.language.task import (BRING_ME, CHANGE_STATE, MOVE_TO, VERBS, Reading, TaskError,
-                                          task_domain)
+from symbolic_fiser.language.task import VERBS, Reading, TaskError, task_domain
 from symbolic_fiser.world import world_from_dict
 
 
@@ -286,7 +286,7 @@ def test_lexicon_task_words_are_the_domains_kinds_and_verbs():
     from symbolic_fiser.language.lexicon import destination_words, task_words
     words = task_words()
     for phrase, w in words.items():
-        kind = task_domain().kind(w.kind)
+        kind = kind_of(w.kind)
         Reading(kind, Utterance(), w.verb if kind.argument == "verb" else None)  # a valid reading
     for verb, v in task_domain().verbs.items():  # the benchmark's own words are there, with their particle
         assert words[(verb + " " + v.particle).strip()].verb == verb

@@ -7,7 +7,8 @@ from symbolic_fiser.logic.domain import DomainError
 from symbolic_fiser.planning.bfs import plan_handover
 from symbolic_fiser.planning.robot_domain import load_robot_domain, parse_robot_domain
 from symbolic_fiser.planning.strips import Task
-from symbolic_fiser.planning.tasks import (Job, TaskKind, expert_plan, job_task, pair_lengths, pairs_of, plan_job,
+from symbolic_fiser.kinds import BRING_ME, CHANGE_STATE, KINDS, MOVE_TO, kind_of
+from symbolic_fiser.planning.tasks import (Job, expert_plan, job_task, pair_lengths, pairs_of, plan_job,
                                            plan_task, tools_for)
 from symbolic_fiser.world import world_from_dict
 from conftest import full_dev_files, needs_dev, needs_full_dev
@@ -147,7 +148,7 @@ def test_slice_takes_the_nearest_knife_ties_by_name():
                  "knife#2": knife("table")})
     p = plan_task(w, "change_state", [("apple#0", "slice")])
     assert p.tool == "knife#1" and p.actions == ["move to table", "pick up knife 1", "slice apple with knife 1"]
-    assert tools_for(w, Job(TaskKind.CHANGE_STATE, "apple#0", "slice")) == ["knife#0", "knife#1", "knife#2"]
+    assert tools_for(w, Job(CHANGE_STATE, "apple#0", "slice")) == ["knife#0", "knife#1", "knife#2"]
 
 
 # -- heat, cool, soak: appliances switched on --------------------------------------------------------------------
@@ -166,7 +167,7 @@ def test_heat_needs_the_appliance_on_and_an_empty_hand():
 
 def test_heat_switches_the_appliance_off():
     w = world(toggled=("stove",), **{"apple#0": apple("stove")})
-    task = job_task(w, Job(TaskKind.CHANGE_STATE, "apple#0", "heat"))
+    task = job_task(w, Job(CHANGE_STATE, "apple#0", "heat"))
     heat = next(op for op in task.operators if op.name == "heat apple")
     assert ("is", "stove", "toggled", True) in heat.preconditions
     assert ("is", "stove", "toggled", False) in heat.add_effects
@@ -193,7 +194,7 @@ def test_soak_needs_the_sink_on_and_switches_it_off():
     w = world(toggled=("sink",), **{"rag#0": rag("table")})
     assert plan(w, "change_state", "rag#0", "soak") == ["move to table", "pick up rag", "move to sink",
                                                         "put rag into sink", "soak rag"]
-    task = job_task(w, Job(TaskKind.CHANGE_STATE, "rag#0", "soak"))
+    task = job_task(w, Job(CHANGE_STATE, "rag#0", "soak"))
     soak = next(op for op in task.operators if op.name == "soak rag")
     assert ("is", "sink", "toggled", True) in soak.preconditions
     assert ("is", "sink", "toggled", False) in soak.add_effects
@@ -214,7 +215,7 @@ def test_clean_needs_a_soaked_valid_tool():
 
 def test_only_the_tool_named_t0_cleans():
     w = world(**{"shirt#0": shirt("bed"), "rag#1": rag("table", soaked=True)})
-    assert tools_for(w, Job(TaskKind.CHANGE_STATE, "shirt#0", "clean")) == []
+    assert tools_for(w, Job(CHANGE_STATE, "shirt#0", "clean")) == []
     assert plan(w, "change_state", "shirt#0", "clean") is None
 
 
@@ -260,10 +261,10 @@ def test_shortest_pair_wins_and_ties_go_to_the_name():
     assert plan_task(w, "move_to", [("apple#0", "bed"), ("apple#2", "bed")]).target == "apple#2"
     p = plan_task(w, "move_to", [("apple#2", "bed"), ("apple#1", "bed")])
     assert (p.target, p.argument) == ("apple#1", "bed")  # same length: the name decides, not the order
-    assert plan_task(w, TaskKind.BRING_ME, []) is None
+    assert plan_task(w, BRING_ME, []) is None
     assert pair_lengths(w, "move_to", [("apple#1", "bed"), ("apple#0", "bed"), ("apple#1", "apple#1")]) == {
         ("apple#1", "bed"): 4, ("apple#0", "bed"): 5}
-    assert plan_job(w, Job(TaskKind.MOVE_TO, "apple#1", "bed")).actions == plan_task(w, "move_to",
+    assert plan_job(w, Job(MOVE_TO, "apple#1", "bed")).actions == plan_task(w, "move_to",
                                                                                      [("apple#1", "bed")]).actions
     with pytest.raises(ValueError, match="unknown task kind"):
         plan_task(w, "juggle", [("apple#0", None)])
@@ -354,7 +355,7 @@ def test_the_job_places_lose_no_plan_every_location_would_give():
         ep = load_episode(path)
         w, t = ep.observation.world, ep.truth
         for o, a in pairs_of(t):
-            job = Job(TaskKind(t.kind), o, a)
+            job = Job(kind_of(t.kind), o, a)
             for tool in tools_for(w, job) or [None]:
                 for at in ("floor", None):
                     lengths = []
@@ -371,12 +372,12 @@ def test_the_job_places_lose_nothing_on_tiny_worlds():
     from symbolic_fiser.planning.bfs import search
     cases = [
         (world(human="box#0", **{"apple#0": apple("box#0", "inside"), "box#0": box(None, open=True)}),
-         [Job(TaskKind.BRING_ME, "apple#0"), Job(TaskKind.MOVE_TO, "apple#0", "table")]),
+         [Job(BRING_ME, "apple#0"), Job(MOVE_TO, "apple#0", "table")]),
         (world(closed=(), **{"apple#0": apple("refrigerator", "inside"), "knife#0": knife("cabinet", "inside")}),
-         [Job(TaskKind.CHANGE_STATE, "apple#0", v) for v in ("slice", "heat", "cool")]),
+         [Job(CHANGE_STATE, "apple#0", v) for v in ("slice", "heat", "cool")]),
         (world(**{"shirt#0": shirt("box#0", "inside"), "box#0": box("bed", open=True), "rag#0": rag("dishwasher",
                                                                                                  "inside")}),
-         [Job(TaskKind.CHANGE_STATE, "shirt#0", "clean"), Job(TaskKind.MOVE_TO, "shirt#0", "oven")]),
+         [Job(CHANGE_STATE, "shirt#0", "clean"), Job(MOVE_TO, "shirt#0", "oven")]),
     ]
     for w, jobs in cases:
         for job in jobs:
@@ -396,14 +397,14 @@ def test_plans_for_random_jobs_reach_their_goal_in_the_game_at_the_last_step():
     from symbolic_fiser.episode import episode_from_dict, read_episode_json
     from symbolic_fiser.game import GameEnv
     rng = random.Random(24)
-    played = {k: 0 for k in TaskKind}
+    played = {k: 0 for k in KINDS}
     for path in full_dev_files()[::6]:
         raw0 = read_episode_json(path)
         w = episode_from_dict(raw0, path=path).observation.world
         movables, locations = list(w.movables), list(w.locations)
-        jobs = [Job(TaskKind.BRING_ME, rng.choice(movables)),
-                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice(locations)),
-                Job(TaskKind.MOVE_TO, rng.choice(movables), rng.choice([m for m in movables
+        jobs = [Job(BRING_ME, rng.choice(movables)),
+                Job(MOVE_TO, rng.choice(movables), rng.choice(locations)),
+                Job(MOVE_TO, rng.choice(movables), rng.choice([m for m in movables
                                                                         if w[m].is_receptacle] or locations))]
         domain = load_robot_domain()
         for verb in ("slice", "heat", "cool", "soak", "clean", "toggle", "open"):
@@ -411,12 +412,12 @@ def test_plans_for_random_jobs_reach_their_goal_in_the_game_at_the_last_step():
             fits = [m for m in movables if (a.applies_to(w[m].abilities, w[m].is_receptacle) if a
                                             else domain.switches[verb][0] in w[m].abilities)]
             if fits:
-                jobs.append(Job(TaskKind.CHANGE_STATE, rng.choice(fits), verb))
+                jobs.append(Job(CHANGE_STATE, rng.choice(fits), verb))
         for job in jobs:
             p = plan_job(w, job)
             if p is None or not p.actions:
                 continue
-            raw = {**raw0, "_meaning": [job.kind.value, {}, job.argument],
+            raw = {**raw0, "_meaning": [job.kind.name, {}, job.argument],
                    "_objects_in_meaning": [[job.obj, job.argument]]}
             env = GameEnv(path, fully=True, step_limit=None, raw=raw)
             env.reset()

@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from symbolic_fiser.language.kinds import CHANGE_STATE, MOVE_TO
+from symbolic_fiser.kinds import CHANGE_STATE, MOVE_TO
 from symbolic_fiser.language.meanings import SUBCLASS, TaskMeanings, task_prior_pairs
 from symbolic_fiser.language.rsa import TaskPragmatics
 from symbolic_fiser.language.task_listener import listen_task

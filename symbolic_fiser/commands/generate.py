@@ -66,7 +66,7 @@ def run(args) -> int:
     from ..logic import load_domain
     try:
         tasks = load_tasks(args.domain)
-        kinds = parse_kinds(args.kinds, tasks)
+        kinds = parse_kinds(args.kinds)
         goals = parse_goals(args.goals, goal_ids(load_domain(args.domain).goal_space("full")), tasks)
     except ValueError as e:
         print(f"generate: {e}", file=sys.stderr)

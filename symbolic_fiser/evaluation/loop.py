@@ -246,12 +246,13 @@ def summarize(records: list[EpisodeRecord], agent_name: str, metrics: Sequence[s
 
 
 def _by_kind(records) -> dict[str, list[EpisodeRecord]]:
-    """Records grouped by task kind, the kinds in the registry's order (`tasks.KINDS`), any other after them."""
-    from ..tasks import KINDS
+    """Records grouped by task kind, the kinds in the registry's order (`kinds.KIND_NAMES`), any other after
+    them."""
+    from ..kinds import KIND_NAMES
     groups: dict[str, list[EpisodeRecord]] = {}
     for r in records:
         groups.setdefault(r.kind, []).append(r)
-    order = [k for k in KINDS if k in groups] + sorted(k for k in groups if k not in KINDS)
+    order = [k for k in KIND_NAMES if k in groups] + sorted(k for k in groups if k not in KIND_NAMES)
     return {k: groups[k] for k in order}
 
 

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 
 #: the change-state verbs and the particle the generator adds to each (its ``prep_mapping``)
 VERB_PARTICLES = {"toggle": "on", "clean": "up", "cool": "down", "heat": "up", "slice": "up", "soak": "", "open": ""}
-KINDS = ("bring_me", "move_to", "change_state")
 _POLITE = re.compile(r"^(?:please |can you )?")
 
 
@@ -35,7 +34,7 @@ class RequestError(ValueError):
 
 @dataclass(frozen=True)
 class Request:
-    kind: str  # one of KINDS
+    kind: str  # a kind's name (`kinds.KIND_NAMES`)
     argument: str | None  # move_to: the destination as written (None: "over there"); change_state: the verb
     description: str  # "that" (bring_me) / "it" (the others) or "the ..."
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..kinds import Kind
 from ..language import surface_text
 from ..planning.expert import expert_demo as benchmark_expert
 from ..planning.tasks import expert_plan
@@ -16,7 +17,6 @@ from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, subgoal_pddl
 from .human_planner import HumanPlan, apply_plan
 from .human_strips import HumanDomain, NoPlan
-from .kinds import Kind
 from .operators import arguments, pair_usefulness, relevance
 from .scene import sample_scene
 from .speech import speak_kind

@@ -1,9 +1,9 @@
-"""The benchmark's instruction kinds (spec section 10) as values, and the choice of (kind, goal) pairs.
+"""What the generator hangs off the benchmark's instruction kinds (spec section 10), and the choice of (kind, goal)
+pairs.
 
-A `Kind` is read from the domain's ``tasks.json`` and ``generation.json``: its meaning cost (added to keys − 1 in P(m | g)), whether its
-meanings have the category at the subclass level (the benchmark's enumeration adds those for bring_me only),
-what its argument is (none, a destination, a verb), what naming the argument costs the speaker and whether the
-speaker may leave it out. `Verb` is one of the robot's state operators (change_state): the abilities that allow
+A kind is the one registry's value (`symbolic_fiser.kinds.Kind`, from the domain's ``tasks.json``: its meaning
+cost, whether its meanings have the category at the subclass level, what its argument is, what naming the
+argument costs the speaker and whether the speaker may leave it out). `Verb` is one of the robot's state operators (change_state): the abilities that allow
 it, the states it needs and sets, the sentence's particle. `parse_goals` reads ``0,4,15``, ``0-10``, ``all`` or a
 named goal set (``v2``); `parse_kinds` reads ``bring_me,move_to``.
 """
@@ -14,9 +14,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+from ..kinds import KIND_NAMES, Kind, kind_of
 from .placement import DEFAULT_DOMAIN
 
-KIND_NAMES = ("bring_me", "move_to", "change_state")
 DEFAULT_KINDS = ("bring_me",)
 
 
@@ -25,20 +25,6 @@ class TasksError(ValueError):
 
     def __init__(self, path, field: str, message: str):
         super().__init__(f"{path}: field {field!r}: {message}")
-
-
-@dataclass(frozen=True)
-class Kind:
-    name: str
-    meaning_cost: float
-    subclass_meanings: bool
-    argument: str  # "none" | "destination" | "verb"
-    say_argument_cost: float
-    unsaid_argument: bool
-
-    @property
-    def has_argument(self) -> bool:
-        return self.argument != "none"
 
 
 @dataclass(frozen=True)
@@ -74,22 +60,15 @@ class Verb:
 @dataclass(frozen=True)
 class Tasks:
     path: str
-    kinds: dict  # name -> Kind
     verbs: dict  # name -> Verb (in the file's order)
     goal_sets: dict  # name -> text ("0-68") or list of ids
     state_relevance: dict = None  # state word -> {"movable": [types], "positions": [types]}
 
-    def kind(self, name: str) -> Kind:
-        try:
-            return self.kinds[name]
-        except KeyError:
-            raise ValueError(f"unknown kind {name!r}; known: {', '.join(self.kinds)}") from None
-
 
 def load_tasks(domain: str | Path | None = None) -> Tasks:
-    """The kinds and verbs of a domain folder: ``tasks.json`` (shared with the language: each kind's argument and
-    meaning cost; each verb's particle and abilities) and ``generation.json`` (the generator's own: subclass
-    meanings, the cost of saying the argument, whether it may go unsaid; the robot's state operators; goal sets)."""
+    """The verbs of a domain folder: ``tasks.json`` (shared with the language: each verb's particle and abilities)
+    and ``generation.json`` (the generator's own: the robot's state operators; goal sets; state relevance). The
+    kinds are the registry's (`symbolic_fiser.kinds`)."""
     return _load(str(Path(domain) if domain is not None else DEFAULT_DOMAIN))
 
 
@@ -115,18 +94,6 @@ def _load(domain: str) -> Tasks:
         folder = folder.parent
     tpath, gpath = folder / "tasks.json", folder / "generation.json"
     shared, own = _read(tpath), _read(gpath)
-    kinds = {}
-    for name, k in _field(tpath, shared, "", "kinds").items():
-        g = _field(gpath, own.get("kinds", {}), "kinds", name)
-        arg = _field(tpath, k, f"kinds.{name}", "argument")
-        if arg not in ("none", "destination", "verb"):
-            raise TasksError(tpath, f"kinds.{name}.argument", f"expected none|destination|verb, got {arg!r}")
-        kinds[name] = Kind(name, float(_field(tpath, k, f"kinds.{name}", "cost")),
-                           bool(_field(gpath, g, f"kinds.{name}", "subclass_meanings")), arg,
-                           float(_field(gpath, g, f"kinds.{name}", "say_argument_cost")),
-                           bool(_field(gpath, g, f"kinds.{name}", "unsaid_argument")))
-    if "bring_me" not in kinds:
-        raise TasksError(tpath, "kinds.bring_me", "missing")
     verbs = {}
     for name, v in _field(tpath, shared, "", "verbs").items():
         r = _field(gpath, own.get("robot_verbs", {}), "robot_verbs", name)
@@ -140,7 +107,7 @@ def _load(domain: str) -> Tasks:
     for word, r in own.get("state_relevance", {}).items():
         rel[word] = {"movable": tuple(_field(gpath, r, f"state_relevance.{word}", "movable")),
                      "positions": tuple(_field(gpath, r, f"state_relevance.{word}", "positions"))}
-    return Tasks(f"{tpath} + {gpath.name}", kinds, verbs, dict(own.get("goal_sets", {})), rel)
+    return Tasks(f"{tpath} + {gpath.name}", verbs, dict(own.get("goal_sets", {})), rel)
 
 
 def _ids(text: str, where: str) -> list[int]:
@@ -182,16 +149,18 @@ def parse_goals(spec: str | None, known: tuple[int, ...], tasks: Tasks) -> tuple
     return tuple(dict.fromkeys(ids))
 
 
-def parse_kinds(spec: str | None, tasks: Tasks) -> tuple[str, ...]:
+def parse_kinds(spec: str | None) -> tuple[str, ...]:
+    """Kind names from a --kinds text (``bring_me,move_to``, ``all``: every kind of the registry), kept in the
+    order given, without repeats; None: `DEFAULT_KINDS`."""
     if spec is None:
         return DEFAULT_KINDS
     names = [k for k in spec.replace(" ", "").split(",") if k]
     if spec.strip() == "all":
-        names = list(tasks.kinds)
+        names = list(KIND_NAMES)
     if not names:
         raise ValueError("--kinds: no kind given")
     for n in names:
-        tasks.kind(n)  # raises with the known names
+        kind_of(n)  # raises with the known names
     return tuple(dict.fromkeys(names))
 
 

@@ -20,8 +20,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from ..kinds import Kind
 from ..world import World
-from .kinds import Kind, Tasks
+from .kinds import Tasks
 from .relaxed import WorldView, relaxed_cost
 from .useful import INF, handed_over
 

@@ -2,7 +2,7 @@
 objects and rewards, P(m | g), the true meaning, the RSA speaker's utterance and its text, A(m), A(u), A(r), the
 level, the expert demonstration; written as an episode dict with the benchmark's keys and key order.
 
-The instruction kind is a value (`kinds.Kind`): bring_me runs the v2 path (hand-over rewards, `language.speak`'s
+The instruction kind is a value (the registry's `symbolic_fiser.kinds.Kind`): bring_me runs the v2 path (hand-over rewards, `language.speak`'s
 pieces); a kind with an argument (move_to, change_state) scores (object, argument) pairs by the robot's operators
 (`operators.py`) and speaks with `speech.speak_kind`. A run cycles through its (kind, goal) pairs.
 
@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..kinds import CHANGE_STATE, Kind, kind_of
 from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior, sample_meaning, speaker, surface_text
 from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
@@ -27,7 +28,7 @@ from .general import EPISODE_BUDGET, attempt_general, kind_expert
 from .human_strips import Budget, BudgetSpent
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
-from .kinds import DEFAULT_KINDS, Kind, Tasks, kind_possible, load_tasks
+from .kinds import DEFAULT_KINDS, Tasks, kind_possible, load_tasks
 from .operators import arguments, pair_usefulness
 from .relaxed import location_order
 from .placement import Placement, load_placement
@@ -94,9 +95,6 @@ class Generator:
         kind, goal = pairs[index % len(pairs)]
         return kind, goal, index // len(pairs)
 
-    def kind(self, name: str) -> Kind:
-        return self.tasks.kind(name)
-
 
 @lru_cache(maxsize=8)
 def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[str, ...] = DEFAULT_KINDS
@@ -105,7 +103,7 @@ def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[st
     domain = load_domain(domain_dir) if domain_dir is not None else load_domain()
     tasks = load_tasks(domain_dir)
     for k in kinds:
-        tasks.kind(k)  # raises on an unknown kind
+        kind_of(k)  # raises on an unknown kind
     full = domain.goal_space("full")
     default = goal_ids(domain)
     known = goal_ids(full)
@@ -115,12 +113,12 @@ def _load(domain_dir: str | None, goals: tuple[int, ...] | None, kinds: tuple[st
             raise ValueError(f"unknown goal ids {unknown}; known: {', '.join(map(str, known))}")
     goals = goals or default
     impossible = tuple((k, g) for k in kinds for g in goals
-                       if not kind_possible(tasks.kind(k), full.patterns[g], placement, tasks))
+                       if not kind_possible(kind_of(k), full.patterns[g], placement, tasks))
     if len(impossible) == len(kinds) * len(goals):
         raise ValueError(f"no goal of {', '.join(map(str, goals))} can pose {', '.join(kinds)} (change_state needs "
                          "a state a robot verb sets on a movable object: goals "
                          + ", ".join(str(t.id) for t in full.templates
-                                     if kind_possible(tasks.kind("change_state"), full.patterns[t.id], placement,
+                                     if kind_possible(CHANGE_STATE, full.patterns[t.id], placement,
                                                       tasks)) + ")")
     return Generator(placement, domain, goals, kinds=kinds, tasks=tasks, full_domain=full,
                      v2_goals=frozenset(default), impossible=impossible)
@@ -301,7 +299,7 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
 def generate_episode(gen: Generator, seed: int, index: int, max_attempts: int = MAX_ATTEMPTS) -> dict:
     """Episode number `index` of the run with base `seed`. Raises RuntimeError if no attempt succeeds."""
     kind_name, goal_id, task_idx = gen.kind_slot(index)
-    kind = gen.kind(kind_name)
+    kind = kind_of(kind_name)
     rng = episode_rng(seed, index)
     if goal_id in gen.v2_goals and kind.argument in ("none", "destination"):
         def one():

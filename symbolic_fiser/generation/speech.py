@@ -18,12 +18,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..kinds import Kind
 from ..language import MeaningSpace, Utterance, literal_objects
 from ..language.meanings import BETA, KEY_COST, THRESHOLD
 from ..language.rsa import ALPHA, DEPTH, UtteranceSet, rsa_tables
 from ..language.speaking import hardness_level
 from ..world import World
-from .kinds import Kind
 from .operators import PairUsefulness
 
 SUBCLASS_LEVEL = 2  # MeaningSpace.level: 0 none, 1 class, 2 subclass, 3 type
@@ -128,7 +128,7 @@ def kind_rsa(kind: Kind, prior: KindPrior) -> KindRSA:
         truths.append(t[:, live])
     u_desc, u_arg = np.concatenate(cols_desc), np.concatenate(cols_arg)
     truth = np.concatenate(truths, axis=1)
-    costs = us.costs[u_desc] + np.where(u_arg >= 0, kind.say_argument_cost, 0.0)
+    costs = us.costs[u_desc] + np.where(u_arg >= 0, kind.argument_cost, 0.0)
     return KindRSA(prior, us, u_desc, u_arg, truth, costs)
 
 

@@ -28,6 +28,7 @@ from functools import lru_cache
 from typing import Callable, Iterator
 
 from ..generation.human_strips import HumanDomain
+from ..kinds import kind_of
 from ..generation.kinds import load_tasks
 from ..generation.operators import pair_usefulness, relevance
 from ..planning.cost import CostModel, state_spec
@@ -132,7 +133,7 @@ def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRe
     the rest of its own plan, which a listener does not see). Only the useful pairs are kept: the benchmark's
     P(m | g) is 0 for a meaning with an object outside A(g), so the other rewards never count."""
     tasks = _tasks()
-    k = tasks.kind(kind)
+    k = kind_of(kind)
     # a hand-over leaves the human holding the object: FF then tracks every object the robot may hand over
     extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
     scorer = HumanDomain(world, subgoals, extra=extra)

@@ -13,11 +13,11 @@ from .rsa import (Pragmatics, RSATables, UtteranceSet, rsa_listener, rsa_speaker
 from .semantics import literal_objects, satisfies
 from .speaking import Spoken, hardness_level, speak
 from .surface import surface_text
-from .task import BRING_ME, CHANGE_STATE, MOVE_TO, Kind, Reading, TaskError
+from .task import Reading, TaskError
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
 __all__ = [
-    "BRING_ME", "CHANGE_STATE", "Kind", "MOVE_TO", "Reading", "TaskError", "TaskRead", "parse_task", "read_task",
+    "Reading", "TaskError", "TaskRead", "parse_task", "read_task",
     "resolve_reading", "task_readings",
     "CLEAN", "ListenerResult", "MeaningSpace", "Pragmatics", "RSATables", "SentenceError", "Spoken", "Taxonomy",
     "Utterance", "UtteranceError", "UtteranceSet", "WorldFeatures", "hardness_level", "listen",

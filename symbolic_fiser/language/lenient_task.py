@@ -26,7 +26,8 @@ from dataclasses import dataclass
 from ..world import World
 from .lenient import DEMONSTRATIVES, DETERMINERS, LenientReading, _tokens, read_destination, read_leniently
 from .lexicon import TaskWord, destination_words, task_words
-from .task import Reading, task_domain
+from ..kinds import BRING_ME, kind_of
+from .task import Reading
 from .utterance import Utterance
 
 #: words that may follow the request's last content word ("turn it on, please")
@@ -109,15 +110,14 @@ def read_task_leniently(text: str, world: World | None) -> LenientTask | None:
         raise TypeError(f"a sentence is a string, got {type(text).__name__}")
     tokens = _tokens(text)
     found = find_verb(tokens)
-    tasks = task_domain()
-    if found is None or tasks.kind(found[0].kind).argument == "none":
+    if found is None or kind_of(found[0].kind).argument == "none":
         got = read_leniently(text, world)
         if got is None:
             return None
         verb = None if found is None else " ".join(tokens[found[1]:found[1] + found[2]])
-        return LenientTask(Reading(tasks.kind("bring_me"), got.utterance), verb, got)
+        return LenientTask(Reading(BRING_ME, got.utterance), verb, got)
     word, i, n, split_at = found
-    kind = tasks.kind(word.kind)
+    kind = kind_of(word.kind)
     verb = " ".join(tokens[i:i + n]) + ("" if split_at is None else " ... " + tokens[split_at])
     rest = [t for k, t in enumerate(tokens[i + n:], start=i + n) if k != split_at]
     dropped: list[str] = []

@@ -20,6 +20,7 @@ from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from ..kinds import kind_of
 from ..world import World
 from .utterance import Utterance
 
@@ -322,8 +323,7 @@ class TaskMeanings:
 
     def __init__(self, world: World, kind, generators: Iterable[tuple[str, str | None]],
                  features: WorldFeatures | None = None):
-        from .kinds import listener_kind
-        self.kind = listener_kind(kind)
+        self.kind = kind_of(kind)
         pairs = list(dict.fromkeys(generators))
         self.arguments: tuple = tuple(sorted({a for _, a in pairs}, key=lambda a: (a is None, str(a))))
         self.argument_index = {a: j for j, a in enumerate(self.arguments)}

@@ -24,6 +24,7 @@ from lark import Lark, Token, Tree
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from ..world import World
+from ..kinds import kind_of
 from .task import Reading, task_domain
 from .utterance import CLEAN, Taxonomy, Utterance, UtteranceError
 
@@ -146,7 +147,7 @@ _RULE_KIND = {"bring": "bring_me", "move_unsaid": "move_to", "move_said": "move_
 
 def _build_task(request: Tree, text: str, world: World | None, taxonomy: Taxonomy | None) -> Reading:
     tasks = task_domain()
-    kind = tasks.kind(_RULE_KIND[request.data])
+    kind = kind_of(_RULE_KIND[request.data])
     description = next(t for t in request.iter_subtrees_topdown() if t.data in ("that", "the", "it"))
     argument = None
     for part in request.children:

@@ -17,10 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
+from ..kinds import BRING_ME
 from ..world import World
 from .lenient_task import LenientTask, read_task_leniently
 from .parser import SentenceError, parse_task
-from .task import BRING_ME, Reading
+from .task import Reading
 from .utterance import Taxonomy, Utterance
 
 

@@ -350,7 +350,7 @@ class TaskPragmatics:
                 known[key] = us
         self.utterances = us
         kind = tm.kind
-        self.said = [int(a) for a in np.unique(self.args)] if kind.said_argument else []
+        self.said = [int(a) for a in np.unique(self.args)] if kind.has_argument else []
         self.blocks: list[int | None] = list(self.said) + ([None] if kind.unsaid_argument else [])
         U0 = len(us)
         T = us.truth[pos]  # kept meanings × description utterances

@@ -9,7 +9,8 @@ The benchmark writes a meaning or an utterance as ``[kind, {attribute: value}, a
 
 `Reading` is that triple with the description as an `Utterance` (the description keeps its own type: category,
 position, states). The kinds and verbs are the domain's data (``tasks.json`` in the domain folder), a `Kind` is a
-value: code asks a kind what its argument is, never compares kind names.
+value of the one registry (`symbolic_fiser.kinds`): code asks a kind what its argument is, never compares kind
+names.
 
 Costs, as the benchmark's generator computes them (pragmatic_reasoning/rsa_utils.py):
 
@@ -27,26 +28,14 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Mapping
 
+from ..kinds import Kind, KindError, kind_of
 from .utterance import Utterance, UtteranceError
 
 FILE = "tasks.json"
-ARGUMENTS = ("none", "destination", "verb")
 
 
 class TaskError(UtteranceError):
     """A task reading that is not well formed (unknown kind, an argument the kind does not take)."""
-
-
-@dataclass(frozen=True)
-class Kind:
-    """A task kind: its name, what its argument is ('none' | 'destination' | 'verb') and its prior cost."""
-
-    name: str
-    argument: str
-    cost: int
-
-    def __str__(self) -> str:
-        return self.name
 
 
 @dataclass(frozen=True)
@@ -61,19 +50,22 @@ class Verb:
 
 @dataclass(frozen=True)
 class TaskDomain:
-    kinds: Mapping[str, Kind]
+    """The change_state verbs of a domain folder (the kinds are the registry's, `symbolic_fiser.kinds`)."""
+
     verbs: Mapping[str, Verb]
 
-    def kind(self, name: str) -> Kind:
-        try:
-            return self.kinds[name]
-        except KeyError:
-            raise TaskError(f"unknown task kind {name!r} (one of {', '.join(self.kinds)})") from None
+
+def _kind(value) -> Kind:
+    """The registry's kind of a name, a TaskError for one it does not know."""
+    try:
+        return kind_of(value)
+    except KindError as e:
+        raise TaskError(str(e)) from None
 
 
 @lru_cache(maxsize=4)
 def task_domain(folder: str | None = None) -> TaskDomain:
-    """The kinds and verbs of a domain folder (default: the HandMeThat domain)."""
+    """The verbs of a domain folder (default: the HandMeThat domain)."""
     if folder is None:
         from ..logic.domain import default_domain_path
         folder = str(default_domain_path())
@@ -81,23 +73,14 @@ def task_domain(folder: str | None = None) -> TaskDomain:
     try:
         raw = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as e:
-        raise TaskError(f"{path}: cannot read the task kinds: {e}") from None
-    kinds = {}
-    for name, k in raw.get("kinds", {}).items():
-        if k.get("argument") not in ARGUMENTS:
-            raise TaskError(f"{path}: kinds.{name}.argument must be one of {', '.join(ARGUMENTS)}")
-        kinds[name] = Kind(name, k["argument"], int(k.get("cost", 0)))
+        raise TaskError(f"{path}: cannot read the task verbs: {e}") from None
     verbs = {name: Verb(name, v.get("particle", ""), tuple(v.get("abilities", ())),
                         tuple((s, bool(x)) for s, x in v.get("goal", {}).items()))
              for name, v in raw.get("verbs", {}).items()}
-    return TaskDomain(kinds, verbs)
+    return TaskDomain(verbs)
 
 
 _DOMAIN = task_domain()
-BRING_ME = _DOMAIN.kind("bring_me")
-MOVE_TO = _DOMAIN.kind("move_to")
-CHANGE_STATE = _DOMAIN.kind("change_state")
-KINDS = tuple(_DOMAIN.kinds.values())
 VERBS = tuple(_DOMAIN.verbs)
 
 
@@ -113,7 +96,7 @@ class Reading:
 
     def __post_init__(self):
         if isinstance(self.kind, str):
-            object.__setattr__(self, "kind", _DOMAIN.kind(self.kind))
+            object.__setattr__(self, "kind", _kind(self.kind))
         if not isinstance(self.kind, Kind):
             raise TaskError(f"a task kind is a Kind or its name, got {self.kind!r}")
         if not isinstance(self.description, Utterance):
@@ -135,7 +118,7 @@ class Reading:
     @property
     def meaning_cost(self) -> float:
         """The benchmark's meaning cost in P(m | g): keys − 1 + the kind's cost (no level cost)."""
-        return self.description.n_keys - 1 + self.kind.cost
+        return self.description.n_keys - 1 + self.kind.meaning_cost
 
     # -- expansion -------------------------------------------------------------------------------------------
     @property
@@ -158,7 +141,7 @@ class Reading:
         if not (isinstance(triple, (list, tuple)) and len(triple) == 3 and isinstance(triple[0], str)
                 and isinstance(triple[1], Mapping)):
             raise TaskError(f"expected [kind, {{attribute: value}}, argument], got {triple!r}")
-        return cls(_DOMAIN.kind(triple[0]), Utterance.from_dict(triple[1]), triple[2])
+        return cls(_kind(triple[0]), Utterance.from_dict(triple[1]), triple[2])
 
     def __str__(self) -> str:
         shape = self.kind.argument

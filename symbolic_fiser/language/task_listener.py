@@ -18,9 +18,9 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ..kinds import Kind
 from ..ranking import at_least, order, snap
 from ..world import World
-from .kinds import TaskKind
 from .meanings import (TaskMeanings, WorldFeatures, mixture_from_pairs, priors_from_pairs, task_prior_pairs)
 from .rsa import ALPHA, DEPTH, TaskPragmatics
 from .semantics import literal_objects
@@ -32,7 +32,7 @@ MIN_PRIOR = 1e-6
 
 @dataclass
 class TaskListenerResult:
-    kind: TaskKind
+    kind: Kind
     reading: TaskReading
     pairs: tuple[tuple[str, str | None], ...]  # the candidate (object, argument) pairs
     prior: np.ndarray

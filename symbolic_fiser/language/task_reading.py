@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .kinds import TaskKind, listener_kind
+from ..kinds import Kind
 from .utterance import Utterance
 
 
@@ -14,7 +14,7 @@ class TaskReading:
     """What a sentence asks: the kind, the description (an `Utterance`), the argument (a destination name or a
     verb; None when unsaid), and the grammar's error when the everyday reader read it."""
 
-    kind: TaskKind
+    kind: Kind
     utterance: Utterance
     argument: str | None
     sentence_error: str | None = None
@@ -28,4 +28,4 @@ def read_task(sentence: str, world, lenient: bool | None = None) -> TaskReading 
     reading = got.reading
     if reading.kind.argument == "none":
         return None
-    return TaskReading(listener_kind(reading.kind), reading.description, reading.argument, got.error)
+    return TaskReading(reading.kind, reading.description, reading.argument, got.error)

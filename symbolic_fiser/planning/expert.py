@@ -23,9 +23,9 @@ from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
+from ..kinds import BRING_ME, MOVE_TO, Kind, kind_of
 from ..logic.domain import DomainError, default_domain_path
 from ..world import World
-from .jobs import TaskKind
 
 FILE = "expert.txt"
 
@@ -134,21 +134,21 @@ class _Recipe:
             self.out.append(f"toggle on {place}")
 
 
-def expert_demo(world: World, kind: TaskKind | str, obj: str, argument: str | None = None,
+def expert_demo(world: World, kind: Kind | str, obj: str, argument: str | None = None,
                 data: ExpertData | None = None) -> list[str] | None:
     """The benchmark expert's actions for the pair (obj, argument), or None where its recipe does not apply (the
     object held, a place or tool the scene lacks)."""
     data = data or load_expert()
-    kind = TaskKind.of(kind)
+    kind = kind_of(kind)
     r = _Recipe(world)
     n, out = r.name, r.out
     try:
         if obj not in world:
             raise _NoDemo(obj)
-        if kind is TaskKind.BRING_ME:
+        if kind is BRING_ME:
             r.find(obj, True)
             out += ["move to human", f"give {n(obj)} to human"]
-        elif kind is TaskKind.MOVE_TO:
+        elif kind is MOVE_TO:
             if argument not in world:
                 raise _NoDemo(argument)
             r.find(obj, True)

@@ -25,8 +25,9 @@ thing, so they never shorten a plan. Operator names are the action texts the gam
 from __future__ import annotations
 
 from ..actions.robot import HUMAN, ROBOT_START
+from ..kinds import BRING_ME, CHANGE_STATE, MOVE_TO
 from ..world import World
-from .jobs import Job, TaskKind
+from .jobs import Job
 from .robot_domain import RobotDomain, StateAction, load_robot_domain
 from .strips import Operator, Task
 
@@ -54,7 +55,7 @@ class _Grounder:
         self.name = world.display_name
         self.action: StateAction | None = None
         self.goal_literals: tuple = ()
-        if job.kind is TaskKind.CHANGE_STATE:
+        if job.kind is CHANGE_STATE:
             self.goal_literals = domain.goal(job.argument)
             self.action = domain.actions.get(job.argument)
         self.ops: list[Operator] = []
@@ -87,16 +88,16 @@ class _Grounder:
         if job.obj not in w:
             raise ValueError(f"unknown object {job.obj!r}")
         x = w[job.obj]
-        if job.kind is TaskKind.MOVE_TO:
+        if job.kind is MOVE_TO:
             if job.argument not in w:
                 raise ValueError(f"unknown destination {job.argument!r}")
             d = w[job.argument]
             if (not x.movable or d.child_relation is None or d.name == x.name
                     or (d.is_receptacle and x.is_receptacle)):
                 return None
-        if job.kind is TaskKind.BRING_ME and not x.movable:
+        if job.kind is BRING_ME and not x.movable:
             return None
-        if job.kind is TaskKind.CHANGE_STATE and self.action is None and not self._switch_fits(x):
+        if job.kind is CHANGE_STATE and self.action is None and not self._switch_fits(x):
             return None
         if self.action is not None and not self.action.applies_to(x.abilities, x.is_receptacle):
             return None
@@ -110,7 +111,7 @@ class _Grounder:
             c = w[o].container
             if c is not None and w[c].movable and not self._rests_at_location(c) and c not in tracked:
                 tracked.append(c)
-        if job.kind is TaskKind.MOVE_TO and w[job.argument].movable and not self._rests_at_location(job.argument):
+        if job.kind is MOVE_TO and w[job.argument].movable and not self._rests_at_location(job.argument):
             tracked.append(job.argument)
         self.tracked = tracked
 
@@ -146,7 +147,7 @@ class _Grounder:
         self._hands()
         self._toggle_ons(x, toggles)
         self._state_actions(x, locations)
-        return Task(f"{job.kind.value} {job.obj} {job.argument or ''}".strip(), frozenset(init), goal,
+        return Task(f"{job.kind.name} {job.obj} {job.argument or ''}".strip(), frozenset(init), goal,
                     tuple(self.ops))
 
     def _uses(self, x) -> list[tuple[StateAction, str]]:
@@ -177,7 +178,7 @@ class _Grounder:
 
     def _switch_state(self) -> str | None:
         """The state a change_state job's switch turns true (open, toggled), None for other jobs."""
-        if self.job.kind is not TaskKind.CHANGE_STATE or self.job.argument not in self.domain.switches:
+        if self.job.kind is not CHANGE_STATE or self.job.argument not in self.domain.switches:
             return None
         return self.domain.switches[self.job.argument][1]
 
@@ -199,7 +200,7 @@ class _Grounder:
             add(w.location_of(o) if self._rests_at_location(o) else None)
         if x.is_location:
             add(x.name)
-        if job.kind is TaskKind.MOVE_TO:
+        if job.kind is MOVE_TO:
             d = w[job.argument]
             add(d.name if d.is_location else w.location_of(d.name))
         need_surface = any(self._initial_position(o)[0] != "at" for o in self.tracked)
@@ -215,7 +216,7 @@ class _Grounder:
         if self.every_place:
             for loc in w.locations:
                 add(loc)
-        if job.kind is TaskKind.BRING_ME or self.robot_at == HUMAN or any(
+        if job.kind is BRING_ME or self.robot_at == HUMAN or any(
                 self._initial_position(o)[0] == "human-holds" for o in self.tracked):
             add(HUMAN)
         return out
@@ -230,7 +231,7 @@ class _Grounder:
                 cands.append(c)
             if w[o].is_receptacle:
                 cands.append(o)
-        if self.job.kind is TaskKind.MOVE_TO:
+        if self.job.kind is MOVE_TO:
             cands.append(self.job.argument)
         if self._switch_state() == "open":
             cands.append(x.name)
@@ -262,9 +263,9 @@ class _Grounder:
 
     def _goal(self, x) -> frozenset:
         job = self.job
-        if job.kind is TaskKind.BRING_ME:
+        if job.kind is BRING_ME:
             return frozenset({("human-holds", x.name)})
-        if job.kind is TaskKind.MOVE_TO:
+        if job.kind is MOVE_TO:
             return frozenset({("at", x.name, job.argument)})
         return frozenset(_is(x.name, s, v) for s, v in self.goal_literals)
 
@@ -332,7 +333,7 @@ class _Grounder:
         for loc in locations:
             if loc not in out and self._accepts(loc, o):
                 out.append(loc)
-        if self.job.kind is TaskKind.MOVE_TO and o == self.job.obj:
+        if self.job.kind is MOVE_TO and o == self.job.obj:
             d = self.job.argument
             if d not in out and self._accepts(d, o):
                 out.append(d)
@@ -359,7 +360,7 @@ class _Grounder:
         if HUMAN not in self.places:
             return
         for o in self.tracked:
-            if self.job.kind is TaskKind.BRING_ME and o == self.job.obj:
+            if self.job.kind is BRING_ME and o == self.job.obj:
                 self._add(f"give {self.name(o)} to human", {_at(HUMAN), ("holding", o)},
                           {("human-holds", o), HAND_EMPTY}, {("holding", o)})
             if self._initial_position(o)[0] == "human-holds":
@@ -412,7 +413,7 @@ def tools_for(world: World, job: Job, domain: RobotDomain | None = None) -> list
     """The tools a job can be done with, in name order: [None] when it needs none; [] when it needs one and the
     scene has none."""
     domain = domain or load_robot_domain()
-    if job.kind is not TaskKind.CHANGE_STATE:
+    if job.kind is not CHANGE_STATE:
         return [None]
     a = domain.actions.get(job.argument)
     if a is None or a.hand in ("empty", "any"):

@@ -10,22 +10,23 @@ dusty nor stained). `plan_task(world, kind, pairs)` plans every job (and, for a 
 tool: each knife for slicing, each valid cleaning tool for cleaning) and keeps the shortest plan; ties go to the
 canonical key (ranking.order: object name, then argument, then tool name).
 
-The grounding (the abstract state, the places, the operators) is planning/grounding.py; the kinds and
-the plan are planning/jobs.py.
+The grounding (the abstract state, the places, the operators) is planning/grounding.py; the job and
+the plan are planning/jobs.py, the kinds the registry's (symbolic_fiser/kinds.py).
 """
 from __future__ import annotations
 
 from typing import Iterable, Sequence
 
 from ..actions.robot import EXPERT_START, ROBOT_START
+from ..kinds import Kind, kind_of
 from ..ranking import order
 from ..world import World
 from .bfs import search
 from .grounding import job_task, tools_for
-from .jobs import Job, TaskKind, TaskPlan
+from .jobs import Job, TaskPlan
 from .robot_domain import RobotDomain
 
-__all__ = ["Job", "TaskKind", "TaskPlan", "expert_plan", "job_task", "pair_lengths", "pairs_of", "plan_job",
+__all__ = ["Job", "TaskPlan", "expert_plan", "job_task", "pair_lengths", "pairs_of", "plan_job",
            "plan_task", "tools_for"]
 
 
@@ -43,12 +44,12 @@ def plan_job(world: World, job: Job, robot_at: str | None = ROBOT_START, holding
     return best
 
 
-def plan_task(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str | None]],
+def plan_task(world: World, kind: Kind | str, pairs: Iterable[tuple[str, str | None]],
               robot_at: str | None = ROBOT_START, holding: str | None = None, algorithm: str = "bfs",
               domain: RobotDomain | None = None) -> TaskPlan | None:
     """The shortest plan for a task: of its candidate (object, argument) pairs, the one with the shortest plan
     (ties: the canonical key, object name then argument). None if no pair has a plan."""
-    kind = TaskKind.of(kind)
+    kind = kind_of(kind)
     plans = [p for pair in dict.fromkeys((o, a) for o, a in pairs)
              if (p := plan_job(world, Job(kind, pair[0], pair[1]), robot_at, holding, algorithm, domain)) is not None]
     if not plans:
@@ -58,12 +59,12 @@ def plan_task(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str
     return plans[best]
 
 
-def pair_lengths(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, str | None]],
+def pair_lengths(world: World, kind: Kind | str, pairs: Iterable[tuple[str, str | None]],
                  robot_at: str | None = ROBOT_START, holding: str | None = None,
                  domain: RobotDomain | None = None) -> dict[tuple[str, str | None], int]:
     """Shortest plan length per (object, argument) pair; pairs with no plan are left out (the task-level
     counterpart of `bfs.plan_lengths`, one search per pair and tool)."""
-    kind = TaskKind.of(kind)
+    kind = kind_of(kind)
     out: dict[tuple[str, str | None], int] = {}
     for pair in dict.fromkeys((o, a) for o, a in pairs):
         p = plan_job(world, Job(kind, *pair), robot_at, holding, domain=domain)
@@ -72,9 +73,9 @@ def pair_lengths(world: World, kind: TaskKind | str, pairs: Iterable[tuple[str, 
     return out
 
 
-def expert_plan(world: World, kind: TaskKind | str, obj: str, argument: str | None = None) -> TaskPlan | None:
+def expert_plan(world: World, kind: Kind | str, obj: str, argument: str | None = None) -> TaskPlan | None:
     """The shortest plan for one pair from no location (where the benchmark's expert starts)."""
-    return plan_job(world, Job(TaskKind.of(kind), obj, argument), robot_at=EXPERT_START)
+    return plan_job(world, Job(kind_of(kind), obj, argument), robot_at=EXPERT_START)
 
 
 def pairs_of(truth) -> Sequence[tuple[str, str | None]]:
