@@ -9,7 +9,7 @@ import pytest
 from conftest import full_dev_files, needs_full_dev
 from symbolic_fiser.generation.goals import goal_pddl, subgoal_pddl
 from symbolic_fiser.generation.human_planner import apply_plan
-from symbolic_fiser.generation.human_strips import INF, HumanDomain, NoPlan
+from symbolic_fiser.planning.human_strips import INF, HumanDomain, NoPlan
 from symbolic_fiser.generation.kinds import load_tasks
 from symbolic_fiser.kinds import CHANGE_STATE
 from symbolic_fiser.generation.operators import relevance

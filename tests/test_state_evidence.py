@@ -1,7 +1,7 @@
 """The human's state actions as plan-recognition evidence, on tiny hand-made worlds.
 
 A sub-goal that asks for states (sliced, soaked, not dusty, ...) is the goal language's own `Subgoal` with
-`subject_states` (the benchmark's scorer, generation/human_strips.py, reads its `subjects`)."""
+`subject_states` (the benchmark's scorer, planning/human_strips.py, reads its `subjects`)."""
 from __future__ import annotations
 
 from dataclasses import dataclass

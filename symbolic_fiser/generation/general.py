@@ -1,5 +1,5 @@
 """One episode of any kind on a goal outside v2 (spec section 10): the human plans with the grounded STRIPS domain
-and FF (`human_strips.py`, states and tools included), the robot's operators of the kind are scored with FF's
+and FF (`planning/human_strips.py`, states and tools included), the robot's operators of the kind are scored with FF's
 cost of the rest of the goal, and the meaning, the utterance and the reading come from `speech.speak_kind` (with
 bring_me as the kind without an argument). The 25 v2 goals keep the v2 path (pipeline.attempt, byte-identical
 output; move_to there scores with relaxed.py's cost and its heuristic quirks).
@@ -11,12 +11,12 @@ import numpy as np
 from ..kinds import Kind
 from ..language import surface_text
 from ..planning.expert import expert_demo as benchmark_expert
+from ..planning.human_strips import HumanDomain, NoPlan
 from ..planning.tasks import expert_plan
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, subgoal_pddl
 from .human_planner import HumanPlan, apply_plan
-from .human_strips import HumanDomain, NoPlan
 from .operators import arguments, pair_usefulness, relevance
 from .scene import sample_scene
 from .speech import speak_kind

@@ -22,10 +22,10 @@ from ..kinds import CHANGE_STATE, Kind, kind_of
 from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior, sample_meaning, speaker, surface_text
 from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
+from ..planning.human_strips import Budget, BudgetSpent
 from ..world import World, obj_to_dict
 from .cutoff import cut_off
 from .general import EPISODE_BUDGET, attempt_general, kind_expert
-from .human_strips import Budget, BudgetSpent
 from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
 from .kinds import DEFAULT_KINDS, Tasks, kind_possible, load_tasks

@@ -27,11 +27,11 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable, Iterator
 
-from ..generation.human_strips import HumanDomain
 from ..kinds import kind_of
 from ..generation.kinds import load_tasks
 from ..generation.operators import pair_usefulness, relevance
 from ..planning.cost import CostModel, state_spec
+from ..planning.human_strips import HumanDomain
 from ..planning.state_needs import load_state_means
 from ..world import World
 
@@ -127,7 +127,7 @@ def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRe
     """The benchmark's A(g) and rewards for a task of any kind (meaning.py
     `get_robot_operators_upon_goal`), computed as the project's generator computes them
     (generation/operators.py `pair_usefulness`, with its h_FF over the human's STRIPS domain,
-    generation/human_strips.py): the robot operators grounded on the goal's `rel_types`; a scored pair earns
+    planning/human_strips.py): the robot operators grounded on the goal's `rel_types`; a scored pair earns
     −h_FF(after) (1 − h_FF(after) for a hand-over; 0 / −1000 when h_FF is 0), an unscored one −`remaining`; a pair is useful when its reward is
     above −h_FF(now). `remaining` is the listener's estimate of the human's remaining steps (the benchmark's is
     the rest of its own plan, which a listener does not see). Only the useful pairs are kept: the benchmark's

@@ -1,7 +1,9 @@
 """The human's domain grounded as STRIPS for any goal of the whole benchmark (spec section 10), with the FF
 heuristic: what the benchmark's generator plans the human with (data_generation/domain.pddl, the pdsketch
 strips planner with h_FF), for goals with states, concrete subjects and the other shapes the v2 planner
-(human_planner.py, kept for the 25 v2 goals) does not know.
+(generation/human_planner.py, kept for the 25 v2 goals) does not know. It sits in planning/, below the
+generator (which plans the human with it and scores the robot's operators with `HumanDomain.ff_from`) and the
+listener's benchmark scoring (inference/pair_rewards.py, the same h_FF), which both import it from here.
 
 **Facts** (tuples): ``("h", place)`` the human stands there; ``("empty",)`` / ``("hold", x)``; ``("at", x, c)``
 x rests directly in or on c (the way c holds things); ``("s", o, key, value)`` a boolean state, one of the two
@@ -32,7 +34,7 @@ import numpy as np
 
 from ..actions.human import HumanAction
 from ..logic.subgoal import Subgoal
-from ..planning.robot_domain import CLEANABLE, RobotDomain, load_robot_domain
+from .robot_domain import CLEANABLE, RobotDomain, load_robot_domain
 from ..world import World
 
 G_WEIGHT = 0.7
