@@ -13,14 +13,15 @@ from ..language import surface_text
 from ..planning.expert import expert_demo as benchmark_expert
 from ..planning.human_strips import HumanDomain, NoPlan
 from ..planning.tasks import expert_plan
-from ..world import World, obj_to_dict
+from ..world import World
 from .cutoff import cut_off
 from .goals import GoalNotFillable, fill_goal, subgoal_pddl
 from .human_planner import HumanPlan, apply_plan
-from .operators import arguments, pair_usefulness, relevance
+from .operators import PairUsefulness, RobotOp, arguments, pair_usefulness, relevance
+from .record import episode_record
 from .scene import sample_scene
-from .speech import speak_kind
-from .text import kind_sentence, task_description
+from .speech import KindSpoken, speak_kind
+from .text import kind_sentence
 
 MAX_EXPANSIONS = 3000  # per sub-goal search: a scene whose plan needs more is resampled
 EPISODE_BUDGET = 60000  # search expansions per episode over all its tries (tens of seconds at most)
@@ -76,6 +77,45 @@ def kind_expert(world: World, kind: Kind, target: str, argument) -> list[str] | 
     return list(p.actions) if p is not None else None
 
 
+def speak_pair(gen, kind: Kind, world: World, subgoals, use: PairUsefulness, rng: np.random.Generator
+               ) -> tuple[KindSpoken, RobotOp] | None:
+    """What the human means and says of the kind's useful pairs (`speech.speak_kind`), with the robot's operator
+    on the first meant pair; None when no pair is useful, nothing is said, or the meant pair has no operator
+    (the benchmark's "object in meaning not correct")."""
+    if not use.useful:
+        return None
+    args = arguments(kind, world, subgoals, gen.tasks)
+    spoken = speak_kind(kind, world, use, args, rng)
+    if spoken is None:
+        return None
+    op = use.ops.get(spoken.meant[0])
+    if op is None:
+        return None
+    return spoken, op
+
+
+def kind_episode(gen, kind: Kind, goal_id: int, w0: World, cur: World, goal, plan, done, subgoal,
+                 spoken: KindSpoken, use: PairUsefulness, rng: np.random.Generator) -> dict | None:
+    """The episode of a kind's attempt once the meant object's sub-goal is chosen: the sentence, the target
+    and the expert's demonstration for it (None without one), the file's fields (`record.episode_record`)."""
+    if kind.argument == "none":
+        sentence = surface_text(spoken.utterance, cur, rng)
+    else:
+        particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
+        sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
+    target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
+    demo = kind_expert(cur, kind, target, arg)
+    if demo is None:
+        return None
+    return episode_record(goal_id, w0, cur, goal.pddl, done, plan.actions,
+                          meaning=[kind.name, spoken.meaning.to_dict(), spoken.argument],
+                          utterance=[kind.name, spoken.utterance.to_dict(), spoken.said_argument],
+                          rsa_meaning=[kind.name, spoken.reading.to_dict(), spoken.reading_argument],
+                          in_utterance=spoken.in_utterance, meant=spoken.meant, useful=use.useful,
+                          in_rsa_meaning=spoken.in_reading, level=spoken.level, subgoal=subgoal, demo=demo,
+                          sentence=sentence)
+
+
 def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, budget=None) -> dict | None:
     """One try; None when this scene does not give an episode. `budget` (a `human_strips.Budget`): the
     episode's search expansions over all its tries; BudgetSpent when it runs out."""
@@ -111,50 +151,11 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
     cost = scorer.ff_from(cur)
 
     use = pair_usefulness(kind, cur, subgoals, cut.left, gen.tasks, cost=cost)
-    if not use.useful:
+    said = speak_pair(gen, kind, cur, subgoals, use, rng)
+    if said is None:
         return None
-    args = arguments(kind, cur, subgoals, gen.tasks)
-    spoken = speak_kind(kind, cur, use, args, rng)
-    if spoken is None:
-        return None
-    op = use.ops.get(spoken.meant[0])
-    if op is None:
-        return None
+    spoken, op = said
     k = _choose_subgoal(human, op.after, plan, cut.subgoal_done, rng, budget)
     if k < 0:
         return None
-    if kind.argument == "none":
-        sentence = surface_text(spoken.utterance, cur, rng)
-    else:
-        particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
-        sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
-    target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
-    demo = kind_expert(cur, kind, target, arg)
-    if demo is None:
-        return None
-
-    def pairs(ps):
-        return [[n, a] for n, a in ps]
-
-    return {
-        "goal_idx": goal_id,
-        "task_idx": None,
-        "initial_object_dict": {o.name: obj_to_dict(o) for o in w0},
-        "current_object_dict": {o.name: obj_to_dict(o) for o in cur},
-        "_goal": goal.pddl,
-        "action_list": [a.to_dict() for a in done],
-        "_meaning": [kind.name, spoken.meaning.to_dict(), spoken.argument],
-        "utterance": [kind.name, spoken.utterance.to_dict(), spoken.said_argument],
-        "_possible_solution": [a.to_dict() for a in plan.actions],
-        "_objects_in_utterance": pairs(spoken.in_utterance),
-        "_objects_in_meaning": pairs(spoken.meant),
-        "_useful_objects": pairs(use.useful),
-        "level": spoken.level,
-        "_rsa_meaning": [kind.name, spoken.reading.to_dict(), spoken.reading_argument],
-        "_objects_in_rsa_meaning": pairs(spoken.in_reading),
-        "_subgoal": subgoal_pddl(plan.order[k]),
-        "demo_actions": demo,
-        "demo_observations_partially": [],
-        "demo_observations_fully": [],
-        "task_description": task_description(done, sentence),
-    }
+    return kind_episode(gen, kind, goal_id, w0, cur, goal, plan, done, plan.order[k], spoken, use, rng)

@@ -23,18 +23,18 @@ from ..language import MeaningSpace, Pragmatics, literal_objects, meaning_prior,
 from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
 from ..planning.human_strips import Budget, BudgetSpent
-from ..world import World, obj_to_dict
+from ..world import World
 from .cutoff import cut_off
-from .general import EPISODE_BUDGET, attempt_general, kind_expert
-from .goals import GoalNotFillable, fill_goal, goal_ids, subgoal_pddl
+from .general import EPISODE_BUDGET, attempt_general, kind_episode, speak_pair
+from .goals import GoalNotFillable, fill_goal, goal_ids
 from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
 from .kinds import DEFAULT_KINDS, Tasks, kind_possible, load_tasks
-from .operators import arguments, pair_usefulness
+from .operators import pair_usefulness
 from .relaxed import location_order
 from .placement import Placement, load_placement
 from .scene import sample_scene
-from .speech import speak_kind
-from .text import expert_demo, kind_sentence, task_description
+from .record import episode_record
+from .text import expert_demo
 from .useful import handed_over, relevant_objects, usefulness
 
 QUEST = "bring_me"  # the default kind
@@ -133,7 +133,8 @@ def file_name(episode: dict) -> str:
 
 
 def _pairs(names) -> list:
-    return [[n, None] for n in names]
+    """Bring-me objects as (object, argument) pairs."""
+    return [(n, None) for n in names]
 
 
 def _choose_subgoal(world: World, obj: str, order, sub_plans, done_per_sub, rng, loc_order=None,
@@ -197,47 +198,14 @@ def attempt_kind(gen: Generator, kind: Kind, goal_id: int, rng: np.random.Genera
         return None
     cur, goal, plan, cut = c.cur, c.goal, c.plan, c.cut
     use = pair_usefulness(kind, cur, goal.subgoals, cut.left, gen.tasks, c.order)
-    if not use.useful:
+    said = speak_pair(gen, kind, cur, goal.subgoals, use, rng)
+    if said is None:
         return None
-    args = arguments(kind, cur, goal.subgoals, gen.tasks)
-    spoken = speak_kind(kind, cur, use, args, rng)
-    if spoken is None:
-        return None
-    op = use.ops.get(spoken.meant[0])
-    if op is None:
-        return None  # "object in meaning not correct": no operator for it
+    spoken, op = said
     k = _choose_subgoal(cur, op.obj, plan.order, plan.sub_plans, cut.subgoal_done, rng, c.order, after=op.after)
     if k < 0:
         return None
-    particles = {v.name: v.particle for v in gen.tasks.verbs.values()}
-    sentence = kind_sentence(kind.name, spoken.utterance, spoken.said_argument, cur, rng, particles)
-    target, arg = spoken.meant[int(rng.integers(len(spoken.meant)))]
-    demo = kind_expert(cur, kind, target, arg)
-    if demo is None:
-        return None
-    pairs = lambda ps: [[n, a] for n, a in ps]  # noqa: E731
-    return {
-        "goal_idx": goal_id,
-        "task_idx": None,  # set by the caller
-        "initial_object_dict": {o.name: obj_to_dict(o) for o in c.w0},
-        "current_object_dict": {o.name: obj_to_dict(o) for o in cur},
-        "_goal": goal.pddl,
-        "action_list": [a.to_dict() for a in c.done],
-        "_meaning": [kind.name, spoken.meaning.to_dict(), spoken.argument],
-        "utterance": [kind.name, spoken.utterance.to_dict(), spoken.said_argument],
-        "_possible_solution": [a.to_dict() for a in plan.actions],
-        "_objects_in_utterance": pairs(spoken.in_utterance),
-        "_objects_in_meaning": pairs(spoken.meant),
-        "_useful_objects": pairs(use.useful),
-        "level": spoken.level,
-        "_rsa_meaning": [kind.name, spoken.reading.to_dict(), spoken.reading_argument],
-        "_objects_in_rsa_meaning": pairs(spoken.in_reading),
-        "_subgoal": subgoal_pddl(plan.order[k]),
-        "demo_actions": demo,
-        "demo_observations_partially": [],
-        "demo_observations_fully": [],
-        "task_description": task_description(c.done, sentence),
-    }
+    return kind_episode(gen, kind, goal_id, c.w0, cur, goal, plan, c.done, plan.order[k], spoken, use, rng)
 
 
 def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | None:
@@ -272,28 +240,12 @@ def attempt(gen: Generator, goal_id: int, rng: np.random.Generator) -> dict | No
     level = hardness_level(use.useful, am, au, ar)
     sentence = surface_text(utt, cur, rng)
     target = am[int(rng.integers(len(am)))]
-    return {
-        "goal_idx": goal_id,
-        "task_idx": None,  # set by the caller
-        "initial_object_dict": {o.name: obj_to_dict(o) for o in w0},
-        "current_object_dict": {o.name: obj_to_dict(o) for o in cur},
-        "_goal": goal.pddl,
-        "action_list": [a.to_dict() for a in done],
-        "_meaning": [QUEST, space.description(m).to_dict(), None],
-        "utterance": [QUEST, utt.to_dict(), None],
-        "_possible_solution": [a.to_dict() for a in actions],
-        "_objects_in_utterance": _pairs(au),
-        "_objects_in_meaning": _pairs(am),
-        "_useful_objects": _pairs(use.useful),
-        "level": level,
-        "_rsa_meaning": [QUEST, space.description(r).to_dict(), None],
-        "_objects_in_rsa_meaning": _pairs(ar),
-        "_subgoal": subgoal_pddl(plan.order[k]),
-        "demo_actions": expert_demo(cur, target),
-        "demo_observations_partially": [],
-        "demo_observations_fully": [],
-        "task_description": task_description(done, sentence),
-    }
+    return episode_record(goal_id, w0, cur, goal.pddl, done, actions,
+                          meaning=[QUEST, space.description(m).to_dict(), None],
+                          utterance=[QUEST, utt.to_dict(), None],
+                          rsa_meaning=[QUEST, space.description(r).to_dict(), None], in_utterance=_pairs(au),
+                          meant=_pairs(am), useful=_pairs(use.useful), in_rsa_meaning=_pairs(ar), level=level,
+                          subgoal=plan.order[k], demo=expert_demo(cur, target), sentence=sentence)
 
 
 def generate_episode(gen: Generator, seed: int, index: int, max_attempts: int = MAX_ATTEMPTS) -> dict:

@@ -263,6 +263,27 @@ class UtteranceSet:
         return self.space.features.describe(self.rows[i])
 
 
+def kept_prior(prior) -> tuple[np.ndarray, np.ndarray]:
+    """(the meanings with prior mass, their prior renormalised): what an RSA context keeps of a prior."""
+    prior = np.asarray(prior, dtype=np.float64)
+    kept = np.flatnonzero(prior > 0)
+    p = prior[kept]
+    return kept, (p / p.sum() if p.sum() > 0 else p)
+
+
+def utterance_set(space: MeaningSpace, rows: np.ndarray, known: "dict[bytes, UtteranceSet] | None" = None
+                  ) -> UtteranceSet:
+    """The utterances of the meanings `rows` of `space`, taken from `known` (utterance sets already made over
+    `space`, by their rows' bytes) when it has them; the one made here is added to it."""
+    key = rows.tobytes()
+    us = known.get(key) if known is not None else None
+    if us is None:
+        us = UtteranceSet(space, rows)
+        if known is not None:
+            known[key] = us
+    return us
+
+
 class Pragmatics:
     """The RSA context of one prior over a meaning space: kept meanings, their utterances, the tables."""
 
@@ -274,17 +295,8 @@ class Pragmatics:
         self.space = space
         self.alpha = alpha
         self.depth = depth
-        prior = np.asarray(prior, dtype=np.float64)
-        self.kept = np.flatnonzero(prior > 0)
-        p = prior[self.kept]
-        self.prior = p / p.sum() if p.sum() > 0 else p
-        key = self.kept.tobytes()
-        us = known.get(key) if known is not None else None
-        if us is None:
-            us = UtteranceSet(space, self.kept)
-            if known is not None:
-                known[key] = us
-        self.utterances = us
+        self.kept, self.prior = kept_prior(prior)
+        self.utterances = utterance_set(space, self.kept, known)
 
     @cached_property
     def tables(self) -> RSATables:
@@ -335,20 +347,11 @@ class TaskPragmatics:
         self.tm = tm
         self.alpha = alpha
         self.depth = depth
-        prior = np.asarray(prior, dtype=np.float64)
-        self.kept = np.flatnonzero(prior > 0)
-        p = prior[self.kept]
-        self.prior = p / p.sum() if p.sum() > 0 else p
+        self.kept, self.prior = kept_prior(prior)
         M = max(len(tm.space), 1)
         rows, self.args = self.kept % M, self.kept // M
         urows, pos = np.unique(rows, return_inverse=True)
-        key = urows.tobytes()
-        us = known.get(key) if known is not None else None
-        if us is None:
-            us = UtteranceSet(tm.space, urows)
-            if known is not None:
-                known[key] = us
-        self.utterances = us
+        self.utterances = us = utterance_set(tm.space, urows, known)
         kind = tm.kind
         self.said = [int(a) for a in np.unique(self.args)] if kind.has_argument else []
         self.blocks: list[int | None] = list(self.said) + ([None] if kind.unsaid_argument else [])
