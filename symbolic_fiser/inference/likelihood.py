@@ -504,22 +504,26 @@ class GoalIndex:
         count as mentioned by it (see `mentioning`)."""
         # Groundings of one template share their sub-goal objects, so sub-goals are told apart by object
         # identity first (vectorised), then the distinct objects by value (ids in order of first use).
-        flat = [s for g in goals for s in g.subgoals]
-        lens = np.array([len(g.subgoals) for g in goals], dtype=np.int64)
-        objs = np.fromiter(map(id, flat), dtype=np.int64, count=len(flat))
+        if hasattr(goals, "flat_subgoals"):  # a `logic.goal_list.GoalList`: its goals need not be made
+            objs, lens, flat_at = goals.flat_subgoals()
+        else:
+            flat = [s for g in goals for s in g.subgoals]
+            lens = np.array([len(g.subgoals) for g in goals], dtype=np.int64)
+            objs = np.fromiter(map(id, flat), dtype=np.int64, count=len(flat))
+            flat_at = flat.__getitem__
         _, first, inverse = np.unique(objs, return_index=True, return_inverse=True)
         ids: dict = {}
         sid_list = [0] * len(first)
         first_l = first.tolist()  # plain ints: indexing a list with numpy scalars is slow
         for u in np.argsort(first, kind="stable").tolist():
-            sid_list[u] = ids.setdefault(flat[first_l[u]], len(ids))
+            sid_list[u] = ids.setdefault(flat_at(first_l[u]), len(ids))
         sid_of_obj = np.array(sid_list, dtype=np.int64)
         self.subgoals = list(ids)
         k = max(int(lens.max(initial=1)), 1)
         self.G = np.full((len(goals), k), -1, dtype=np.int64)
         starts = np.cumsum(lens) - lens
         rows = np.repeat(np.arange(len(goals)), lens)
-        self.G[rows, np.arange(len(flat)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
+        self.G[rows, np.arange(len(objs)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         # sub-goals the human may stop just before (the benchmark blocks a stop only before a sub-goal whose

@@ -25,6 +25,8 @@ def ranked_goals(probs, goals, key_rank: np.ndarray | None = None) -> list[int]:
 
 def key_ranks(goals) -> np.ndarray:
     """Each goal's position among the goals sorted by key (an integer tie key, cheaper to sort than strings)."""
+    if hasattr(goals, "key_ranks"):  # a `logic.goal_list.GoalList`: ranks without making every goal's key
+        return goals.key_ranks()
     ranks = np.empty(len(goals), dtype=np.int64)
     keys = [g.key for g in goals]
     ranks[sorted(range(len(goals)), key=keys.__getitem__)] = np.arange(len(goals))
@@ -269,7 +271,8 @@ def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
         return np.full(n, -np.log(n))
     if kind != "template":
         raise ValueError(f"unknown prior {kind!r}: use 'template' or 'uniform'")
-    tids = [getattr(g, "template_id", None) for g in goals]
+    tids = goals.template_ids() if hasattr(goals, "template_ids") else [getattr(g, "template_id", None)
+                                                                         for g in goals]
     counts = Counter(tids)
     n_t = len(counts)
     per_template = {t: -np.log(n_t) - np.log(c) for t, c in counts.items()}  # one log per template
@@ -300,8 +303,9 @@ def infer_goals(observation, domain=None, goals: Sequence | None = None,
 
         if domain is None:
             domain = logic.load_domain()
-        goals = logic.ground_all(domain, observation.world)
-    goals = list(goals)
+        goals = logic.ground_all_lazy(domain, observation.world)  # goals made only when looked at
+    if not hasattr(goals, "flat_subgoals"):
+        goals = list(goals)
     traj = Trajectory(observation)
     log_prior = template_log_prior(goals, cfg.prior)
     contrib = loglik_matrix_fast(goals, traj, cfg)

@@ -9,13 +9,13 @@ from .benchmark import read_benchmark_formula, read_benchmark_goal, read_benchma
 from .domain import Domain, DomainError, default_domain_path, load_domain
 from .errors import GoalSyntaxError
 from .formula import Template
-from .grounding import GroundedGoal, goal_key, ground, ground_all, subgoal_key
+from .grounding import GroundedGoal, goal_key, ground, ground_all, ground_all_lazy, subgoal_key
 from .parser import parse_formula, parse_templates
 from .semantics import evaluate
 from .printer import format_formula, format_subgoal, format_template, format_templates
 from .subgoal import Subgoal
 
 __all__ = ["load_domain", "Domain", "DomainError", "default_domain_path", "GoalSyntaxError", "Template",
-           "ground", "ground_all", "GroundedGoal", "goal_key", "subgoal_key", "read_benchmark_goal",
+           "ground", "ground_all", "ground_all_lazy", "GroundedGoal", "goal_key", "subgoal_key", "read_benchmark_goal",
            "read_benchmark_subgoal", "read_benchmark_formula", "parse_templates", "parse_formula",
            "format_formula", "format_subgoal", "format_template", "format_templates", "Subgoal", "evaluate"]

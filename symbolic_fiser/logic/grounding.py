@@ -389,6 +389,20 @@ def ground_all(domain, world: World, *, exclude_satisfied: bool = False) -> list
     return goals
 
 
+def ground_all_lazy(domain, world: World):
+    """`ground_all`'s goals, in the same order, as a `goal_list.GoalList`: the templates beyond pick-and-place
+    (goal 0's tens of thousands of fillings) ground over arrays (`grounding_general.ground_general_block`) and
+    their `GroundedGoal`s are made only when asked for; the others are `ground`'s lists."""
+    from .goal_list import GoalList
+    from .grounding_general import ground_general_block
+    parts: list = []
+    made: dict = {}
+    for t in domain.templates:
+        block = None if _is_pick_and_place(t) else ground_general_block(t, world, _subclass_types(world, domain))
+        parts.append(block if block is not None else ground(t, world, domain, made))
+    return GoalList(parts)
+
+
 def _name_order(name: str):
     base, _, k = name.partition("#")
     return (base, int(k) if k.isdigit() else -1, name)

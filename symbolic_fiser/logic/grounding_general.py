@@ -276,3 +276,234 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
 
     rec(0)
     return list(out.values())
+
+
+# -- the same grounding, level by level over arrays (for the templates with tens of thousands of fillings) -----
+def ground_general_block(template: Template, world: World, subclass_types):
+    """`ground_general`'s goals as a `goal_list.GoalBlock` (the goals made only when asked for): the
+    backtracking done one variable at a time over an array of partial fillings, in the same order (each
+    filling's candidates in order, filling by filling: the depth-first order), with the same rules (different
+    types per indexed subclass slot, every object slot its own object, the symmetry's twin skipped, a filling
+    dropped as soon as one of its sub-goals can never be met) and the same de-duplication (the first filling of
+    each set of sub-goals). None when the template has no variables (`ground_general` then does it)."""
+    import numpy as np
+
+    from .goal_list import GoalBlock
+    from .grounding import subgoal_key
+    plan, reads, at_level, fixed, sym = _compiled(template)
+    differs = _differs(template)
+    variables = plan.variables
+    n = len(variables)
+    if n == 0:
+        return None
+    present = world.types_present()
+    vals: list = []  # value code -> type or object name
+    code: dict = {}
+
+    def enc(x) -> int:
+        c = code.get(x)
+        if c is None:
+            c = code[x] = len(vals)
+            vals.append(x)
+        return c
+
+    made: dict = {}  # as ground_general: one (sub-goal, key) per distinct sub-goal
+    sgs: list = []  # made id -> (sub-goal, key)
+
+    def resolve(k, values):
+        p = plan.patterns[k]
+        sr, tr, ttr = plan.refs[k]
+        subject = _value(sr, values)
+        target = _value(tr, values)
+        ttype = _value(ttr, values)
+        if target is not None:
+            ttype = _type_of(target)
+        if p.relation is not None and target is None and ttype not in present:
+            return -1
+        if p.quantifier == "the":
+            sub_name, stype = subject, _type_of(subject)
+            if sub_name not in world:
+                return -1
+        else:
+            sub_name, stype = None, subject
+            if p.quantifier == "exists" and stype not in present:
+                return -1
+        key = (p.quantifier, stype, p.relation, target, ttype, p.target_closed, sub_name, p.subject_states,
+               p.target_states, p.target_each)
+        got = made.get(key)
+        if got is None:
+            sg = Subgoal(*key)
+            got = made[key] = len(sgs)
+            sgs.append((sg, subgoal_key(sg)))
+        return got
+
+    empty = [None] * n
+    fixed_ids = {}
+    for k in fixed:
+        got = resolve(k, empty)
+        if got < 0:
+            return GoalBlock.empty(template, tuple(v.label for v in variables))
+        fixed_ids[k] = got
+    position: dict = {}
+    by_type: dict = {}  # type -> codes of its objects in name order
+
+    def objects_of(t):
+        out = by_type.get(t)
+        if out is None:
+            names = sorted(world.of_type(t), key=_name_order)
+            position.update((o, j) for j, o in enumerate(names))
+            out = by_type[t] = np.array([enc(o) for o in names], dtype=np.int64)
+        return out
+
+    # the types each variable may take (to skip all-different tests between objects that cannot be equal)
+    type_sets: list = []
+    for v in variables:
+        if v.kind == "S":
+            type_sets.append(None)
+        elif v.kind == "O":
+            type_sets.append({v.type})
+        else:
+            type_sets.append(set(subclass_types.get(variables[v.slot_var].subclass, ())))
+    clash = [[j for j in range(i) if type_sets[j] is not None and type_sets[i] & type_sets[j]]
+             if v.kind != "S" else list(differs[i]) for i, v in enumerate(variables)]
+    # the last level at which each variable's column is read (by a later variable or a sub-goal)
+    last_use = [-1] * n
+    for i, v in enumerate(variables):
+        for j in clash[i] + ([v.slot_var] if v.kind == "SO" else []):
+            last_use[j] = max(last_use[j], i)
+    sym_i, sym_j = sym if sym is not None else (-1, -1)
+    if sym is not None:
+        last_use[sym_i] = max(last_use[sym_i], sym_j)
+    for k, rd in enumerate(reads):
+        for j in rd:
+            last_use[j] = max(last_use[j], max(rd))
+    # rows: the partial fillings, in depth-first order; per level, each row's parent row at the level before,
+    # the value it took and the sub-goals it resolved; `live`: the columns still to be read, for the rows now
+    parents: list = []
+    level_values: list = []
+    level_pats: list = []
+    live: dict = {}
+    m = 1
+    for i, v in enumerate(variables):
+        if v.kind == "SO":  # candidates depend on the row: the objects of the type its type slot took
+            tcol = live[v.slot_var]
+            tcodes = np.unique(tcol)
+            cand_of = {int(t): objects_of(vals[int(t)]) for t in tcodes}
+            counts = np.zeros(m, dtype=np.int64)
+            for t, c in cand_of.items():
+                counts[tcol == t] = len(c)
+            rows = np.repeat(np.arange(m), counts)
+            within = np.arange(rows.size) - np.repeat(np.cumsum(counts) - counts, counts)
+            new = np.empty(rows.size, dtype=np.int64)
+            trow = tcol[rows]
+            for t, c in cand_of.items():
+                sel = trow == t
+                new[sel] = c[within[sel]]
+        else:
+            if v.kind == "S":
+                cands = np.array([enc(t) for t in subclass_types.get(v.subclass, ()) if t in present],
+                                 dtype=np.int64)
+            else:
+                cands = objects_of(v.type)
+            rows = np.repeat(np.arange(m), cands.size)
+            new = np.tile(cands, m)
+        keep = np.ones(rows.size, dtype=bool)
+        for j in clash[i]:  # S: same subclass, another index; objects: every object slot its own object
+            keep &= new != live[j][rows]
+        if i == sym_j:  # the swapped twin of this filling came first
+            pos = np.zeros(len(vals), dtype=np.int64)
+            for o, j in position.items():
+                pos[code[o]] = j
+            keep &= pos[new] >= pos[live[sym_i][rows]]
+        rows, new = rows[keep], new[keep]
+        live = {j: a[rows] for j, a in live.items() if last_use[j] >= i}
+        live[i] = new
+        pats: dict = {}
+        for k in at_level[i]:  # sub-goals resolved now: one look-up per distinct value of what they read
+            rd = reads[k]
+            uniq, inv = _unique_rows(np.stack([live[j] for j in rd], axis=1))
+            res = np.empty(len(uniq), dtype=np.int64)
+            for u, row in enumerate(uniq.tolist()):
+                values = list(empty)
+                for r, c in zip(rd, row):
+                    values[r] = vals[c]
+                res[u] = resolve(k, values)
+            got = res[inv]
+            ok = got >= 0
+            if not ok.all():
+                rows, new, got = rows[ok], new[ok], got[ok]
+                pats = {kk: a[ok] for kk, a in pats.items()}
+                live = {j: a[ok] for j, a in live.items()}
+            pats[k] = got
+        parents.append(rows)
+        level_values.append(new)
+        level_pats.append(pats)
+        m = rows.size
+        if m == 0:
+            return GoalBlock.empty(template, tuple(v.label for v in variables))
+    # the whole fillings: back from the last level through the parents
+    V = np.empty((m, n), dtype=np.int64)
+    P = np.empty((m, len(plan.patterns)), dtype=np.int64)
+    for k, got in fixed_ids.items():
+        P[:, k] = got
+    idx = np.arange(m)
+    for i in range(n - 1, -1, -1):
+        V[:, i] = level_values[i][idx]
+        for k, got in level_pats[i].items():
+            P[:, k] = got[idx]
+        idx = parents[i][idx]
+    # one goal per distinct set of sub-goal keys: the first filling that makes it
+    key_id: dict = {}
+    kid = np.array([key_id.setdefault(key, len(key_id)) for _, key in sgs], dtype=np.int64)
+    first = _first_of_each(np.sort(kid[P], axis=1))
+    return GoalBlock(template.id, template.name, tuple(v.label for v in variables), tuple(vals),
+                     V[first], tuple(sgs), P[first])
+
+
+def _packed(M):
+    """The rows of a non-negative int matrix as few int64 columns (several small values per column), so that
+    two rows are equal exactly when their packed rows are."""
+    import numpy as np
+    n, k = M.shape
+    if k == 0:
+        return [np.zeros(n, dtype=np.int64)]
+    bits = max(1, int(M.max(initial=0)).bit_length())
+    per = max(1, 62 // bits)
+    out = []
+    for a in range(0, k, per):
+        col = np.zeros(n, dtype=np.int64)
+        for j in range(a, min(k, a + per)):
+            col = (col << bits) | M[:, j]
+        out.append(col)
+    return out
+
+
+def _unique_rows(M):
+    """(the distinct rows of M, in sorted order, and per row the index of its distinct row)."""
+    import numpy as np
+    cols = _packed(M)
+    if len(cols) == 1:
+        _, first, inv = np.unique(cols[0], return_index=True, return_inverse=True)
+        return M[first], inv.reshape(-1)
+    order = np.lexsort(cols[::-1])
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = np.any([c[order][1:] != c[order][:-1] for c in cols], axis=0)
+    group = np.cumsum(new) - 1
+    inv = np.empty(len(order), dtype=np.int64)
+    inv[order] = group
+    return M[order[new]], inv
+
+
+def _first_of_each(M):
+    """The indices of the first row of each distinct row of M, in row order."""
+    import numpy as np
+    if M.shape[0] == 0:
+        return np.zeros(0, dtype=np.int64)
+    cols = _packed(M)
+    if len(cols) == 1:
+        _, first = np.unique(cols[0], return_index=True)
+        return np.sort(first)
+    order = np.lexsort(cols[::-1])  # stable: equal rows keep their order, the first one leads its group
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = np.any([c[order][1:] != c[order][:-1] for c in cols], axis=0)
+    return np.sort(order[new])
