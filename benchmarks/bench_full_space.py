@@ -5,7 +5,8 @@ machine do not inflate) and wall clock, median / p95 / max.
     python3 benchmarks/bench_full_space.py [../shared/data/hmt-full-dev] [--space full] [--limit N] [--stages]
 
 Columns: `decision` = `FiserAgent(domain=<space>).act(observation)` (grounding, plan recognition, listener,
-choice: everything the agent does for an episode); with --stages also `ground` (`logic.ground_all`), `infer`
+choice: everything the agent does for an episode); with --stages also `ground` (`logic.ground_all_lazy`, the
+grounding `infer_goals` does: goals as arrays, made when looked at; `--eager` times `logic.ground_all`), `infer`
 (`infer_goals` on those goals) and `digest` (`plan_digest`, the QSVO and useful objects). Target (issue #24):
 decision ≤ 40 ms median on hmt-full-dev. Reads no truth.
 """
@@ -46,6 +47,7 @@ def main(argv=None) -> int:
     ap.add_argument("--space", default="full")
     ap.add_argument("--limit", type=int)
     ap.add_argument("--stages", action="store_true", help="also time grounding, infer_goals and the digest apart")
+    ap.add_argument("--eager", action="store_true", help="--stages: time the eager grounding (logic.ground_all)")
     args = ap.parse_args(argv)
     files = sorted(Path(args.path).glob("*.json"))[: args.limit]
     domain = logic.load_domain().goal_space(args.space)
@@ -66,7 +68,8 @@ def main(argv=None) -> int:
         _, cpu, wall = _timed(agent.act, ep.observation)
         add("decision", cpu, wall)
         if args.stages:
-            goals, cpu, wall = _timed(logic.ground_all, domain, ep.observation.world)
+            ground = logic.ground_all if args.eager else logic.ground_all_lazy
+            goals, cpu, wall = _timed(ground, domain, ep.observation.world)
             add("ground", cpu, wall)
             sizes.append(len(goals))
             post, cpu, wall = _timed(infer_goals, ep.observation, goals=goals)

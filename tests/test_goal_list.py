@@ -74,3 +74,31 @@ def test_lazy_posterior_is_the_eager_one(full):
         assert np.array_equal(eager.probs, lazy.probs)
         assert eager.most_probable(0.999, 64) == lazy.most_probable(0.999, 64)
         assert plan_digest(eager) == plan_digest(lazy)
+
+
+@needs_full_dev
+def test_gather_is_the_masked_lookup():
+    """`GoalIndex.gather` (one look-up with the fill appended) equals the masked look-up, values and dtype."""
+    ep = _episodes(2)[0]
+    idx = GoalIndex(logic.ground_all_lazy(logic.load_domain(space="full"), ep.observation.world))
+    rng = np.random.default_rng(0)
+    for per_sub, fill in ((rng.random(idx.n_sub), 0), (rng.random(idx.n_sub) > 0.5, True),
+                          (rng.random(idx.n_sub) > 0.5, False), (rng.integers(0, 9, idx.n_sub), 0),
+                          (rng.random(idx.n_sub), 0.0)):
+        want = np.where(idx.valid, per_sub[idx.Gc], fill)
+        got = idx.gather(per_sub, fill)
+        assert got.dtype == want.dtype and np.array_equal(got, want)
+
+
+def test_lazy_grounding_on_the_v2_space():
+    from conftest import dev_files
+    files = dev_files()
+    if not files:
+        pytest.skip("../shared/data/hmt-v2-dev not present")
+    v2 = logic.load_domain()
+    for f in files[::200]:
+        obs = load_episode(f).observation
+        eager = infer_goals(obs, goals=logic.ground_all(v2, obs.world))
+        lazy = infer_goals(obs, v2)
+        assert [g.key for g in eager.goals] == [g.key for g in lazy.goals]
+        assert np.array_equal(eager.probs, lazy.probs)

@@ -526,6 +526,8 @@ class GoalIndex:
         self.G[rows, np.arange(len(objs)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
+        self.n_sub = len(self.subgoals)
+        self.Gx = np.where(self.valid, self.G, self.n_sub)  # padding -> one slot past the sub-goals (`gather`)
         # sub-goals the human may stop just before (the benchmark blocks a stop only before a sub-goal whose
         # formula has a forall: v2's ∀ shapes; ∃x, a concrete subject and a state of one object do not)
         self.exists = np.array([s.quantifier != "forall" for s in self.subgoals] or [False])
@@ -545,7 +547,14 @@ class GoalIndex:
                     self.by_type.setdefault(t, set()).add(sid)
 
     def gather(self, per_sub: np.ndarray, fill=0):
-        return np.where(self.valid, per_sub[self.Gc], fill)
+        """Per goal and column: the column's sub-goal's value in `per_sub`, `fill` on padding (one look-up into
+        `per_sub` with `fill` appended: the same values and dtype as ``np.where(valid, per_sub[Gc], fill)``)."""
+        if len(per_sub) != self.n_sub:
+            return np.where(self.valid, per_sub[self.Gc], fill)
+        ext = np.empty(self.n_sub + 1, dtype=np.result_type(per_sub, fill))
+        ext[:-1] = per_sub
+        ext[-1] = fill
+        return ext[self.Gx]
 
     def mentioning(self, types, names) -> set[int]:
         """Ids of the sub-goals whose subject or target type is in `types` or whose target is in `names`."""

@@ -389,6 +389,99 @@ def ground_all(domain, world: World, *, exclude_satisfied: bool = False) -> list
     return goals
 
 
+def ground_block(template: Template, world: World, domain=None, _made: dict | None = None):
+    """`ground`'s goals of a pick-and-place template as a `goal_list.GoalBlock` (the goals made only when asked
+    for): each component's fillings and their sub-goals as `ground` makes them, the combinations of the
+    components' fillings over arrays (in `itertools.product`'s order), the first of each set of sub-goal keys.
+    None for a template `ground` gives to the general grounder."""
+    import numpy as np
+
+    from .goal_list import GoalBlock
+    if not _is_pick_and_place(template):
+        return None
+    plan = _plan(template)
+    present = world.types_present()
+    subclass_types = _subclass_types(world, domain)
+    empty = GoalBlock.empty(template, plan.labels)
+    for p in plan.patterns:
+        if p.target is None and p.target_type not in present:
+            return empty
+        if p.quantifier == "exists" and isinstance(p.subject, str) and p.subject not in present:
+            return empty
+    candidates: list[list[str]] = []
+    for v in plan.variables:
+        if v[0] == "S":
+            candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
+        else:
+            candidates.append(sorted(world.of_type(v[1]), key=_name_order))
+    made = _made if _made is not None else {}
+    vals: list = []
+    code: dict = {}
+    sgs: list = []  # sub-goal id -> (sub-goal, key)
+    sg_id: dict = {}
+
+    def sid(made_sg) -> int:
+        i = sg_id.get(id(made_sg[0]))
+        if i is None:
+            i = sg_id[id(made_sg[0])] = len(sgs)
+            sgs.append(made_sg)
+        return i
+
+    comp_V, comp_P = [], []  # per component: (fillings, its variables) codes, (fillings, its sub-goals) ids
+    offset = 0
+    for comp in plan.components:
+        nvars = sum(len(g.variables) for g in comp.groups)
+        fills = _fillings(comp, candidates)
+        if not fills:
+            return empty
+        Vc = np.array([[code.setdefault(x, len(code)) for x in f] for f in fills], dtype=np.int64)
+        Vc = Vc.reshape(len(fills), nvars)
+        vals.extend(list(code)[len(vals):])
+        Pc = np.empty((len(fills), len(comp.patterns)), dtype=np.int64)
+        for col, k in enumerate(comp.patterns):
+            p = plan.patterns[k]
+            sv, tv = plan.subj_var[k], plan.tgt_var[k]
+            ctarget, ttype = _const_target(p)
+            si = None if sv is None else sv - offset
+            ti = None if tv is None else tv - offset
+            memo: dict = {}
+            ids = []
+            for f in fills:
+                subject = f[si] if si is not None else p.subject
+                target = f[ti] if ti is not None else ctarget
+                got = memo.get((subject, target))
+                if got is None:
+                    got = memo[(subject, target)] = sid(_make_subgoal(p, subject, target, ttype, made))
+                ids.append(got)
+            Pc[:, col] = ids
+        comp_V.append(Vc)
+        comp_P.append(Pc)
+        offset += nvars
+    fixed = [sid(_make_subgoal(plan.patterns[k], plan.patterns[k].subject, *_const_target(plan.patterns[k]), made))
+             for k in plan.fixed]
+    # every combination of the components' fillings, the first component the slowest (itertools.product)
+    sizes = [len(Vc) for Vc in comp_V]
+    total = int(np.prod(sizes)) if sizes else 1
+    V_parts, P_parts = [], []
+    inner = total
+    for Vc, Pc, size in zip(comp_V, comp_P, sizes):
+        inner //= size
+        pick = np.tile(np.repeat(np.arange(size), inner), total // (size * inner))
+        V_parts.append(Vc[pick])
+        P_parts.append(Pc[pick])
+    if fixed:
+        P_parts.append(np.tile(np.array(fixed, dtype=np.int64), (total, 1)))
+    V = np.concatenate(V_parts, axis=1) if V_parts else np.zeros((total, 0), dtype=np.int64)
+    P = np.concatenate(P_parts, axis=1) if P_parts else np.zeros((total, 0), dtype=np.int64)
+    if plan.order is not None:  # built component by component: back to the template's order
+        P = P[:, list(plan.order)]
+    key_id: dict = {}
+    kid = np.array([key_id.setdefault(key, len(key_id)) for _, key in sgs], dtype=np.int64)
+    from .grounding_general import _first_of_each
+    first = _first_of_each(np.sort(kid[P], axis=1)) if P.shape[1] else np.arange(min(total, 1))
+    return GoalBlock(template.id, template.name, plan.labels, tuple(vals), V[first], tuple(sgs), P[first])
+
+
 def ground_all_lazy(domain, world: World):
     """`ground_all`'s goals, in the same order, as a `goal_list.GoalList`: the templates beyond pick-and-place
     (goal 0's tens of thousands of fillings) ground over arrays (`grounding_general.ground_general_block`) and
@@ -398,7 +491,10 @@ def ground_all_lazy(domain, world: World):
     parts: list = []
     made: dict = {}
     for t in domain.templates:
-        block = None if _is_pick_and_place(t) else ground_general_block(t, world, _subclass_types(world, domain))
+        if _is_pick_and_place(t):
+            block = ground_block(t, world, domain, made)
+        else:
+            block = ground_general_block(t, world, _subclass_types(world, domain))
         parts.append(block if block is not None else ground(t, world, domain, made))
     return GoalList(parts)
 
