@@ -102,3 +102,25 @@ def test_lazy_grounding_on_the_v2_space():
         lazy = infer_goals(obs, v2)
         assert [g.key for g in eager.goals] == [g.key for g in lazy.goals]
         assert np.array_equal(eager.probs, lazy.probs)
+
+
+@needs_full_dev
+def test_fast_likelihood_on_the_full_space_equals_the_reference(full):
+    """`loglik_matrix_fast` (which scores only the goals a pick, put, close or state action can explain above the
+    noise floor) equals the goal-by-goal reference on whole-benchmark episodes with closes and state actions,
+    on the goals that explain the actions best and a sample of the rest."""
+    from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, goal_loglik, loglik_matrix_fast
+    cfg = ModelConfig()
+    files = [f for f in full_dev_files() if "change_state" in f.name][:4] + full_dev_files()[:3]
+    rng = np.random.default_rng(1)
+    for f in files:
+        obs = load_episode(f).observation
+        goals = logic.ground_all_lazy(full, obs.world)
+        traj = Trajectory(obs)
+        fast = loglik_matrix_fast(goals, traj, cfg)
+        total = fast.sum(axis=0)
+        pick = set(np.argsort(-total, kind="stable")[:40].tolist()) | set(
+            rng.choice(len(goals), size=min(60, len(goals)), replace=False).tolist())
+        for i in sorted(pick):
+            ref = goal_loglik(goals[i], traj, cfg)
+            assert np.allclose(ref, fast[:, i], rtol=0, atol=1e-12), (f.name, goals[i].key)

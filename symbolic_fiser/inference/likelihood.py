@@ -528,6 +528,7 @@ class GoalIndex:
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.n_sub = len(self.subgoals)
         self.Gx = np.where(self.valid, self.G, self.n_sub)  # padding -> one slot past the sub-goals (`gather`)
+        self._rows_of = None  # built by `rows_with`
         # sub-goals the human may stop just before (the benchmark blocks a stop only before a sub-goal whose
         # formula has a forall: v2's ∀ shapes; ∃x, a concrete subject and a state of one object do not)
         self.exists = np.array([s.quantifier != "forall" for s in self.subgoals] or [False])
@@ -545,6 +546,32 @@ class GoalIndex:
             if reads is not None and sid in self.stateful:
                 for t in reads(s):
                     self.by_type.setdefault(t, set()).add(sid)
+
+    def rows_with(self, mask_sub: np.ndarray) -> np.ndarray:
+        """The goals (row indices, ascending) that have a sub-goal where `mask_sub` (over sub-goal ids) holds."""
+        if self._rows_of is None:  # goal rows by sub-goal id: each id's rows, ascending
+            flat = self.G.ravel()
+            order = np.argsort(flat, kind="stable")
+            order = order[flat[order] >= 0]
+            self._rows_of = (order // self.G.shape[1],
+                             np.searchsorted(flat[order], np.arange(self.n_sub + 1)))
+        rows, starts = self._rows_of
+        sids = np.flatnonzero(mask_sub[:self.n_sub])
+        if sids.size == 0:
+            return np.zeros(0, dtype=np.int64)
+        hit = np.zeros(self.G.shape[0], dtype=bool)
+        for sid in sids.tolist():
+            hit[rows[starts[sid]:starts[sid + 1]]] = True
+        return np.flatnonzero(hit)
+
+    def gather_rows(self, per_sub: np.ndarray, rows: np.ndarray, fill=0):
+        """`gather` on the goals `rows` only."""
+        if len(per_sub) != self.n_sub:
+            return np.where(self.valid[rows], per_sub[self.Gc[rows]], fill)
+        ext = np.empty(self.n_sub + 1, dtype=np.result_type(per_sub, fill))
+        ext[:-1] = per_sub
+        ext[-1] = fill
+        return ext[self.Gx[rows]]
 
     def gather(self, per_sub: np.ndarray, fill=0):
         """Per goal and column: the column's sub-goal's value in `per_sub`, `fill` on padding (one look-up into
@@ -670,14 +697,19 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     if qs > 0:
                         fs[sid] = qs * sshare
                         carry_from[sid] = (c, m0)
-            unsat = idx.valid & ~idx.gather(states.sat(s0), True)
-            w_pick = _weights(unsat, active)
-            f_fetch, f_carry = idx.gather(ff), idx.gather(fc)
-            f_state = idx.gather(fs) if fs is not None and fs.any() else None
+            # only the goals with a sub-goal that explains the pick (`picked`) get more than the noise floor
+            # here and at the put: the others' terms are all 0, their sums 0, their sub-goal in progress kept
+            with_state = fs is not None and fs.any()
+            picked = idx.rows_with((ff != 0) | (fc != 0) | ((fs != 0) if with_state else False))
+            unsat = idx.valid[picked] & ~idx.gather_rows(states.sat(s0), picked, True)
+            w_pick = _weights(unsat, active[picked])
+            f_fetch, f_carry = idx.gather_rows(ff, picked), idx.gather_rows(fc, picked)
+            f_state = idx.gather_rows(fs, picked) if with_state else None
+            pick_total = np.zeros(ng)
             if f_state is None:
-                pick_total = (w_pick * (f_fetch + f_carry)).sum(axis=1)
+                pick_total[picked] = (w_pick * (f_fetch + f_carry)).sum(axis=1)
             else:
-                pick_total = (w_pick * (f_fetch + f_carry + f_state)).sum(axis=1)
+                pick_total[picked] = (w_pick * (f_fetch + f_carry + f_state)).sum(axis=1)
             out[i] = np.log((1 - eta) * pick_total + eta / traj.n_movable)
         elif a.verb == "put":
             if w_pick is None:
@@ -691,40 +723,46 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             for sid, (c0, model0) in carry_from.items():
                 if fc[sid] > 0:
                     pc[sid] = _carry_put(c0, model0, a.container, is_loc, cfg)
-            jf = w_pick * f_fetch * idx.gather(pf)
-            jc = w_pick * f_carry * idx.gather(pc)
+            jf = w_pick * f_fetch * idx.gather_rows(pf, picked)
+            jc = w_pick * f_carry * idx.gather_rows(pc, picked)
+            chunk = np.zeros(ng)
             if f_state is None:
-                chunk = (jf + jc).sum(axis=1)
+                chunk[picked] = (jf + jc).sum(axis=1)
             else:
                 ps = np.zeros(len(subs))
                 for sid in np.flatnonzero(fs).tolist():
                     c0, model0 = carry_from[sid]
                     ps[sid] = state_put(c0, model0, a, w_b, cfg.put_slip)
-                js = w_pick * f_state * idx.gather(ps)
-                chunk = (jf + jc + js).sum(axis=1)
+                js = w_pick * f_state * idx.gather_rows(ps, picked)
+                chunk[picked] = (jf + jc + js).sum(axis=1)
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
             out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
+            # the sub-goal in progress: only the goals `picked` can have one explaining the chunk
+            lrows = np.arange(picked.size)
+            act = active[picked]
             bf, bc = jf.max(axis=1), jc.max(axis=1)
             jbf, jbc = jf.argmax(axis=1), jc.argmax(axis=1)
-            sat_after = idx.gather(states.sat(i + 1), True)
+            sat_after = idx.gather_rows(states.sat(i + 1), picked, True)
             if f_state is None:
                 explained = (1 - eta) * np.maximum(bf, bc) > eta * traj.noise_chunk()
                 carry = bc > bf
-                done_f = sat_after[rows, jbf]
+                done_f = sat_after[lrows, jbf]
                 new_active = np.where(carry, jbc, np.where(done_f, -1, jbf))
             else:  # the best kind, in the reference's order on ties: fetch, carry, state
                 bs, jbs = js.max(axis=1), js.argmax(axis=1)
                 explained = (1 - eta) * np.maximum(np.maximum(bf, bc), bs) > eta * traj.noise_chunk()
                 carry = (bc > bf) & (bc >= bs)
                 state = (bs > bf) & (bs > bc)
-                done_f = sat_after[rows, jbf]
-                done_s = sat_after[rows, jbs]
-                stay = (active >= 0) & (js[rows, np.maximum(active, 0)] > 0)
-                new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, active, jbs),
+                done_f = sat_after[lrows, jbf]
+                done_s = sat_after[lrows, jbs]
+                stay = (act >= 0) & (js[lrows, np.maximum(act, 0)] > 0)
+                new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, act, jbs),
                                                            np.where(done_f, -1, jbf)))
                 carry = carry | state
-            active = np.where(explained, new_active, active)
-            completed = explained & ~carry & done_f
+            active = active.copy()
+            active[picked] = np.where(explained, new_active, act)
+            completed = np.zeros(ng, dtype=bool)
+            completed[picked] = explained & ~carry & done_f
             w_pick = None
         elif a.verb == "close":
             costs = states.costs(i)
@@ -733,7 +771,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             if idx.stateful:
                 for sid in idx.stateful:
                     ok_s[sid] = ok_s[sid] or (not costs[sid].satisfied and state_close(costs[sid], a))
-            ok = idx.gather(ok_s, False).any(axis=1)
+            ok = np.zeros(ng, dtype=bool)  # a goal with a sub-goal the close fits
+            ok[idx.rows_with(ok_s.astype(bool))] = True
             out[i] = np.log((1 - eta) * ok + eta / traj.n_openable)
         elif a.verb in STATE_EFFECTS:
             q = np.zeros(len(subs))
@@ -742,17 +781,21 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 for sid in idx.stateful:
                     if not costs[sid].satisfied:
                         q[sid] = state_act(costs[sid], m, a)
-            qg = idx.gather(q, 0.0)
-            best = qg.max(axis=1)
+            live = idx.rows_with(q != 0)  # the others' best is 0 and their sub-goal in progress stays
+            qg = idx.gather_rows(q, live, 0.0)
+            best = np.zeros(ng)
+            best[live] = qg.max(axis=1)
             out[i] = np.log((1 - eta) * best + eta / traj.n_state_options)
             if idx.stateful:  # as the reference: the explaining sub-goal becomes the one in progress
-                cur = np.where(active >= 0, qg[rows, np.maximum(active, 0)], -1.0)
+                lrows, act, bl = np.arange(live.size), active[live], best[live]
+                cur = np.where(act >= 0, qg[lrows, np.maximum(act, 0)], -1.0)
                 jb = qg.argmax(axis=1)
-                switch = (best > 0) & ((active < 0) | (cur < best))
-                sat1 = idx.gather(states.sat(i + 1), True)
-                new = np.where(switch, jb, active)
-                done = (new >= 0) & sat1[rows, np.maximum(new, 0)]
-                active = np.where(best > 0, np.where(done, -1, new), active)
+                switch = (bl > 0) & ((act < 0) | (cur < bl))
+                sat1 = idx.gather_rows(states.sat(i + 1), live, True)
+                new = np.where(switch, jb, act)
+                done = (new >= 0) & sat1[lrows, np.maximum(new, 0)]
+                active = active.copy()
+                active[live] = np.where(bl > 0, np.where(done, -1, new), act)
     sat_f = idx.gather(states.sat(n), True)
     unsat_f = idx.valid & ~sat_f
     all_done = ~unsat_f.any(axis=1)
@@ -775,8 +818,10 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             if c.states:
                 share, sshare = _split(c)
                 tr[sid] = share * tr[sid] + sshare * state_walk(c, m0, dest)
-        unsat0 = idx.valid & ~idx.gather(states.sat(s0), True)
-        p = (_weights(unsat0, active) * idx.gather(tr)).sum(axis=1)
+        live = idx.rows_with(tr != 0)  # the goals whose walk term is not 0
+        unsat0 = idx.valid[live] & ~idx.gather_rows(states.sat(s0), live, True)
+        p = np.zeros(ng)
+        p[live] = (_weights(unsat0, active[live]) * idx.gather_rows(tr, live)).sum(axis=1)
         end += np.log((1 - eta) * p + eta / traj.n_locations)
     else:
         share = (unsat_f & idx.gather(idx.exists, False)).sum(axis=1) / np.maximum(1, unsat_f.sum(axis=1))
