@@ -504,31 +504,29 @@ class GoalIndex:
         count as mentioned by it (see `mentioning`)."""
         # Groundings of one template share their sub-goal objects, so sub-goals are told apart by object
         # identity first (vectorised), then the distinct objects by value (ids in order of first use).
-        if hasattr(goals, "flat_subgoals"):  # a `logic.goal_list.GoalList`: its goals need not be made
-            objs, lens, flat_at = goals.flat_subgoals()
+        if hasattr(goals, "index_table"):  # a `logic.goal_list.GoalList`: the same table, its goals not made
+            self.subgoals, self.G = goals.index_table()
         else:
             flat = [s for g in goals for s in g.subgoals]
             lens = np.array([len(g.subgoals) for g in goals], dtype=np.int64)
             objs = np.fromiter(map(id, flat), dtype=np.int64, count=len(flat))
-            flat_at = flat.__getitem__
-        _, first, inverse = np.unique(objs, return_index=True, return_inverse=True)
-        ids: dict = {}
-        sid_list = [0] * len(first)
-        first_l = first.tolist()  # plain ints: indexing a list with numpy scalars is slow
-        for u in np.argsort(first, kind="stable").tolist():
-            sid_list[u] = ids.setdefault(flat_at(first_l[u]), len(ids))
-        sid_of_obj = np.array(sid_list, dtype=np.int64)
-        self.subgoals = list(ids)
-        k = max(int(lens.max(initial=1)), 1)
-        self.G = np.full((len(goals), k), -1, dtype=np.int64)
-        starts = np.cumsum(lens) - lens
-        rows = np.repeat(np.arange(len(goals)), lens)
-        self.G[rows, np.arange(len(objs)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
+            _, first, inverse = np.unique(objs, return_index=True, return_inverse=True)
+            ids: dict = {}
+            sid_list = [0] * len(first)
+            first_l = first.tolist()  # plain ints: indexing a list with numpy scalars is slow
+            for u in np.argsort(first, kind="stable").tolist():
+                sid_list[u] = ids.setdefault(flat[first_l[u]], len(ids))
+            sid_of_obj = np.array(sid_list, dtype=np.int64)
+            self.subgoals = list(ids)
+            k = max(int(lens.max(initial=1)), 1)
+            self.G = np.full((len(goals), k), -1, dtype=np.int64)
+            starts = np.cumsum(lens) - lens
+            rows = np.repeat(np.arange(len(goals)), lens)
+            self.G[rows, np.arange(len(objs)) - starts[rows]] = sid_of_obj[inverse.reshape(-1)]
         self.valid = self.G >= 0
         self.Gc = np.where(self.valid, self.G, 0)  # safe for indexing; mask with `valid`
         self.n_sub = len(self.subgoals)
         self.Gx = np.where(self.valid, self.G, self.n_sub)  # padding -> one slot past the sub-goals (`gather`)
-        self._rows_of = None  # built by `rows_with`
         # sub-goals the human may stop just before (the benchmark blocks a stop only before a sub-goal whose
         # formula has a forall: v2's ∀ shapes; ∃x, a concrete subject and a state of one object do not)
         self.exists = np.array([s.quantifier != "forall" for s in self.subgoals] or [False])
@@ -549,20 +547,11 @@ class GoalIndex:
 
     def rows_with(self, mask_sub: np.ndarray) -> np.ndarray:
         """The goals (row indices, ascending) that have a sub-goal where `mask_sub` (over sub-goal ids) holds."""
-        if self._rows_of is None:  # goal rows by sub-goal id: each id's rows, ascending
-            flat = self.G.ravel()
-            order = np.argsort(flat, kind="stable")
-            order = order[flat[order] >= 0]
-            self._rows_of = (order // self.G.shape[1],
-                             np.searchsorted(flat[order], np.arange(self.n_sub + 1)))
-        rows, starts = self._rows_of
-        sids = np.flatnonzero(mask_sub[:self.n_sub])
-        if sids.size == 0:
+        ext = np.zeros(self.n_sub + 1, dtype=bool)
+        ext[:-1] = mask_sub[:self.n_sub]
+        if not ext.any():
             return np.zeros(0, dtype=np.int64)
-        hit = np.zeros(self.G.shape[0], dtype=bool)
-        for sid in sids.tolist():
-            hit[rows[starts[sid]:starts[sid + 1]]] = True
-        return np.flatnonzero(hit)
+        return np.flatnonzero(ext[self.Gx].any(axis=1))
 
     def gather_rows(self, per_sub: np.ndarray, rows: np.ndarray, fill=0):
         """`gather` on the goals `rows` only."""

@@ -160,6 +160,34 @@ class GoalList(Sequence):
             return table[int(where[j])] if where is not None else table[j]
         return ids_a, lens_a, at
 
+    def index_table(self) -> tuple[list, np.ndarray]:
+        """(the distinct sub-goals, by value, in order of first use over the goals' sub-goals in goal order; per
+        goal the ids of its sub-goals in that list, padded with -1 to the longest goal): the table
+        `inference.likelihood.GoalIndex` builds from the goals' sub-goals, made from the blocks' arrays."""
+        ids: dict = {}
+        tables = []
+        for p in self.parts:
+            if isinstance(p, GoalBlock):
+                flat = p.P.reshape(-1)
+                first = np.full(len(p.subgoals), flat.size, dtype=np.int64)
+                np.minimum.at(first, flat, np.arange(flat.size))  # each local sub-goal's first use
+                used = np.flatnonzero(first < flat.size)
+                local = np.full(len(p.subgoals), -1, dtype=np.int64)
+                for j in used[np.argsort(first[used], kind="stable")].tolist():
+                    local[j] = ids.setdefault(p.subgoals[j][0], len(ids))
+                tables.append(local[p.P])
+            else:
+                k = max((len(g.subgoals) for g in p), default=0)
+                t = np.full((len(p), k), -1, dtype=np.int64)
+                for r, g in enumerate(p):
+                    t[r, :len(g.subgoals)] = [ids.setdefault(s, len(ids)) for s in g.subgoals]
+                tables.append(t)
+        k = max([t.shape[1] for t in tables] + [1])
+        G = np.full((len(self), k), -1, dtype=np.int64)
+        for t, s in zip(tables, self._starts[:-1].tolist()):
+            G[s:s + len(t), :t.shape[1]] = t
+        return list(ids), G
+
     def key_ranks(self) -> np.ndarray:
         """Each goal's position among all goals sorted by key (`inference.posterior.key_ranks`), without making
         the block goals' keys: keys of different templates are in the order of their prefixes ("<id>: "; two
