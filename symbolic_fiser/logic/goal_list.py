@@ -165,6 +165,7 @@ class GoalList(Sequence):
         goal the ids of its sub-goals in that list, padded with -1 to the longest goal): the table
         `inference.likelihood.GoalIndex` builds from the goals' sub-goals, made from the blocks' arrays."""
         ids: dict = {}
+        by_id: dict = {}
         tables = []
         for p in self.parts:
             if isinstance(p, GoalBlock):
@@ -180,7 +181,13 @@ class GoalList(Sequence):
                 k = max((len(g.subgoals) for g in p), default=0)
                 t = np.full((len(p), k), -1, dtype=np.int64)
                 for r, g in enumerate(p):
-                    t[r, :len(g.subgoals)] = [ids.setdefault(s, len(ids)) for s in g.subgoals]
+                    row = []
+                    for s in g.subgoals:  # by identity first (a template's goals share their sub-goals)
+                        j = by_id.get(id(s))
+                        if j is None:
+                            j = by_id[id(s)] = ids.setdefault(s, len(ids))
+                        row.append(j)
+                    t[r, :len(row)] = row
                 tables.append(t)
         k = max([t.shape[1] for t in tables] + [1])
         G = np.full((len(self), k), -1, dtype=np.int64)

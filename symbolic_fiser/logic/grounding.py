@@ -17,6 +17,7 @@ same slot candidates). Never from ground truth.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from operator import itemgetter
@@ -389,14 +390,22 @@ def ground_all(domain, world: World, *, exclude_satisfied: bool = False) -> list
     return goals
 
 
-def ground_block(template: Template, world: World, domain=None, _made: dict | None = None):
+#: `ground_all_lazy` grounds a pick-and-place template as a block when it has at least this many fillings (fewer:
+#: `ground`'s list, cheaper than the arrays' fixed cost)
+BLOCK_MIN = 256
+
+
+def ground_block(template: Template, world: World, domain=None, _made: dict | None = None,
+                 min_fillings: int = 0):
     """`ground`'s goals of a pick-and-place template as a `goal_list.GoalBlock` (the goals made only when asked
     for): each component's fillings and their sub-goals as `ground` makes them, the combinations of the
     components' fillings over arrays (in `itertools.product`'s order), the first of each set of sub-goal keys.
-    None for a template `ground` gives to the general grounder."""
+    None for a template `ground` gives to the general grounder, or one with fewer than `min_fillings`
+    combinations of slot values."""
     import numpy as np
 
     from .goal_list import GoalBlock
+    from .grounding_general import _unique_rows
     if not _is_pick_and_place(template):
         return None
     plan = _plan(template)
@@ -414,6 +423,14 @@ def ground_block(template: Template, world: World, domain=None, _made: dict | No
             candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
         else:
             candidates.append(sorted(world.of_type(v[1]), key=_name_order))
+    if min_fillings:
+        n = 1
+        for comp in plan.components:
+            for g in comp.groups:
+                c, r = len(candidates[g.variables[0]]), len(g.variables)
+                n *= math.comb(c, r) if g.symmetric else math.perm(c, r)
+        if n < min_fillings:
+            return None
     made = _made if _made is not None else {}
     vals: list = []
     code: dict = {}
@@ -431,29 +448,39 @@ def ground_block(template: Template, world: World, domain=None, _made: dict | No
     offset = 0
     for comp in plan.components:
         nvars = sum(len(g.variables) for g in comp.groups)
-        fills = _fillings(comp, candidates)
-        if not fills:
-            return empty
-        Vc = np.array([[code.setdefault(x, len(code)) for x in f] for f in fills], dtype=np.int64)
-        Vc = Vc.reshape(len(fills), nvars)
+        # `_fillings` over arrays: each group's combinations / permutations of its candidates, then their
+        # product (the first group the slowest)
+        per_group = []
+        for g in comp.groups:
+            cand = candidates[g.variables[0]]
+            cc = np.array([code.setdefault(x, len(code)) for x in cand], dtype=np.int64)
+            pick = itertools.combinations if g.symmetric else itertools.permutations
+            idx = np.array(list(pick(range(len(cand)), len(g.variables))), dtype=np.int64)
+            per_group.append(cc[idx].reshape(-1, len(g.variables)))
         vals.extend(list(code)[len(vals):])
-        Pc = np.empty((len(fills), len(comp.patterns)), dtype=np.int64)
+        nf = int(np.prod([len(x) for x in per_group]))
+        if nf == 0:
+            return empty
+        cols, inner = [], nf
+        for x in per_group:
+            inner //= len(x)
+            cols.append(x[np.tile(np.repeat(np.arange(len(x)), inner), nf // (len(x) * inner))])
+        Vc = np.concatenate(cols, axis=1)
+        Pc = np.empty((nf, len(comp.patterns)), dtype=np.int64)
         for col, k in enumerate(comp.patterns):
             p = plan.patterns[k]
             sv, tv = plan.subj_var[k], plan.tgt_var[k]
             ctarget, ttype = _const_target(p)
             si = None if sv is None else sv - offset
             ti = None if tv is None else tv - offset
-            memo: dict = {}
-            ids = []
-            for f in fills:
-                subject = f[si] if si is not None else p.subject
-                target = f[ti] if ti is not None else ctarget
-                got = memo.get((subject, target))
-                if got is None:
-                    got = memo[(subject, target)] = sid(_make_subgoal(p, subject, target, ttype, made))
-                ids.append(got)
-            Pc[:, col] = ids
+            read = [j for j in (si, ti) if j is not None]
+            uniq, inv = _unique_rows(Vc[:, read])
+            res = np.empty(len(uniq), dtype=np.int64)
+            for u, row in enumerate(uniq.tolist()):
+                subject = vals[row[0]] if si is not None else p.subject
+                target = vals[row[-1]] if ti is not None else ctarget
+                res[u] = sid(_make_subgoal(p, subject, target, ttype, made))
+            Pc[:, col] = res[inv]
         comp_V.append(Vc)
         comp_P.append(Pc)
         offset += nvars
@@ -492,7 +519,7 @@ def ground_all_lazy(domain, world: World):
     made: dict = {}
     for t in domain.templates:
         if _is_pick_and_place(t):
-            block = ground_block(t, world, domain, made)
+            block = ground_block(t, world, domain, made, min_fillings=BLOCK_MIN)
         else:
             block = ground_general_block(t, world, _subclass_types(world, domain))
         parts.append(block if block is not None else ground(t, world, domain, made))
