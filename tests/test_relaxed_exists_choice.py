@@ -31,3 +31,47 @@ def test_exists_choice_is_the_reference_min():
                         differs_from_first += got != model.fetches_by_name(t)[0]
                         checked += 1
     assert checked > 100 and differs_from_first > 0  # the choice is not always the first name
+
+
+def test_plain_handover_equals_the_relaxed_count_per_candidate():
+    """`CostModel.handover`'s one-pass form for parts without ∃x or states (`_handover_plain`) gives what
+    `_relaxed` with each candidate held gives, on the whole benchmark's goals (goal 0's concrete fillings among
+    them) in the worlds before and after the human acted."""
+    import numpy as np
+    from conftest import full_dev_files
+    from symbolic_fiser import logic
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.inference import infer_goals
+    from symbolic_fiser.planning import cost as C
+    files = full_dev_files()
+    if not files:
+        import pytest
+        pytest.skip("../shared/data/hmt-full-dev not present")
+
+    def reference(model, goal):
+        parts = [p for p in model.parts(goal) if not p.satisfied]
+        if not parts:
+            return {}
+        before = C._relaxed(model, parts, None)
+        out = {}
+        for p in parts:
+            for x in p.candidates + (model.state_handovers(p) if p.states else ()):
+                if x not in out and (after := C._relaxed(model, parts, x)) <= before:
+                    out[x] = 1 - after
+        return out
+
+    domain = logic.load_domain(space="full")
+    rng = np.random.default_rng(0)
+    plain = 0
+    for f in files[::20]:
+        post = infer_goals(load_episode(f).observation, domain)
+        pick = set(post.most_probable(1 - 1e-4)[:100]) | set(
+            rng.choice(len(post.goals), size=min(150, len(post.goals)), replace=False).tolist())
+        for model in (post.model, C.CostModel(post.initial_world)):
+            for i in sorted(pick):
+                goal = post.goals[i]
+                parts = [p for p in model.parts(goal) if not p.satisfied]
+                plain += bool(parts) and all(p.exists_type is None and not p.states for p in parts)
+                got, want = model.handover(goal), reference(model, goal)
+                assert got == want and list(got) == list(want), goal.key
+    assert plain > 100  # the one-pass form was exercised

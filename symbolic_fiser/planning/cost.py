@@ -215,6 +215,8 @@ class CostModel(StateCosts):
         parts = [p for p in self.parts(goal) if not p.satisfied]
         if not parts:
             return {}
+        if all(p.exists_type is None and not p.states for p in parts):
+            return _handover_plain(self, parts)
         before = _relaxed(self, parts, None)
         out: dict[str, int] = {}
         for p in parts:
@@ -316,6 +318,56 @@ def _relaxed(model: CostModel, parts: list[SubgoalCost], holding: str | None) ->
         acts += 1  # the human must put the handed object down first
     locations.discard(at)
     return acts + len(locations) + len(opens)
+
+
+def _handover_plain(model: CostModel, parts: list[SubgoalCost]) -> dict[str, int]:
+    """`CostModel.handover` for unfinished parts without an ∃x sub-goal or states: `_relaxed` with each
+    candidate held, from one pass over the parts. Holding x skips x's picks (one per part that needs it) and the
+    moves and opens only x's fetch asked for (counted per object still to place); a held object no part needs
+    costs one put-down."""
+    at = model.human_at
+    base_locs: set = set()
+    base_opens: set = set()
+    acts = 0
+    loc_count: dict = {}
+    open_count: dict = {}
+    occ: dict = {}
+    for p in parts:
+        if p.target_location is not None:
+            base_locs.add(p.target_location)
+        base_opens |= p.target_closed
+        acts += p.extra
+        for x in p.needed:
+            acts += 2  # pick and put
+            occ[x] = occ.get(x, 0) + 1
+            f = model.fetch(x)
+            if f.location is not None:
+                loc_count[f.location] = loc_count.get(f.location, 0) + 1
+            for c in f.closed:
+                open_count[c] = open_count.get(c, 0) + 1
+    all_locs = (base_locs | set(loc_count)) - {at}
+    all_opens = base_opens | set(open_count)
+    before = acts + len(all_locs) + len(all_opens)
+    out: dict[str, int] = {}
+    for p in parts:
+        for x in p.candidates:
+            if x in out:
+                continue
+            k = occ.get(x, 0)
+            if k == 0:
+                after = before + 1  # put it down first; nothing else changes
+            else:
+                after = before - k
+                f = model.fetch(x)
+                loc = f.location
+                if loc is not None and loc != at and loc not in base_locs and loc_count[loc] == k:
+                    after -= 1
+                for c in f.closed:
+                    if c not in base_opens and open_count[c] == k:
+                        after -= 1
+            if after <= before:
+                out[x] = 1 - after
+    return out
 
 
 def _exists_choice(model: CostModel, t: str, locations: set, opens: set) -> Fetch:
