@@ -17,6 +17,7 @@ same slot candidates). Never from ground truth.
 from __future__ import annotations
 
 import itertools
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 from operator import itemgetter
@@ -387,6 +388,142 @@ def ground_all(domain, world: World, *, exclude_satisfied: bool = False) -> list
             gs = [g for g in gs if not g.satisfied(world)]
         goals.extend(gs)
     return goals
+
+
+#: `ground_all_lazy` grounds a pick-and-place template as a block when it has at least this many fillings (fewer:
+#: `ground`'s list, cheaper than the arrays' fixed cost)
+BLOCK_MIN = 256
+
+
+def ground_block(template: Template, world: World, domain=None, _made: dict | None = None,
+                 min_fillings: int = 0):
+    """`ground`'s goals of a pick-and-place template as a `goal_list.GoalBlock` (the goals made only when asked
+    for): each component's fillings and their sub-goals as `ground` makes them, the combinations of the
+    components' fillings over arrays (in `itertools.product`'s order), the first of each set of sub-goal keys.
+    None for a template `ground` gives to the general grounder, or one with fewer than `min_fillings`
+    combinations of slot values."""
+    import numpy as np
+
+    from .goal_list import GoalBlock
+    from .grounding_general import _unique_rows
+    if not _is_pick_and_place(template):
+        return None
+    plan = _plan(template)
+    present = world.types_present()
+    subclass_types = _subclass_types(world, domain)
+    empty = GoalBlock.empty(template, plan.labels)
+    for p in plan.patterns:
+        if p.target is None and p.target_type not in present:
+            return empty
+        if p.quantifier == "exists" and isinstance(p.subject, str) and p.subject not in present:
+            return empty
+    candidates: list[list[str]] = []
+    for v in plan.variables:
+        if v[0] == "S":
+            candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
+        else:
+            candidates.append(sorted(world.of_type(v[1]), key=_name_order))
+    if min_fillings:
+        n = 1
+        for comp in plan.components:
+            for g in comp.groups:
+                c, r = len(candidates[g.variables[0]]), len(g.variables)
+                n *= math.comb(c, r) if g.symmetric else math.perm(c, r)
+        if n < min_fillings:
+            return None
+    made = _made if _made is not None else {}
+    vals: list = []
+    code: dict = {}
+    sgs: list = []  # sub-goal id -> (sub-goal, key)
+    sg_id: dict = {}
+
+    def sid(made_sg) -> int:
+        i = sg_id.get(id(made_sg[0]))
+        if i is None:
+            i = sg_id[id(made_sg[0])] = len(sgs)
+            sgs.append(made_sg)
+        return i
+
+    comp_V, comp_P = [], []  # per component: (fillings, its variables) codes, (fillings, its sub-goals) ids
+    offset = 0
+    for comp in plan.components:
+        nvars = sum(len(g.variables) for g in comp.groups)
+        # `_fillings` over arrays: each group's combinations / permutations of its candidates, then their
+        # product (the first group the slowest)
+        per_group = []
+        for g in comp.groups:
+            cand = candidates[g.variables[0]]
+            cc = np.array([code.setdefault(x, len(code)) for x in cand], dtype=np.int64)
+            pick = itertools.combinations if g.symmetric else itertools.permutations
+            idx = np.array(list(pick(range(len(cand)), len(g.variables))), dtype=np.int64)
+            per_group.append(cc[idx].reshape(-1, len(g.variables)))
+        vals.extend(list(code)[len(vals):])
+        nf = int(np.prod([len(x) for x in per_group]))
+        if nf == 0:
+            return empty
+        cols, inner = [], nf
+        for x in per_group:
+            inner //= len(x)
+            cols.append(x[np.tile(np.repeat(np.arange(len(x)), inner), nf // (len(x) * inner))])
+        Vc = np.concatenate(cols, axis=1)
+        Pc = np.empty((nf, len(comp.patterns)), dtype=np.int64)
+        for col, k in enumerate(comp.patterns):
+            p = plan.patterns[k]
+            sv, tv = plan.subj_var[k], plan.tgt_var[k]
+            ctarget, ttype = _const_target(p)
+            si = None if sv is None else sv - offset
+            ti = None if tv is None else tv - offset
+            read = [j for j in (si, ti) if j is not None]
+            uniq, inv = _unique_rows(Vc[:, read])
+            res = np.empty(len(uniq), dtype=np.int64)
+            for u, row in enumerate(uniq.tolist()):
+                subject = vals[row[0]] if si is not None else p.subject
+                target = vals[row[-1]] if ti is not None else ctarget
+                res[u] = sid(_make_subgoal(p, subject, target, ttype, made))
+            Pc[:, col] = res[inv]
+        comp_V.append(Vc)
+        comp_P.append(Pc)
+        offset += nvars
+    fixed = [sid(_make_subgoal(plan.patterns[k], plan.patterns[k].subject, *_const_target(plan.patterns[k]), made))
+             for k in plan.fixed]
+    # every combination of the components' fillings, the first component the slowest (itertools.product)
+    sizes = [len(Vc) for Vc in comp_V]
+    total = int(np.prod(sizes)) if sizes else 1
+    V_parts, P_parts = [], []
+    inner = total
+    for Vc, Pc, size in zip(comp_V, comp_P, sizes):
+        inner //= size
+        pick = np.tile(np.repeat(np.arange(size), inner), total // (size * inner))
+        V_parts.append(Vc[pick])
+        P_parts.append(Pc[pick])
+    if fixed:
+        P_parts.append(np.tile(np.array(fixed, dtype=np.int64), (total, 1)))
+    V = np.concatenate(V_parts, axis=1) if V_parts else np.zeros((total, 0), dtype=np.int64)
+    P = np.concatenate(P_parts, axis=1) if P_parts else np.zeros((total, 0), dtype=np.int64)
+    if plan.order is not None:  # built component by component: back to the template's order
+        P = P[:, list(plan.order)]
+    key_id: dict = {}
+    kid = np.array([key_id.setdefault(key, len(key_id)) for _, key in sgs], dtype=np.int64)
+    from .grounding_general import _first_of_each
+    first = _first_of_each(np.sort(kid[P], axis=1)) if P.shape[1] else np.arange(min(total, 1))
+    return GoalBlock(template.id, template.name, plan.labels, tuple(vals), V[first], tuple(sgs), P[first])
+
+
+def ground_all_lazy(domain, world: World):
+    """`ground_all`'s goals, in the same order, as a `goal_list.GoalList`: the templates beyond pick-and-place
+    (goal 0's tens of thousands of fillings) ground over arrays (`grounding_general.ground_general_block`) and
+    their `GroundedGoal`s are made only when asked for; the others are `ground`'s lists."""
+    from .goal_list import GoalList
+    from .grounding_general import ground_general_block
+    parts: list = []
+    made: dict = {}
+    for t in domain.templates:
+        if _is_pick_and_place(t):
+            block = ground_block(t, world, domain, made, min_fillings=BLOCK_MIN)
+        else:
+            block = ground_general_block(t, world, _subclass_types(world, domain))
+        parts.append(block if block is not None else ground(t, world, domain, made))
+    return GoalList(parts)
 
 
 def _name_order(name: str):
