@@ -8,7 +8,9 @@
 * `fiser-literal`: the same goal prior, literal listener (L_0) instead of the pragmatic one.
 * `fiser-nogoal`: RSA with an uninformative context (every object possible, equal reward): no plan recognition.
 * `goal-oracle` (privileged): the same listener given the true goal instead of the posterior: how far the
-  listener alone can go once the goal is known.
+  listener alone can go once the goal is known. Its reward tables are the generator's for the goal's template
+  (`inference.pair_rewards.table_mixture`: on a template outside v2, h_FF over the operator orders the
+  generator draws per episode, and no serving mask; on a v2 template the relaxed cost over location orders).
 * `tied-goal-oracle` (privileged, diagnostic): the true goal together with every goal the actions cannot tell
   from it (equal prior and likelihood under the plan-recognition model), then the sentence as in `fiser`: the
   most an agent that reads only the actions and the sentence can reach if plan recognition were exact.
@@ -23,6 +25,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..inference.pair_rewards import ff_scored, table_mixture
 from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
 from ..language.task_listener import listen_task
@@ -56,6 +59,7 @@ class GoalHypothesis:
 
     subgoals: tuple
     key: str = "given"
+    template_id: int | None = None  # the goal's template (the episode's goal_idx), when known
 
 
 def choose(names: Sequence[str], scores: np.ndarray, world, near_tie: float = NEAR_TIE) -> tuple[str | None, dict]:
@@ -451,28 +455,54 @@ class FiserNoGoalAgent(ListenerAgent):
 class GoalOracleAgent(ListenerAgent):
     name = "goal-oracle"
     privileged = True
+    table_samples = 8  # the operator / location orders drawn for the true goal's tables (`table_mixture`)
+
+    def _true_goal(self, observation, truth):
+        if truth is None or truth.goal is None:
+            raise ValueError("the goal-oracle agent needs the episode's true goal")
+        from ..logic import read_benchmark_goal
+        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)), template_id=truth.goal_idx)
+        # a posterior over that one goal: the cost facts of the world where the human stopped, and the true
+        # goal's location orders weighted by the human's actions when the config says so
+        return goal, infer_goals(observation, goals=[goal], **self.plan_config)
+
+    def tables(self, post, goal, kind: str) -> list:
+        """[(weight, {(object, argument): reward})]: the true goal's useful pairs as the generator scores its
+        template (`inference.pair_rewards.table_mixture`: over the operator orders for a template scored with
+        h_FF, over the location orders for move_to on a v2 template); bring_me on a v2 template keeps the
+        relaxed cost's tables (`GoalPosterior.reward_mixture`)."""
+        ff = ff_scored(self.domain, goal.template_id)
+        if kind == "bring_me" and not ff:
+            return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in post.reward_mixture(goal).components]
+        if kind != "move_to" and not ff:  # a v2 template poses no other kind; scored with h_FF as the rest
+            ff = True
+        evidence = None
+        if not ff and post.config.order_evidence and post.trajectory is not None:
+            from ..inference.order_evidence import OrderEvidence
+            evidence = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+        return table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
+                             int(post.model.plan_cost(goal)), ff, self.table_samples, evidence=evidence)
+
+    def serving(self, post, goal):
+        """The objects a meaning's first object must be among (None: no mask): `serving_objects`, the
+        generator's rejection of meanings that serve no sub-goal, on a v2 template; none on the others, where
+        the generator's test (its human planner's sub-goal plan shortens) keeps tools and state operators that
+        `serving_objects` (pick-and-place) would drop."""
+        if not self.mask_serving or ff_scored(self.domain, goal.template_id):
+            return None
+        return serving_objects(post.model, goal)
 
     def context(self, observation, truth):
-        if truth is None or truth.goal is None:
-            raise ValueError("the goal-oracle agent needs the episode's true goal")
-        from ..logic import read_benchmark_goal
-        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
-        # the true goal's reward tables as fiser builds a goal's (the orders weighted by the human's actions
-        # when the config says so): a posterior over that one goal
-        post = infer_goals(observation, goals=[goal], **self.plan_config)
-        mix = post.reward_mixture(goal)
-        serve = serving_objects(post.model, goal) if self.mask_serving else None
-        return ([(w, {k: float(v) for k, v in r.items()}) for w, r in mix.components], {}, None,
-                None if serve is None else [serve] * len(mix.components))
+        goal, post = self._true_goal(observation, truth)
+        mixture = [(w, {x: r for (x, _), r in t.items()}) for w, t in self.tables(post, goal, "bring_me")]
+        serve = self.serving(post, goal)
+        return mixture, {}, None, None if serve is None else [serve] * len(mixture)
 
     def task_context(self, observation, truth, kind):
-        if truth is None or truth.goal is None:
-            raise ValueError("the goal-oracle agent needs the episode's true goal")
-        from ..logic import read_benchmark_goal
-        goal = GoalHypothesis(tuple(read_benchmark_goal(truth.goal)))
-        post = infer_goals(observation, goals=[goal], **self.plan_config)
-        mixture, serving, _ = task_components(post, [0], kind, self.mask_serving)
-        return mixture, {}, serving, None
+        goal, post = self._true_goal(observation, truth)
+        mixture = [(w, t) for w, t in self.tables(post, goal, kind) if t]
+        serve = self.serving(post, goal) if mixture else None
+        return mixture, {}, None if serve is None else [serve] * len(mixture), None
 
 
 @register("goal-oracle-equal-orders", privileged=True,

@@ -20,6 +20,13 @@ rewards of the pairs a meaning matches, a pair not listed counting −remaining 
 
 hFF here is the cost model's delete-relaxed count (planning/cost.py, states included); bring_me keeps the
 generator's own tables where they apply (`GoalPosterior.reward_mixture`).
+
+Which scoring the project's generator uses depends on the goal's template (generation/pipeline.py
+`generate_episode`): on the v2 benchmark's templates (the domain's goal space `RELAXED_SPACE`) a hand-over is
+scored with the relaxed cost and its location-order quirks (generation/useful.py; the listener's
+`GoalPosterior.reward_mixture`), on every other template with h_FF over the human's STRIPS domain
+(generation/general.py: `benchmark_pairs` here), whose results also depend on the operator order the generator
+draws per episode (`table_mixture`). `ff_scored` tells which.
 """
 from __future__ import annotations
 
@@ -27,9 +34,12 @@ from dataclasses import dataclass
 from functools import lru_cache
 from typing import Callable, Iterator
 
+import numpy as np
+
 from ..generation.human_strips import HumanDomain
 from ..generation.kinds import load_tasks
 from ..generation.operators import pair_usefulness, relevance
+from ..generation.relaxed import location_order
 from ..planning.cost import CostModel, state_spec
 from ..planning.state_needs import load_state_means
 from ..world import World
@@ -140,6 +150,74 @@ def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRe
 
     use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
     return PairRewards(kind, {p: float(use.rewards[p]) for p in use.useful}, float(-remaining))
+
+
+#: The goal space whose templates the generator scores hand-overs on with the relaxed cost (its v2 path).
+RELAXED_SPACE = "v2"
+
+
+def ff_scored(domain, template_id: int | None) -> bool:
+    """Whether the generator scores a hand-over for a goal of template `template_id` with h_FF (True: a template
+    outside the domain's `RELAXED_SPACE`) or with the relaxed cost of the v2 path (False; also for an unknown
+    template, or a domain that declares no such space)."""
+    if template_id is None or domain is None:
+        return False
+    root = getattr(domain, "root", None) or domain
+    ids = getattr(root, "spaces", {}).get(RELAXED_SPACE)
+    return ids is not None and int(template_id) not in set(ids)
+
+
+#: operator orders (ranks) drawn for a goal scored with h_FF, location orders for a v2 template's move_to
+TABLE_SAMPLES = 8
+
+
+def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=None) -> dict:
+    """{(object, argument): reward} of the useful pairs, scored as the generator scores them: with h_FF over
+    the human's STRIPS domain in operator order `rank` (generation/general.py), or, with a location `order`,
+    the relaxed cost and its quirks (the v2 path, generation/pipeline.py `attempt_kind`)."""
+    tasks = _tasks()
+    k = tasks.kind(kind)
+    if order is not None:
+        use = pair_usefulness(k, world, subgoals, remaining, tasks, order)
+    else:
+        extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
+        cost = HumanDomain(world, subgoals, extra=extra, rank=rank).ff_from(world)
+        use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
+    return {p: float(use.rewards[p]) for p in use.useful}
+
+
+def table_mixture(kind: str, world: World, initial_world: World, subgoals, remaining: int, ff: bool,
+                  samples: int = TABLE_SAMPLES, seed: int = 0, evidence=None) -> list[tuple[float, dict]]:
+    """[(weight, {(object, argument): reward})]: the useful pairs and rewards of a goal for a task kind as the
+    generator scores them, over what it draws per episode and the listener does not see: with `ff` (a template
+    the generator scores with h_FF, `ff_scored`) the operator order, a uniform permutation of the scene's
+    objects (generation/general.py's ``rank``); otherwise (move_to on a v2 template) the relaxed cost's
+    location order (`generation.relaxed.location_order` over `initial_world`). `samples` orders from a fixed
+    seed (the agent stays deterministic), equally weighted or, with `evidence` (location order -> log P(the
+    human's actions | order), `inference.order_evidence.OrderEvidence`; location orders only) by how well each
+    explains the human's actions; identical tables merged (in first-drawn order)."""
+    rng = np.random.default_rng(seed)
+    names = [o.name for o in initial_world]
+    drawn, logw = [], []
+    for _ in range(samples):
+        if ff:
+            rank = {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}
+            drawn.append(_scored(kind, world, subgoals, remaining, rank=rank))
+            logw.append(0.0)
+        else:
+            order = location_order(initial_world, subgoals, rng)
+            drawn.append(_scored(kind, world, subgoals, remaining, order=order))
+            logw.append(float(evidence(order)) if evidence is not None else 0.0)
+    w = np.exp(np.asarray(logw) - max(logw))
+    w /= w.sum()
+    tables: dict[tuple, list] = {}
+    for t, wk in zip(drawn, w.tolist()):
+        key = tuple(sorted(t.items(), key=lambda kv: (kv[0][0], str(kv[0][1]))))
+        if key in tables:
+            tables[key][0] += wk
+        else:
+            tables[key] = [wk, t]
+    return [(wk, t) for wk, t in tables.values()]
 
 
 @lru_cache(maxsize=None)

@@ -1,0 +1,322 @@
+"""The listener's ceiling once the goal is known: the Bayes-optimal choice under the generator's OWN model.
+
+    python3 benchmarks/listener_ceiling.py generate --n 300 --seed S --out DIR --capture CAP.jsonl
+    python3 benchmarks/listener_ceiling.py table DIR CAP.jsonl [--agent goal-oracle=GO.jsonl ...] [--misses]
+
+`generate` makes episodes exactly as ``symbolic_fiser generate domains/handmethat --kinds all --goals all`` does
+(same files, byte for byte: it calls `generation.pipeline.generate_episode` per index) and, for each episode,
+records what the generator itself knew when it spoke: per meaning m it could have had in mind, P(m | g) (its own
+useful pairs and rewards, `useful.usefulness` / `operators.pair_usefulness` with the generator's own cost,
+remaining steps and, on the new goals, its own operator order), S_10(u | m) for the utterance it said, whether
+it would have kept the episode with m (the meaning's first object has a robot operator and serves a sub-goal:
+`_choose_subgoal` >= 0, re-run with a fixed seed) and A(m) as (object, argument) pairs.
+
+`table` turns that into the Bayes-optimal listener told the true goal: P(m | g, u) ∝ P(m | g) S(u | m) [kept],
+and the pair most likely to succeed within the demo length (the agents' own `choose_task` rule: in A(m) and no
+farther than the expert's plan for a random member), simulated as eval does. Its success per kind × level is
+what any listener given the goal can reach on these episodes (it hears the exact utterance, not its text: a
+little above the reachable); with ``--agent NAME=FILE`` (eval --out files on DIR) the agents' successes side by
+side, and the episodes an agent misses that the ceiling gets (``--misses``). Generated episodes only: it needs
+the generator's internals, which a benchmark file does not carry.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from symbolic_fiser.generation import general, pipeline  # noqa: E402
+from symbolic_fiser.generation.run import dumps  # noqa: E402
+from symbolic_fiser.generation.speech import kind_prior, kind_rsa  # noqa: E402
+from symbolic_fiser.generation.useful import relevant_objects  # noqa: E402
+
+DOMAIN = Path(__file__).resolve().parent.parent / "domains" / "handmethat"
+
+
+class Capture:
+    """The generator's last calls of the functions wrapped here (the accepted attempt is the last one)."""
+
+    def __init__(self):
+        self.reset()
+
+    def reset(self):
+        self.path = None  # 'v2' | 'kind' | 'general'
+        self.speak = None
+        self.choose = None
+        self.rewards = None  # v2 bring_me: the useful objects' rewards
+
+
+CAP = Capture()
+
+
+def _wrap():
+    p_speaker, p_choose, p_speak_kind = pipeline.speaker, pipeline._choose_subgoal, pipeline.speak_kind
+    g_speak_kind, g_choose = general.speak_kind, general._choose_subgoal
+
+    p_meaning_prior = pipeline.meaning_prior
+
+    def meaning_prior(space, rewards, *a, **k):
+        CAP.rewards = dict(rewards)
+        return p_meaning_prior(space, rewards, *a, **k)
+
+    def speaker(prag, m, rng):
+        utt = p_speaker(prag, m, rng)
+        CAP.path, CAP.speak = "v2", (prag, m, utt)
+        return utt
+
+    def choose_v2(*a, **k):
+        CAP.choose = (a, k)
+        return p_choose(*a, **k)
+
+    def speak_kind_v2(kind, world, use, args, rng, *a, **k):
+        out = p_speak_kind(kind, world, use, args, rng, *a, **k)
+        CAP.path, CAP.speak = "kind", (kind, world, use, tuple(args), out)
+        return out
+
+    def speak_kind_general(kind, world, use, args, rng, *a, **k):
+        out = g_speak_kind(kind, world, use, args, rng, *a, **k)
+        CAP.path, CAP.speak = "general", (kind, world, use, tuple(args), out)
+        return out
+
+    def choose_general(*a, **k):
+        CAP.choose = (a, k)
+        return g_choose(*a, **k)
+
+    pipeline.speaker, pipeline._choose_subgoal, pipeline.speak_kind = speaker, choose_v2, speak_kind_v2
+    pipeline.meaning_prior = meaning_prior
+    general.speak_kind, general._choose_subgoal = speak_kind_general, choose_general
+    return p_choose, g_choose
+
+
+def _record_v2(p_choose) -> list:
+    prag, m, utt = CAP.speak
+    (world, _obj, order, sub_plans, done, _rng, *rest), kw = CAP.choose
+    loc_order = rest[0] if rest else kw.get("loc_order")
+    space = prag.space
+    u = prag.utterances.index(utt)
+    S = prag.tables.speaker[:, u]
+    scored, _ = relevant_objects(world, order)
+    serves: dict = {}
+    out = []
+    for r, k in enumerate(prag.kept.tolist()):
+        if not S[r] > 0:
+            continue
+        objs = space.objects(k)
+        first = objs[0]
+        if first not in serves:
+            serves[first] = first in scored and p_choose(world, first, order, sub_plans, done,
+                                                         np.random.default_rng(0), loc_order) >= 0
+        out.append([float(prag.prior[r] * S[r]), bool(serves[first]), [[o, None] for o in objs], k == m])
+    return out
+
+
+def _record_kind(p_choose, g_choose) -> list:
+    kind, world, use, args, spoken = CAP.speak
+    prior = kind_prior(kind, world, use, args)
+    rsa = kind_rsa(kind, prior)
+    tables = rsa.tables()
+    unsaid = spoken.said_argument is None and kind.unsaid_argument  # bring_me "says" its one argument, None
+    said = -1 if unsaid else args.index(spoken.said_argument)
+    cols = [c for c in range(len(rsa.u_desc)) if int(rsa.u_arg[c]) == said
+            and rsa.utterances.utterance(int(rsa.u_desc[c])) == spoken.utterance]
+    if len(cols) != 1:
+        raise RuntimeError(f"utterance column not found ({len(cols)} matches)")
+    S = tables.speaker[:, cols[0]]
+    a, kw = CAP.choose
+    serves: dict = {}
+    out = []
+    space = prior.space
+    for k in range(len(prior.p)):
+        if not S[k] > 0:
+            continue
+        arg = args[int(prior.arg[k])]
+        objs = space.objects(int(prior.desc[k]))
+        op = use.ops.get((objs[0], arg))
+        key = (objs[0], arg)
+        if key not in serves:
+            if op is None:
+                serves[key] = False
+            elif CAP.path == "kind":  # pipeline._choose_subgoal(world, obj, order, sub_plans, done, rng, loc, after)
+                w, _o, order, sub_plans, done, _r, *rest = a
+                loc = rest[0] if rest else kw.get("loc_order")
+                serves[key] = p_choose(w, op.obj, order, sub_plans, done, np.random.default_rng(0), loc,
+                                       after=op.after) >= 0
+            else:  # general._choose_subgoal(domain, after, plan, done, rng, budget)
+                dom, _after, plan, done, *_ = a
+                serves[key] = g_choose(dom, op.after, plan, done, np.random.default_rng(0), None) >= 0
+        meant = [(n, arg) for n in objs]
+        is_true = tuple(map(tuple, meant)) == tuple(spoken.meant)
+        out.append([float(prior.p[k] * S[k]), bool(serves[key]), [list(p) for p in meant], is_true])
+    return out
+
+
+def cmd_generate(args):
+    from symbolic_fiser.generation.pipeline import Generator, NoEpisode, file_name, generate_episode
+    from symbolic_fiser.generation.goals import goal_ids
+    from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
+    from symbolic_fiser.logic import load_domain
+    tasks = load_tasks(DOMAIN)  # as `generate domains/handmethat --kinds all --goals all`
+    gen = Generator.load(DOMAIN, parse_goals("all", goal_ids(load_domain(DOMAIN).goal_space("full")), tasks),
+                         kinds=parse_kinds("all", tasks))
+    p_choose, g_choose = _wrap()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    done = set()
+    cap_path = Path(args.capture)
+    if cap_path.exists():
+        done = {json.loads(line)["index"] for line in cap_path.open()}
+    kept = len(done)
+    with cap_path.open("a") as cap:
+        index = 0
+        while kept < args.n:
+            if index in done:
+                index += 1
+                continue
+            CAP.reset()
+            try:
+                ep = generate_episode(gen, args.seed, index)
+            except NoEpisode:
+                index += 1
+                continue
+            meanings = _record_v2(p_choose) if CAP.path == "v2" else _record_kind(p_choose, g_choose)
+            use = CAP.speak[2] if CAP.path != "v2" else None
+            table = ([[o, a, float(use.rewards[(o, a)])] for o, a in use.useful] if use is not None else
+                     [[o, None, float(r)] for o, r in CAP.rewards.items()])
+            name = file_name(ep)
+            path = out / name
+            tmp = path.with_name(name + ".part")
+            tmp.write_text(dumps(ep))
+            os.replace(tmp, path)
+            cap.write(json.dumps({"index": index, "file": name, "kind": ep["_meaning"][0], "level": ep["level"],
+                                  "path": CAP.path, "useful": table,
+                                  "meanings": meanings}) + "\n")
+            cap.flush()
+            kept += 1
+            index += 1
+            print(f"\r{kept}/{args.n}", end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+
+
+class _Result:
+    """What `choose_task` reads of a listener result."""
+
+    def __init__(self, kind, pairs, weights, extension):
+        from symbolic_fiser.language.kinds import listener_kind
+        self.kind = listener_kind(kind)
+        self.pairs = pairs
+        self.meaning_weights = weights
+        self.literal_weights = weights
+        self.extension = extension
+        self.pragmatic = extension.T.astype(np.float64) @ weights
+
+
+def ceiling_decision(world, kind: str, meanings, use_mask: bool = True):
+    """The Bayes-optimal (object, argument) pair and its actions from the captured meanings."""
+    from symbolic_fiser.agents.fiser import choose_task
+    rows = [(w * (1.0 if (ok or not use_mask) else 0.0), [tuple(p) for p in pairs]) for w, ok, pairs, _ in meanings]
+    rows = [(w, ps) for w, ps in rows if w > 0]
+    if not rows:
+        return None
+    index: dict = {}
+    for _, ps in rows:
+        for p in ps:
+            index.setdefault(p, len(index))
+    E = np.zeros((len(rows), len(index)), dtype=bool)
+    for r, (_, ps) in enumerate(rows):
+        E[r, [index[p] for p in ps]] = True
+    w = np.array([x for x, _ in rows])
+    pick, _ = choose_task(_Result(kind, tuple(index), w / w.sum(), E), world)
+    return pick
+
+
+def cmd_table(args):
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.evaluation.loop import simulate
+    caps = [json.loads(line) for line in open(args.capture)]
+    agents = {}
+    for spec in args.agent or []:
+        name, f = spec.split("=", 1)
+        rows = {}
+        for line in open(f):
+            r = json.loads(line)
+            if "file" in r or "episode" in r:
+                rows[r.get("file") or r.get("episode")] = r
+        agents[name] = rows
+    cells = defaultdict(lambda: defaultdict(list))
+    misses = defaultdict(list)
+    for c in caps:
+        path = Path(args.dir) / c["file"]
+        if not path.exists():
+            continue
+        ep = load_episode(path)
+        world = ep.observation.world
+        res = {}
+        for label, mask in (("ceiling", True), ("ceiling-nomask", False)):
+            pick = ceiling_decision(world, c["kind"], c["meanings"], mask)
+            res[label] = bool(pick is not None and simulate(ep, list(pick[1])).success_at_demo)
+        for name, rows in agents.items():
+            r = rows.get(c["file"])
+            if r is not None:
+                res[name] = bool(_success(r))
+        for key in (c["kind"], "all"):
+            for label, ok in res.items():
+                cells[(key, c["level"])][label].append(ok)
+                cells[(key, "all")][label].append(ok)
+        for name in agents:
+            if name in res and res["ceiling"] and not res[name]:
+                misses[name].append(c["file"])
+    labels = ["ceiling", "ceiling-nomask"] + list(agents)
+    print("| kind | level | n | " + " | ".join(labels) + " |")
+    print("|---|---|---|" + "---|" * len(labels))
+    for key in ("bring_me", "move_to", "change_state", "all"):
+        for lv in (1, 2, 3, 4, "all"):
+            cell = cells.get((key, lv))
+            if not cell:
+                continue
+            n = len(cell["ceiling"])
+            vals = [f"{100 * np.mean(cell[lab]):.1f}" if cell.get(lab) else "-" for lab in labels]
+            print(f"| {key} | {lv} | {n} | " + " | ".join(vals) + " |")
+    if args.misses:
+        for name, files in misses.items():
+            print(f"\n{name} misses where the ceiling succeeds ({len(files)}):")
+            for f in files:
+                print("  " + f)
+
+
+def _success(r):
+    for k in ("success_at_demo",):
+        if k in r:
+            return r[k]
+        if "metrics" in r and k in r["metrics"]:
+            return r["metrics"][k]
+    raise KeyError("success_at_demo")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser("generate")
+    g.add_argument("--n", type=int, default=300)
+    g.add_argument("--seed", type=int, required=True)
+    g.add_argument("--out", required=True)
+    g.add_argument("--capture", required=True)
+    g.set_defaults(fn=cmd_generate)
+    t = sub.add_parser("table")
+    t.add_argument("dir")
+    t.add_argument("capture")
+    t.add_argument("--agent", action="append")
+    t.add_argument("--misses", action="store_true")
+    t.set_defaults(fn=cmd_table)
+    args = ap.parse_args(argv)
+    args.fn(args)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,64 @@
+"""The true goal's reward tables as the generator scores its template (issue #24): which templates are scored with
+h_FF, the mixture over the operator orders the generator draws per episode, and goal-oracle's serving mask."""
+from types import SimpleNamespace
+
+from symbolic_fiser.agents.fiser import GoalHypothesis, GoalOracleAgent
+from symbolic_fiser.inference.pair_rewards import benchmark_pairs, ff_scored, table_mixture
+from symbolic_fiser.logic import load_domain
+from symbolic_fiser.logic.subgoal import Subgoal
+from symbolic_fiser.planning.cost import CostModel
+
+from gen_worlds import books_world
+
+FULL = load_domain().goal_space("full")
+SOME_BOX = Subgoal("forall", "book", "inside", None, "box")  # every book into one box, either
+
+
+def test_ff_scored_is_every_template_outside_v2():
+    assert not ff_scored(FULL, 2) and not ff_scored(FULL, 66)  # v2 templates: the relaxed cost
+    assert ff_scored(FULL, 0) and ff_scored(FULL, 37)
+    assert ff_scored(load_domain(), 37)  # the v2 space's domain knows the rest of the file too
+    assert not ff_scored(FULL, None) and not ff_scored(None, 37)
+
+
+def test_table_mixture_covers_the_operator_orders():
+    w = books_world()
+    mix = table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True)
+    assert abs(sum(x for x, _ in mix) - 1) < 1e-12
+    tables = [t for _, t in mix]
+    assert len({tuple(sorted(t.items())) for t in tables}) == len(tables) == 3  # identical tables merged
+    # FF's relaxed plan for "some box" depends on the order it grounds the boxes in: book#0 -> box#0 costs
+    # 11, 9 or 12 more steps
+    assert sorted(t[("book#0", "box#0")] for t in tables) == [-12.0, -11.0, -9.0]
+    assert [x for x, _ in mix] == [0.75, 0.125, 0.125]
+    # the world's own order (benchmark_pairs) is one of them, the most frequent here
+    assert tables[0] == benchmark_pairs(w, [SOME_BOX], "move_to", 14).rewards
+    assert table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True) == mix  # a fixed seed: deterministic
+
+
+def test_table_mixture_on_location_orders_weights_by_evidence():
+    w = books_world()
+    flat = table_mixture("move_to", w, w, [SOME_BOX], 14, ff=False)
+    assert abs(sum(x for x, _ in flat) - 1) < 1e-12
+    # an evidence that only one order explains puts all the weight on that order's table
+    first = {}
+
+    def evidence(order):
+        key = tuple(sorted(order.items()))
+        first.setdefault("key", key)
+        return 0.0 if key == first["key"] else -1e6
+
+    sharp = table_mixture("move_to", w, w, [SOME_BOX], 14, ff=False, evidence=evidence)
+    assert sharp[0][0] > 1 - 1e-9 and sharp[0][1] == flat[0][1]
+
+
+def test_goal_oracle_masks_meanings_only_on_v2_templates():
+    w = books_world()
+    agent = GoalOracleAgent(goal_space="full")
+    post = SimpleNamespace(model=CostModel(w))
+    v2 = GoalHypothesis((SOME_BOX,), template_id=2)
+    new = GoalHypothesis((SOME_BOX,), template_id=37)
+    assert agent.serving(post, v2) == {"book#0", "book#1", "book#2", "box#0", "box#1"}
+    assert agent.serving(post, new) is None  # the generator keeps tools and state operators there
+    agent.mask_serving = False
+    assert agent.serving(post, v2) is None
