@@ -62,3 +62,18 @@ def test_goal_oracle_masks_meanings_only_on_v2_templates():
     assert agent.serving(post, new) is None  # the generator keeps tools and state operators there
     agent.mask_serving = False
     assert agent.serving(post, v2) is None
+
+
+def test_goal_oracle_drops_orders_with_no_useful_pair_and_falls_back_to_the_cost_model(monkeypatch):
+    import symbolic_fiser.agents.fiser as fiser
+    w = books_world()
+    relaxed = SimpleNamespace(components=((1.0, {"book#2": -3.0}),))
+    post = SimpleNamespace(model=CostModel(w), initial_world=w, trajectory=None,
+                           config=SimpleNamespace(order_evidence=False), reward_mixture=lambda goal: relaxed)
+    goal = GoalHypothesis((SOME_BOX,), template_id=37)
+    agent = GoalOracleAgent(goal_space="full")
+    monkeypatch.setattr(fiser, "table_mixture", lambda *a, **k: [(0.75, {}), (0.25, {("book#0", None): -2.0})])
+    assert agent.tables(post, goal, "bring_me") == [(1.0, {("book#0", None): -2.0})]
+    monkeypatch.setattr(fiser, "table_mixture", lambda *a, **k: [(1.0, {})])
+    assert agent.tables(post, goal, "bring_me") == [(1.0, {("book#2", None): -3.0})]  # the cost model's table
+    assert agent.tables(post, goal, "move_to") == []  # no context: the listener falls back to the words

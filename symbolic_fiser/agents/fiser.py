@@ -472,16 +472,27 @@ class GoalOracleAgent(ListenerAgent):
         h_FF, over the location orders for move_to on a v2 template); bring_me on a v2 template keeps the
         relaxed cost's tables (`GoalPosterior.reward_mixture`)."""
         ff = ff_scored(self.domain, goal.template_id)
-        if kind == "bring_me" and not ff:
+
+        def relaxed():
             return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in post.reward_mixture(goal).components]
+        if kind == "bring_me" and not ff:
+            return relaxed()
         if kind != "move_to" and not ff:  # a v2 template poses no other kind; scored with h_FF as the rest
             ff = True
         evidence = None
         if not ff and post.config.order_evidence and post.trajectory is not None:
             from ..inference.order_evidence import OrderEvidence
             evidence = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
-        return table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
-                             int(post.model.plan_cost(goal)), ff, self.table_samples, evidence=evidence)
+        mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
+                            int(post.model.plan_cost(goal)), ff, self.table_samples, evidence=evidence)
+        # the episode exists, so its goal had a useful pair: an order under which none is useful did not make it
+        mix = [(w, t) for w, t in mix if t]
+        total = sum(w for w, _ in mix)
+        if total > 0:
+            return [(w / total, t) for w, t in mix]
+        # none is useful under any order drawn (our h_FF is not the benchmark's FF: e.g. it can charge a
+        # hand-over the put-down the benchmark's does not): a hand-over falls back to the cost model's tables
+        return relaxed() if kind == "bring_me" else []
 
     def serving(self, post, goal):
         """The objects a meaning's first object must be among (None: no mask): `serving_objects`, the
