@@ -38,6 +38,8 @@ from symbolic_fiser.generation.speech import kind_prior, kind_rsa  # noqa: E402
 from symbolic_fiser.generation.useful import relevant_objects  # noqa: E402
 
 DOMAIN = Path(__file__).resolve().parent.parent / "domains" / "handmethat"
+#: the v2 dev set's episodes per level (31 / 438 / 170 / 29): the target's level weighting
+V2_WEIGHTS = {1: 31, 2: 438, 3: 170, 4: 29}
 
 
 class Capture:
@@ -283,6 +285,12 @@ def cmd_table(args):
             n = len(cell["ceiling"])
             vals = [f"{100 * np.mean(cell[lab]):.1f}" if cell.get(lab) else "-" for lab in labels]
             print(f"| {key} | {lv} | {n} | " + " | ".join(vals) + " |")
+        have = [lv for lv in (1, 2, 3, 4) if cells.get((key, lv))]
+        if have:  # the levels weighted as in the v2 dev set (the target's "weighted" figure)
+            z = sum(V2_WEIGHTS[lv] for lv in have)
+            vals = [f"{100 * sum(V2_WEIGHTS[lv] * np.mean(cells[(key, lv)][lab]) for lv in have) / z:.1f}"
+                    if all(cells[(key, lv)].get(lab) for lv in have) else "-" for lab in labels]
+            print(f"| {key} | weighted | - | " + " | ".join(vals) + " |")
     if args.misses:
         for name, files in misses.items():
             print(f"\n{name} misses where the ceiling succeeds ({len(files)}):")
