@@ -9,7 +9,8 @@ records what the generator itself knew when it spoke: per meaning m it could hav
 useful pairs and rewards, `useful.usefulness` / `operators.pair_usefulness` with the generator's own cost,
 remaining steps and, on the new goals, its own operator order), S_10(u | m) for the utterance it said, whether
 it would have kept the episode with m (the meaning's first object has a robot operator and serves a sub-goal:
-`_choose_subgoal` >= 0, re-run with a fixed seed) and A(m) as (object, argument) pairs.
+`_choose_subgoal` >= 0, re-run with a fixed seed), A(m) as (object, argument) pairs, and whether m is the meaning
+it had in mind (bring_me on a v2 goal: that meaning; other paths: every meaning with its A(m)).
 
 `table` turns that into the Bayes-optimal listener told the true goal: P(m | g, u) ∝ P(m | g) S(u | m) [kept],
 and the pair most likely to succeed within the demo length (the agents' own `choose_task` rule: in A(m) and no

@@ -77,3 +77,37 @@ def test_goal_oracle_drops_orders_with_no_useful_pair_and_falls_back_to_the_cost
     monkeypatch.setattr(fiser, "table_mixture", lambda *a, **k: [(1.0, {})])
     assert agent.tables(post, goal, "bring_me") == [(1.0, {("book#2", None): -3.0})]  # the cost model's table
     assert agent.tables(post, goal, "move_to") == []  # no context: the listener falls back to the words
+
+
+def test_listener_ceiling_captures_the_generators_own_episodes(tmp_path):
+    import json
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    import listener_ceiling as lc
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.generation.goals import goal_ids
+    from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
+    from symbolic_fiser.generation.pipeline import Generator, file_name, generate_episode
+    from symbolic_fiser.generation.run import dumps
+    cap = tmp_path / "cap.jsonl"
+    lc.main(["generate", "--n", "2", "--seed", "5", "--out", str(tmp_path / "gen"), "--capture", str(cap)])
+    tasks = load_tasks(lc.DOMAIN)
+    gen = Generator.load(lc.DOMAIN, parse_goals("all", goal_ids(load_domain(lc.DOMAIN).goal_space("full")), tasks),
+                         kinds=parse_kinds("all", tasks))
+    rows = [json.loads(line) for line in cap.open()]
+    assert len(rows) == 2
+    for r in rows:
+        ep = generate_episode(gen, 5, r["index"])  # the files are the generator's own, byte for byte
+        assert r["file"] == file_name(ep) and (tmp_path / "gen" / r["file"]).read_text() == dumps(ep)
+        true = [m for m in r["meanings"] if m[3]]  # the meaning it had in mind (or those with its A(m))
+        assert true and sum(m[0] for m in true) > 0  # with P(m | g) S(u | m) > 0
+        for m in true:
+            assert sorted(map(tuple, m[2])) == sorted(map(tuple, ep["_objects_in_meaning"]))
+    # the Bayes-optimal pick from hand-made meanings: the heavier meaning's only object
+    world = load_episode(tmp_path / "gen" / rows[0]["file"]).observation.world
+    a, b = sorted(world.movables)[:2]
+    pick = lc.ceiling_decision(world, "bring_me", [[0.7, True, [[a, None]], True], [0.3, True, [[b, None]], False]])
+    assert pick[0] == (a, None)
+    pick = lc.ceiling_decision(world, "bring_me", [[0.7, False, [[a, None]], True], [0.3, True, [[b, None]], False]])
+    assert pick[0] == (b, None)  # a meaning the generator would not have kept is out
