@@ -31,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions.human import STATE_EFFECTS, replay
-from ..planning.cost import CostModel, has_states, type_index
+from ..planning.cost import CostModel, has_states, implied_slots, type_index
 from .state_evidence import state_act, state_close, state_pick, state_put, state_walk
 
 
@@ -540,6 +540,32 @@ class GoalIndex:
                 for t in reads(s):
                     self.by_type.setdefault(t, set()).add(sid)
 
+    def implied(self) -> np.ndarray | None:
+        """(goals, slots) bool: the slots whose sub-goal another sub-goal of the same goal implies
+        (`planning.cost.implied_slots`), or None when no goal has one."""
+        if not hasattr(self, "_implied"):
+            self._implied = None
+            # candidates: two ∀ sub-goals of a goal with the same placement (types, relation, target)
+            keys: dict = {}
+            kid = np.array([keys.setdefault((s.quantifier, s.subject_type, s.subject, s.relation, s.target,
+                                             s.target_type), len(keys)) for s in self.subgoals] or [0])
+            K = np.where(self.valid, kid[self.Gc], -1)
+            k = K.shape[1]
+            cand = np.zeros(len(K), dtype=bool)
+            for a in range(k):
+                for b in range(a + 1, k):
+                    cand |= (K[:, a] == K[:, b]) & (K[:, a] >= 0)
+            rows = np.flatnonzero(cand)
+            if len(rows):
+                mask = np.zeros(self.G.shape, dtype=bool)
+                for r in rows.tolist():
+                    sids = [int(x) for x in self.G[r] if x >= 0]
+                    for j in implied_slots([self.subgoals[x] for x in sids]):
+                        mask[r, j] = True
+                if mask.any():
+                    self._implied = mask
+        return self._implied
+
     def gather(self, per_sub: np.ndarray, fill=0):
         return np.where(self.valid, per_sub[self.Gc], fill)
 
@@ -609,6 +635,50 @@ def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
     onehot = np.zeros((n, k))
     onehot[rows[act_ok], active[act_ok]] = 1.0
     return np.where(act_ok[:, None], onehot, w)
+
+
+def _remaining_plans(idx: GoalIndex, costs, model: CostModel, unsat: np.ndarray) -> np.ndarray:
+    """`CostModel.plan_cost` of every goal at once (the cut-off's remaining plan): the unfinished sub-goals'
+    plans, less a sub-goal another one implies, less a tool several sub-goals share counted again, less one
+    walk when the human stands where a remaining state is acted on."""
+    plan = np.array([c.plan if not c.satisfied else 0 for c in costs] or [0], dtype=np.int64)
+    per = np.where(unsat, plan[idx.Gc], 0)
+    implied = idx.implied()
+    if implied is not None:
+        per = np.where(implied, 0, per)
+    total = per.sum(axis=1)
+    if not idx.stateful:
+        return total
+    # the tools each unfinished sub-goal with states counts, as ids; a goal pays a shared one once
+    tool_ids: dict[str, int] = {}
+    tool_cost: list[int] = []
+    used: dict[int, list[int]] = {}
+    here = np.zeros(len(costs) or 1, dtype=bool)
+    at = model.human_at
+    for sid in idx.stateful:
+        c = costs[sid]
+        if c.satisfied or not c.states:
+            continue
+        for t, tc in model.state_tools_used(c.states):
+            if t is None:
+                continue
+            if t not in tool_ids:
+                tool_ids[t] = len(tool_cost)
+                tool_cost.append(tc)
+            used.setdefault(sid, []).append(tool_ids[t])
+        here[sid] = at is not None and at in model.state_here_places(c)
+    if used:
+        m = max(len(v) for v in used.values())
+        T = np.full((len(costs) or 1, m), -1, dtype=np.int64)
+        for sid, v in used.items():
+            T[sid, :len(v)] = v
+        G = np.where(unsat[:, :, None], T[idx.Gc], -1).reshape(len(total), -1)
+        G = np.sort(G, axis=1)
+        dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
+        costs_t = np.array(tool_cost, dtype=np.int64)
+        total = total - np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
+    total = total - (unsat & here[idx.Gc]).any(axis=1)
+    return np.maximum(0, total)
 
 
 def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
@@ -769,8 +839,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         share = (unsat_f & idx.gather(idx.exists, False)).sum(axis=1) / np.maximum(1, unsat_f.sum(axis=1))
         end += np.where(completed, np.log((1 - eta) * share + eta), 0.0)
     if cfg.cutoff:
-        plan = np.array([c.plan if not c.satisfied else 0 for c in states.costs(n)] or [0])
-        remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
+        remaining = np.minimum(_remaining_plans(idx, states.costs(n), traj.models[-1], unsat_f), 10**4)
         if cfg.walked_rest and k < n - 1:
             dest = traj.states[-1].human_at
             m0 = traj.models[k + 1]

@@ -206,8 +206,39 @@ class CostModel(StateCosts):
         return _relaxed(self, parts, holding)
 
     def plan_cost(self, goal) -> int:
-        """Sequential estimate of the human's whole remaining plan."""
-        return sum(p.plan for p in self.parts(goal) if not p.satisfied)
+        """Sequential estimate of the human's whole remaining plan: the sub-goals' plans, a tool that several
+        sub-goals use fetched (and soaked) once (`shared_tool_saving`)."""
+        subs = [s for s, p in zip(goal.subgoals, self.parts(goal)) if not p.satisfied]
+        parts = [p for p in self.parts(goal) if not p.satisfied]
+        implied = implied_slots(subs)
+        total = sum(p.plan for k, p in enumerate(parts) if k not in implied)
+        return max(0, total - self.shared_tool_saving(parts) - self.state_here(parts))
+
+    def state_here(self, parts) -> int:
+        """1 when the human stands at a place a sub-goal's remaining states are acted on (a needed object, a
+        usable tool, the appliance): the state part counts a walk to every place, and the human's plan starts
+        where it stands."""
+        at = self.human_at
+        if at is None:
+            return 0
+        return int(any(p.states and at in self.state_here_places(p) for p in parts))
+
+    def shared_tool_saving(self, parts) -> int:
+        """What the sub-goals' separate plans count more than once for a tool they share: the human plans the
+        sub-goals one after another and keeps the tool (soaked) in the hand, so it is fetched once per goal."""
+        seen: dict[str, int] = {}
+        saving = 0
+        for p in parts:
+            if not p.states:
+                continue
+            for t, c in self.state_tools_used(p.states):
+                if t is None:
+                    continue
+                if t in seen:
+                    saving += c
+                else:
+                    seen[t] = c
+        return saving
 
     def handover(self, goal) -> dict[str, int]:
         """name → reward (1 − relaxed cost after handing it to the human) for every useful object of `goal`:
@@ -338,6 +369,26 @@ def type_index(world: World) -> dict[str, list[str]]:
     out: dict[str, list[str]] = {}
     for o in world:
         out.setdefault(o.type, []).append(o.name)
+    return out
+
+
+def implied_slots(subgoals) -> set[int]:
+    """Indices of sub-goals another of `subgoals` implies (the same ∀ placement of the same subjects, with a
+    superset of its states; template 16: "forall x (ontop(x, floor) and not dusty(x)) and forall x ontop(x,
+    floor)"): the human's plan for the stronger one leaves the weaker one done, so it costs nothing more."""
+    out: set[int] = set()
+    for b, sb in enumerate(subgoals):
+        for a, sa in enumerate(subgoals):
+            if a == b or a in out or sa.quantifier != "forall" or sb.quantifier != "forall":
+                continue
+            if (sa.subject_type, sa.subject, sa.relation, sa.target, sa.target_type) != \
+                    (sb.subject_type, sb.subject, sb.relation, sb.target, sb.target_type):
+                continue
+            if set(sb.subject_states or ()) <= set(sa.subject_states or ()) and \
+                    set(sb.target_states or ()) <= set(sa.target_states or ()) and \
+                    (sa.subject_states, sa.target_states) != (sb.subject_states, sb.target_states):
+                out.add(b)
+                break
     return out
 
 

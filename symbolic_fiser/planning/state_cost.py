@@ -178,7 +178,10 @@ class StateCosts:
         walk, put: not when the placement part already brings it there, `carried`: object → its target) or onto
         a location to slice it; one switch-on per use of an appliance that the act switches off again (heat, soak),
         one in all for one that stays on (the refrigerator), less one if it is on now; per tool: fetch it, soak it
-        if it must be, put it down at the end."""
+        if it must be (`tool_cost`). An object the placement part carries (`carried`) adds no walk to where it
+        lies (the placement part walks there), and none to its appliance when that is its target. The human's
+        plan keeps the tool in the hand when the sub-goal is done (the generator's planner puts a tool down only
+        when the hand is needed again, i.e. in another sub-goal's plan), so no put-down is counted."""
         if not needs:
             return 0
         means = load_state_means()
@@ -192,6 +195,7 @@ class StateCosts:
         for n in needs:
             loc, closed = self.where(n.obj)
             total += 1 + len(closed)  # the act; opens on the way
+            moved = n.obj in carried  # the placement part walks to the object and to its target
             app = means.appliances.get(n.verb)
             if app is not None:
                 a = self.appliance(n.verb)
@@ -199,15 +203,16 @@ class StateCosts:
                     dest = carried.get(n.obj)
                     if dest is None or w[dest].type not in app.types:
                         total += 2 + int(a is not None and w[a].openable and not w[a].is_open)  # pick, put
-                        if loc is not None:
+                        if loc is not None and not moved:
                             places.add(loc)
+                        moved = False  # the appliance is a walk of its own
                     loc = a
                 if a is not None and app.switch_on:
                     uses[a] = uses.get(a, 0) + 1
                     verb_of[a] = n.verb
             if n.verb in means.on_location and not _on_location(w, n.obj):
                 total += 2  # pick it up and put it on a location first
-            if loc is not None:
+            if loc is not None and not moved:
                 places.add(loc)
             tt = means.tool_types(n.verb, w[n.obj])
             if tt:
@@ -216,15 +221,53 @@ class StateCosts:
         for a, k in uses.items():  # one switch-on per use where the act switches it off (heat, soak), else once
             on = int(bool(w[a].states.get("toggled", False)))
             total += (k if means.appliances[verb_of[a]].switches_off else 1) - on
-        for tt in sorted(tools):
+        return total + sum(c for _, c in self.state_tools_used(needs))
+
+    def state_here_places(self, part) -> set:
+        """The places where `part`'s remaining states are acted on or prepared: where its needed objects lie,
+        where the tools `state_plan` counts lie, the appliances of its verbs."""
+        means = load_state_means()
+        out = set()
+        for n in part.states:
+            loc = self.where(n.obj)[0]
+            if loc is not None:
+                out.add(loc)
+            if n.verb in means.appliances:
+                a = self.appliance(n.verb)
+                if a is not None:
+                    out.add(a)
+        for t, _ in self.state_tools_used(part.states):
+            if t is not None:
+                loc = self.fetch(t).location
+                if loc is not None:
+                    out.add(loc)
+        return out
+
+    def state_tools_used(self, needs) -> tuple[tuple[str | None, int], ...]:
+        """The tools `state_plan` counts for `needs`, each with its cost (`tool_cost`); None: no tool of a
+        needed kind in the scene (cost 1000)."""
+        means = load_state_means()
+        w = self.world
+        kinds = sorted({tt for n in needs if (tt := means.tool_types(n.verb, w[n.obj]))})
+        out = []
+        for tt in kinds:
             t = self.tool_for(tt, w.human_holding)
-            if t is None:
-                total += 10**3  # no tool of the kind in the scene
-                continue
-            if t != w.human_holding:
-                total += 2 + len(self.fetch(t).closed)  # walk, opens, pick
-            total += 1 + 5 * _needs_soak(w[t])  # put it down at the end; walk to the sink, switch, put, soak, pick
-        return total
+            out.append((t, 10**3 if t is None else self.tool_cost(t)))
+        return tuple(out)
+
+    def tool_cost(self, t: str) -> int:
+        """Actions to get tool `t` ready in the hand: walk, opens, pick (none if held); if it must be soaked:
+        walk to the sink, switch it on (unless on), put, soak, pick, where a tool already inside the sink takes
+        the walk, the switch if the sink is off, the soak and the pick."""
+        w = self.world
+        if not _needs_soak(w[t]):
+            return 0 if t == w.human_holding else 2 + len(self.fetch(t).closed)
+        sink = self.appliance("soak")
+        off = int(sink is None or not w[sink].states.get("toggled", False))
+        if sink is not None and self.in_appliance(t, "soak"):
+            return 1 + off + 2  # walk, switch, soak, pick
+        fetch = 0 if t == w.human_holding else 2 + len(self.fetch(t).closed)
+        return fetch + 1 + off + 3  # walk to the sink, switch, put, soak, pick
 
     def must_move(self, need: StateNeed) -> bool:
         """Must the object be carried somewhere before its verb (into the sink, the fridge, an appliance, onto

@@ -1,0 +1,100 @@
+"""The cut-off's remaining plan for goals with states (`CostModel.plan_cost`), as the generator's human plans
+them (generation/general.py: the sub-goals one after another, each by weighted A* over the human's STRIPS
+domain): a tool kept in the hand is not put down, a tool two sub-goals use is fetched and soaked once, a tool
+already in a switched-on sink costs the soak and the pick, the walk to where the human stands is not made, an
+object the placement part carries adds no walk of its own, and a sub-goal another implies costs nothing more
+(template 16). The fast likelihood computes the same."""
+from __future__ import annotations
+
+import numpy as np
+
+from symbolic_fiser.inference.likelihood import ModelConfig, Trajectory, loglik_matrix, loglik_matrix_fast
+from symbolic_fiser.logic.subgoal import Subgoal
+from symbolic_fiser.planning.cost import CostModel, implied_slots
+from symbolic_fiser.world import Obj
+
+from inference_helpers import act, goal, loc, move, observe, pick, put_in, scene
+
+
+def _clean(t, relation=None, target=None):
+    return Subgoal("forall", t, relation, target, target, subject_states=(("dusty", False),))
+
+
+def _towel(name, where, relation="ontop"):
+    return Obj(name, "TOOL", "misc", "dishtowel", ("soakable",), relation=relation,
+               container=where, states={"soaked": False})
+
+
+def _kitchen(towel_in_sink=False, sink_on=False):
+    sink = Obj("sink", "LOCATION", "inside", "sink", ("has-inside", "toggleable"), states={"toggled": sink_on})
+    towel = _towel("dishtowel#0", "sink", "inside") if towel_in_sink else _towel("dishtowel#0", "countertop")
+    bowl = Obj("bowl#0", "THING", "ontop", "bowl", ("dustyable", "dishtowel-cleanable"), relation="ontop",
+               container="table", states={"dusty": True})
+    mug = Obj("mug#0", "THING", "ontop", "mug", ("dustyable", "dishtowel-cleanable"), relation="ontop",
+              container="shelf", states={"dusty": True})
+    return scene(loc("table"), loc("countertop"), loc("shelf"), sink, towel, bowl, mug)
+
+
+GOAL = goal(67, _clean("bowl"), _clean("mug"))
+
+
+def test_a_tool_two_sub_goals_use_is_fetched_and_soaked_once():
+    m = CostModel(_kitchen().with_human(at="table"))
+    parts = m.parts(GOAL)
+    assert all(p.states for p in parts)
+    tool = m.tool_cost("dishtowel#0")
+    # walk, pick; walk to the sink, switch it on, put, soak, pick
+    assert tool == 2 + 5
+    # each sub-goal alone: its clean, its walk and the tool (no put-down at the end)
+    assert [p.plan for p in parts] == [1 + 1 + tool, 1 + 1 + tool]
+    # the goal: the tool once; the human stands at the table, where the bowl is cleaned: one walk less
+    assert m.plan_cost(GOAL) == parts[0].plan + parts[1].plan - tool - 1
+
+
+def test_a_tool_in_a_switched_on_sink_costs_the_walk_the_soak_and_the_pick():
+    on = CostModel(_kitchen(towel_in_sink=True, sink_on=True).with_human(at="table"))
+    off = CostModel(_kitchen(towel_in_sink=True, sink_on=False).with_human(at="table"))
+    assert on.tool_cost("dishtowel#0") == 3
+    assert off.tool_cost("dishtowel#0") == 4
+    # standing at the sink: the walk there is not made (what the generator's plan does next: soak, pick, walk,
+    # clean, walk, clean)
+    at_sink = CostModel(_kitchen(towel_in_sink=True, sink_on=True).with_human(at="sink"))
+    assert at_sink.plan_cost(GOAL) == 6
+
+
+def test_implied_sub_goals_cost_nothing_more():
+    strong = Subgoal("forall", "shoe", "ontop", "floor", "floor", subject_states=(("dusty", False),))
+    weak = Subgoal("forall", "shoe", "ontop", "floor", "floor")
+    other = Subgoal("forall", "sock", "ontop", "floor", "floor")
+    assert implied_slots([strong, weak]) == {1}
+    assert implied_slots([weak, strong]) == {0}
+    assert implied_slots([strong, other]) == set()
+    assert implied_slots([weak, weak]) == set()  # equal sub-goals do not remove each other
+    shoe = Obj("shoe#0", "THING", "ontop", "shoe", ("dustyable",), relation="ontop", container="shelf",
+               states={"dusty": False})
+    w = scene(loc("floor"), loc("shelf"), shoe).with_human(at="floor")
+    both, one = goal(16, strong, weak), goal(16, strong)
+    m = CostModel(w)
+    assert m.plan_cost(both) == m.plan_cost(one) == 4  # walk, pick, walk, put
+
+
+def test_fast_remaining_plan_equals_the_reference():
+    w = _kitchen(towel_in_sink=False, sink_on=False)
+    strong = Subgoal("forall", "bowl", "ontop", "shelf", "shelf", subject_states=(("dusty", False),))
+    weak = Subgoal("forall", "bowl", "ontop", "shelf", "shelf")
+    goals = [GOAL, goal(1, _clean("bowl")), goal(2, _clean("mug")), goal(16, strong, weak), goal(3, weak)]
+    runs = [
+        [pick("dishtowel#0", "countertop"), move("countertop", "sink"), act("human-toggle-on-location", "sink"),
+         put_in("dishtowel#0", "sink")],
+        [move("countertop", "sink"), act("human-toggle-on-location", "sink")],
+        [pick("dishtowel#0", "countertop"), move("countertop", "sink"), act("human-toggle-on-location", "sink"),
+         put_in("dishtowel#0", "sink"), act("human-soak-obj", "dishtowel#0", "sink"),
+         pick("dishtowel#0", "sink"), move("sink", "table"),
+         act("human-clean-obj-at-location", "bowl#0", "dishtowel#0", "table")],
+    ]
+    for actions in runs:
+        obs = observe(w.with_human(at=actions[0].location), actions)
+        traj = Trajectory(obs)
+        cfg = ModelConfig()
+        np.testing.assert_allclose(loglik_matrix_fast(goals, traj, cfg), loglik_matrix(goals, traj, cfg),
+                                   rtol=0, atol=1e-9)
