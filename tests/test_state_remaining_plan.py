@@ -98,3 +98,30 @@ def test_fast_remaining_plan_equals_the_reference():
         cfg = ModelConfig()
         np.testing.assert_allclose(loglik_matrix_fast(goals, traj, cfg), loglik_matrix(goals, traj, cfg),
                                    rtol=0, atol=1e-9)
+
+
+def test_a_tools_put_keeps_the_sub_goal_a_clean_made_the_one_in_progress():
+    """The human soaks the towel (both sub-goals could use it: the tie goes to the first), cleans the mug (the
+    second sub-goal is now in progress), sets the towel down and carries the mug away: the pick is that
+    sub-goal's, not the noise floor's."""
+    sink = Obj("sink", "LOCATION", "inside", "sink", ("has-inside", "toggleable"), states={"toggled": False})
+    towel = _towel("dishtowel#0", "countertop")
+    bowl = Obj("bowl#0", "THING", "ontop", "bowl", ("dustyable", "dishtowel-cleanable"), relation="ontop",
+               container="table", states={"dusty": True})
+    mug = Obj("mug#0", "THING", "ontop", "mug", ("dustyable", "dishtowel-cleanable"), relation="ontop",
+              container="shelf", states={"dusty": True})
+    w = scene(loc("table"), loc("countertop"), loc("shelf"), loc("cabinet"), sink, towel, bowl, mug)
+    g = goal(68, Subgoal("forall", "bowl", "ontop", "cabinet", "cabinet", subject_states=(("dusty", False),)),
+             Subgoal("forall", "mug", "ontop", "cabinet", "cabinet", subject_states=(("dusty", False),)))
+    actions = [pick("dishtowel#0", "countertop"), move("countertop", "sink"), act("human-toggle-on-location", "sink"),
+               put_in("dishtowel#0", "sink"), act("human-soak-obj", "dishtowel#0", "sink"),
+               pick("dishtowel#0", "sink"), move("sink", "shelf"),
+               act("human-clean-obj-at-location", "mug#0", "dishtowel#0", "shelf"),
+               act("human-put-ontop-location", "dishtowel#0", "shelf"), pick("mug#0", "shelf")]
+    obs = observe(w.with_human(at="countertop"), actions)
+    traj = Trajectory(obs)
+    cfg = ModelConfig(cutoff=False)  # the last action's own term, without the cut-off's
+    ref = loglik_matrix([g], traj, cfg)
+    np.testing.assert_allclose(loglik_matrix_fast([g], traj, cfg), ref, rtol=0, atol=1e-9)
+    floor = np.log(cfg.noise / traj.n_movable)
+    assert ref[-1, 0] > np.log(0.4) > floor + 3, ref[:, 0]

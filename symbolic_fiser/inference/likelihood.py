@@ -354,8 +354,13 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 if (1 - eta) * best > eta * traj.noise_chunk():
                     parts_a = m_after.parts(goal)
                     if kind == "state":  # a tool or an object carried for its state: that sub-goal goes on
-                        # (the one in progress, if it explains the chunk too: a tool's put says nothing new)
+                        # (the one in progress, if it explains the chunk too: a tool's put says nothing new; nor
+                        # when a state action during the chunk made another unfinished sub-goal the one in progress)
+                        part0, model0 = carry_from[jbest]
+                        tool = a.target in model0.state_tools(part0.states)
                         if active is not None and joint.get((active, "state"), 0.0) > 0:
+                            pass
+                        elif tool and active is not None and not parts_a[active].satisfied:
                             pass
                         elif not parts_a[jbest].satisfied:
                             active = jbest
@@ -754,9 +759,11 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 chunk = (jf + jc).sum(axis=1)
             else:
                 ps = np.zeros(len(subs))
+                tool_s = np.zeros(len(subs), dtype=bool)
                 for sid in np.flatnonzero(fs).tolist():
                     c0, model0 = carry_from[sid]
                     ps[sid] = state_put(c0, model0, a, w_b, cfg.put_slip)
+                    tool_s[sid] = a.target in model0.state_tools(c0.states)
                 js = w_pick * f_state * idx.gather(ps)
                 chunk = (jf + jc + js).sum(axis=1)
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
@@ -776,7 +783,10 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 state = (bs > bf) & (bs > bc)
                 done_f = sat_after[rows, jbf]
                 done_s = sat_after[rows, jbs]
-                stay = (active >= 0) & (js[rows, np.maximum(active, 0)] > 0)
+                act0 = np.maximum(active, 0)
+                # a tool's put keeps an unfinished sub-goal in progress (a state action in the chunk may have set it)
+                tool_put = idx.gather(tool_s, False)[rows, jbs]
+                stay = (active >= 0) & ((js[rows, act0] > 0) | (tool_put & ~sat_after[rows, act0]))
                 new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, active, jbs),
                                                            np.where(done_f, -1, jbf)))
                 carry = carry | state
