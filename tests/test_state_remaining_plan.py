@@ -125,3 +125,47 @@ def test_a_tools_put_keeps_the_sub_goal_a_clean_made_the_one_in_progress():
     np.testing.assert_allclose(loglik_matrix_fast([g], traj, cfg), ref, rtol=0, atol=1e-9)
     floor = np.log(cfg.noise / traj.n_movable)
     assert ref[-1, 0] > np.log(0.4) > floor + 3, ref[:, 0]
+
+
+def _fruit(name, where, relation="ontop"):
+    return Obj(name, "FOOD", "fruit", name.split("#")[0], ("sliceable",), relation=relation, container=where,
+               states={"sliced": False})
+
+
+def test_an_exists_sub_goals_states_are_those_of_every_subject_it_may_take():
+    """∃x lemon (sliced, inside plate#0): the cost counts the cheapest lemon (the one beside the plate), but the
+    human's planner may slice the other first; slicing it, and carrying it onto a location to slice it, are
+    progress, and with two such sub-goals (plate#0, plate#1) the tie leaves neither in progress, so the put into
+    plate#1 is not a slip."""
+    from symbolic_fiser.inference.state_evidence import open_needs, state_act, state_put
+
+    plate0 = Obj("plate#0", "THING", "ontop", "plate", ("has-inside",), relation="ontop", container="table")
+    plate1 = Obj("plate#1", "THING", "ontop", "plate", ("has-inside",), relation="ontop", container="table")
+    knife = Obj("knife#0", "TOOL", "misc", "knife", (), relation="ontop", container="countertop")
+    w = scene(loc("table"), loc("countertop"), loc("shelf", inside=True), plate0, plate1, knife,
+              _fruit("lemon#0", "table"), _fruit("lemon#1", "shelf", "inside"))
+
+    def ex(target):
+        return Subgoal("exists", "lemon", "inside", target, "plate", subject_states=(("sliced", True),))
+
+    m = CostModel(w.with_human(at="shelf"))
+    part = m.parts(goal(50, ex("plate#0")))[0]
+    assert part.needed == ("lemon#0",) and set(part.candidates) == {"lemon#0", "lemon#1"}
+    assert {n.obj for n in open_needs(part, m)} == {"lemon#0", "lemon#1"}
+    actions = [pick("lemon#1", "shelf"), move("shelf", "countertop"),
+               act("human-put-ontop-location", "lemon#1", "countertop"), pick("knife#0", "countertop"),
+               act("human-slice-obj", "lemon#1", "knife#0", "countertop"),
+               act("human-put-ontop-location", "knife#0", "countertop"), pick("lemon#1", "countertop"),
+               move("countertop", "table"), act("human-put-inside-receptacle-at-location", "lemon#1", "plate#1", "table")]
+    obs = observe(w.with_human(at="shelf"), actions)
+    traj = Trajectory(obs)
+    m4 = traj.models[4]
+    assert state_act(m4.parts(goal(50, ex("plate#0")))[0], m4, actions[4]) > 0.5
+    m0 = traj.models[0]
+    assert state_put(m0.parts(goal(50, ex("plate#0")))[0], m0, actions[2], traj.states[2], 0.01) > 0.9
+    g = goal(50, ex("plate#0"), ex("plate#1"))
+    cfg = ModelConfig(cutoff=False)
+    ref = loglik_matrix([g], traj, cfg)
+    np.testing.assert_allclose(loglik_matrix_fast([g], traj, cfg), ref, rtol=0, atol=1e-9)
+    assert ref[4, 0] > np.log(0.5) and ref[2, 0] > np.log(0.5)  # the slice and the put before it
+    assert ref[-1, 0] > np.log(0.4), ref[:, 0]  # the put into plate#1 (the sub-goal the tie left open)

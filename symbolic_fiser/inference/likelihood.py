@@ -32,6 +32,7 @@ import numpy as np
 
 from ..actions.human import STATE_EFFECTS, replay
 from ..planning.cost import CostModel, has_states, implied_slots, type_index
+from ..ranking import TOL
 from .state_evidence import state_act, state_close, state_pick, state_put, state_walk
 
 
@@ -356,14 +357,18 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     if kind == "state":  # a tool or an object carried for its state: that sub-goal goes on
                         # (the one in progress, if it explains the chunk too: a tool's put says nothing new; nor
                         # when a state action during the chunk made another unfinished sub-goal the one in progress)
+                        # (a tie among several sub-goals leaves none in progress: their order is no evidence)
                         part0, model0 = carry_from[jbest]
                         tool = a.target in model0.state_tools(part0.states)
+                        tied = sum(1 for (_, k), v in joint.items() if k == "state" and v >= best - TOL) > 1
                         if active is not None and joint.get((active, "state"), 0.0) > 0:
                             pass
                         elif tool and active is not None and not parts_a[active].satisfied:
                             pass
-                        elif not parts_a[jbest].satisfied:
-                            active = jbest
+                        elif parts_a[jbest].satisfied:
+                            pass
+                        else:
+                            active = None if tied else jbest
                     elif kind == "carry":
                         active = jbest
                     elif parts_a[jbest].satisfied:
@@ -382,10 +387,12 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             qs = [state_act(p, m, a) if not p.satisfied else 0.0 for p in m.parts(goal)]
             q = max(qs, default=0.0)
             out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
-            if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie)
-                if active is None or qs[active] < q:
-                    jbest = qs.index(q)
-                    active = None if traj.models[i + 1].parts(goal)[jbest].satisfied else jbest
+            if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie;
+                # a tie among others leaves none in progress: the order of the goal's sub-goals is no evidence)
+                if active is None or qs[active] < q - TOL:
+                    tied = [j for j, v in enumerate(qs) if v >= q - TOL]
+                    jbest = tied[0]
+                    active = None if len(tied) > 1 or traj.models[i + 1].parts(goal)[jbest].satisfied else jbest
                 elif traj.models[i + 1].parts(goal)[active].satisfied:
                     active = None
     if n == 0:
@@ -787,8 +794,9 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 # a tool's put keeps an unfinished sub-goal in progress (a state action in the chunk may have set it)
                 tool_put = idx.gather(tool_s, False)[rows, jbs]
                 stay = (active >= 0) & ((js[rows, act0] > 0) | (tool_put & ~sat_after[rows, act0]))
-                new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, active, jbs),
-                                                           np.where(done_f, -1, jbf)))
+                tie = ((js >= (bs - TOL)[:, None]) & (js > 0)).sum(axis=1) > 1
+                s_new = np.where(stay | done_s, active, np.where(tie, -1, jbs))
+                new_active = np.where(carry, jbc, np.where(state, s_new, np.where(done_f, -1, jbf)))
                 carry = carry | state
             active = np.where(explained, new_active, active)
             completed = explained & ~carry & done_f
@@ -815,9 +823,10 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             if idx.stateful:  # as the reference: the explaining sub-goal becomes the one in progress
                 cur = np.where(active >= 0, qg[rows, np.maximum(active, 0)], -1.0)
                 jb = qg.argmax(axis=1)
-                switch = (best > 0) & ((active < 0) | (cur < best))
+                tied = (qg >= (best - TOL)[:, None]).sum(axis=1) > 1
+                switch = (best > 0) & ((active < 0) | (cur < best - TOL))
                 sat1 = idx.gather(states.sat(i + 1), True)
-                new = np.where(switch, jb, active)
+                new = np.where(switch, np.where(tied, -1, jb), active)
                 done = (new >= 0) & sat1[rows, np.maximum(new, 0)]
                 active = np.where(best > 0, np.where(done, -1, new), active)
     sat_f = idx.gather(states.sat(n), True)

@@ -29,9 +29,23 @@ from ..planning.cost import CostModel, SubgoalCost
 from ..planning.state_needs import load_state_means
 
 
+def open_needs(cost: SubgoalCost, model: CostModel) -> tuple:
+    """The states a sub-goal still needs, where an unfinished ∃x sub-goal's are those of *every* subject it may
+    still take (`SubgoalCost.candidates`), not only the cheapest one the cost counts (`needed`): the human's
+    planner may slice or clean any of them first. Other sub-goals: their `states`."""
+    needs = cost.states
+    if not needs or cost.exists_type is None or len(cost.candidates) < 2:
+        return needs
+    pairs = tuple(dict.fromkeys((n.key, n.value) for n in needs if n.obj in cost.needed))
+    if not pairs:
+        return needs
+    extra = tuple(n for x in cost.candidates if x not in cost.needed for n in model.state_needs(x, pairs))
+    return needs + extra if extra else needs
+
+
 def state_act(cost: SubgoalCost, model: CostModel, a) -> float:
     """P(state action `a` | the human serves this sub-goal), in the world before `a` (`model`)."""
-    needs = cost.states
+    needs = open_needs(cost, model)
     if not needs:
         return 0.0
     w = model.world
@@ -64,7 +78,7 @@ def state_act(cost: SubgoalCost, model: CostModel, a) -> float:
 
 def state_pick(cost: SubgoalCost, model: CostModel, target: str, at: str | None, beta: float) -> float:
     """P(the human picks up `target` next to serve the sub-goal's remaining states), at the chunk start."""
-    needs = cost.states
+    needs = open_needs(cost, model)
     if not needs:
         return 0.0
     options = list(model.state_tools(needs))
@@ -83,7 +97,7 @@ def state_put(cost0: SubgoalCost, model0: CostModel, a, world, slip: float) -> f
         return 1.0
     means = load_state_means()
     c = world[a.container]
-    for n in cost0.states:
+    for n in open_needs(cost0, model0):
         if n.obj != a.target:
             continue
         app = means.appliances.get(n.verb)
