@@ -169,3 +169,17 @@ def test_an_exists_sub_goals_states_are_those_of_every_subject_it_may_take():
     np.testing.assert_allclose(loglik_matrix_fast([g], traj, cfg), ref, rtol=0, atol=1e-9)
     assert ref[4, 0] > np.log(0.5) and ref[2, 0] > np.log(0.5)  # the slice and the put before it
     assert ref[-1, 0] > np.log(0.4), ref[:, 0]  # the put into plate#1 (the sub-goal the tie left open)
+
+
+def test_a_forall_over_a_type_the_scene_lacks_holds():
+    """Template 40's "forall x: book. inside(x, box#b)" in a scene without books is true (the benchmark's
+    (forall (?x) (or (not (type-book ?x)) ...))): no cost, not the impossible 10**6 that made the true goal
+    the cut-off's least likely; an ∃ over a missing type stays impossible."""
+    w = _kitchen().with_human(at="table")
+    m = CostModel(w)
+    books = Subgoal("forall", "book", "inside", "sink", "sink")
+    wet_books = Subgoal("forall", "book", None, None, None, subject_states=(("soaked", True),))
+    some_book = Subgoal("exists", "book", "inside", "sink", "sink")
+    assert m.parts(goal(40, books))[0].satisfied and m.parts(goal(40, wet_books))[0].satisfied
+    assert m.plan_cost(goal(40, books, _clean("bowl"))) == m.plan_cost(goal(1, _clean("bowl")))
+    assert not m.parts(goal(40, some_book))[0].satisfied and m.plan_cost(goal(40, some_book)) >= 10**6

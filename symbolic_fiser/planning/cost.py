@@ -180,6 +180,8 @@ class CostModel(StateCosts):
             return self._state_subgoal(sub)
         subjects = self.of_type(sub.subject_type)
         targets = self.candidate_targets(sub)
+        if not subjects and sub.quantifier == "forall":  # ∀ over a type the scene lacks holds, as the benchmark's
+            return SubgoalCost(True, None, None, (), frozenset(), 0, 0)  # (forall (?x) (or (not (type-t ?x)) ..))
         if not targets or not subjects:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
         if sub.quantifier == "exists":

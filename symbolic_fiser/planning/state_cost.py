@@ -16,6 +16,8 @@ class StateCosts:
         None), plus the objects still to bring to their states (`SubgoalCost.states`, costed in `plan`)."""
         s_states, t_states, concrete = state_spec(sub)
         subjects = [concrete] if concrete is not None else self.of_type(sub.subject_type)
+        if not subjects and sub.quantifier == "forall" and concrete is None:  # vacuously true (see `_subgoal`)
+            return SubgoalCost(True, None, None, (), frozenset(), 0, 0)
         if not subjects:
             return SubgoalCost(False, None, None, (), frozenset(), 0, 10**6)
         per = {x: self.state_needs(x, s_states) for x in subjects}
