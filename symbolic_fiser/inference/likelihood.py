@@ -554,28 +554,33 @@ class GoalIndex:
 
     def implied(self) -> np.ndarray | None:
         """(goals, slots) bool: the slots whose sub-goal another sub-goal of the same goal implies
-        (`planning.cost.implied_slots`), or None when no goal has one."""
+        (`planning.cost.implied_slots`: the same ∀ placement with a strict superset of its states), or None when
+        no goal has one. Decided once per distinct pair of sub-goals."""
         if not hasattr(self, "_implied"):
             self._implied = None
-            # candidates: two ∀ sub-goals of a goal with the same placement (types, relation, target)
             keys: dict = {}
-            kid = np.array([keys.setdefault((s.quantifier, s.subject_type, s.subject, s.relation, s.target,
-                                             s.target_type), len(keys)) for s in self.subgoals] or [0])
+            kid = np.array([keys.setdefault((s.subject_type, s.subject, s.relation, s.target, s.target_type),
+                                            len(keys)) if s.quantifier == "forall" else -1
+                            for s in self.subgoals] or [-1])
             K = np.where(self.valid, kid[self.Gc], -1)
             k = K.shape[1]
-            cand = np.zeros(len(K), dtype=bool)
+            mask = np.zeros(self.G.shape, dtype=bool)
+            memo: dict = {}
             for a in range(k):
-                for b in range(a + 1, k):
-                    cand |= (K[:, a] == K[:, b]) & (K[:, a] >= 0)
-            rows = np.flatnonzero(cand)
-            if len(rows):
-                mask = np.zeros(self.G.shape, dtype=bool)
-                for r in rows.tolist():
-                    sids = [int(x) for x in self.G[r] if x >= 0]
-                    for j in implied_slots([self.subgoals[x] for x in sids]):
-                        mask[r, j] = True
-                if mask.any():
-                    self._implied = mask
+                for b in range(k):
+                    if a == b:
+                        continue
+                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (self.G[:, a] != self.G[:, b])
+                    if not cand.any():
+                        continue
+                    rows = np.flatnonzero(cand)
+                    pairs = np.stack([self.G[rows, a], self.G[rows, b]], axis=1)
+                    uniq, inv = np.unique(pairs, axis=0, return_inverse=True)
+                    hit = np.array([memo.setdefault((int(x), int(y)), implied_slots(
+                        [self.subgoals[int(x)], self.subgoals[int(y)]]) == {1}) for x, y in uniq.tolist()])
+                    mask[rows, b] |= hit[inv.reshape(-1)]
+            if mask.any():
+                self._implied = mask
         return self._implied
 
     def gather(self, per_sub: np.ndarray, fill=0):
