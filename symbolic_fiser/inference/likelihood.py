@@ -31,7 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..actions.human import STATE_EFFECTS, replay
-from ..planning.cost import CostModel, has_states, type_index
+from ..planning.cost import CostModel, has_states, implied_slots, type_index
+from ..ranking import TOL
 from .state_evidence import state_act, state_close, state_pick, state_put, state_walk
 
 
@@ -354,11 +355,20 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 if (1 - eta) * best > eta * traj.noise_chunk():
                     parts_a = m_after.parts(goal)
                     if kind == "state":  # a tool or an object carried for its state: that sub-goal goes on
-                        # (the one in progress, if it explains the chunk too: a tool's put says nothing new)
+                        # (the one in progress, if it explains the chunk too: a tool's put says nothing new; nor
+                        # when a state action during the chunk made another unfinished sub-goal the one in progress)
+                        # (a tie among several sub-goals leaves none in progress: their order is no evidence)
+                        part0, model0 = carry_from[jbest]
+                        tool = a.target in model0.state_tools(part0.states)
+                        tied = sum(1 for (_, k), v in joint.items() if k == "state" and v >= best - TOL) > 1
                         if active is not None and joint.get((active, "state"), 0.0) > 0:
                             pass
-                        elif not parts_a[jbest].satisfied:
-                            active = jbest
+                        elif tool and active is not None and not parts_a[active].satisfied:
+                            pass
+                        elif parts_a[jbest].satisfied:
+                            pass
+                        else:
+                            active = None if tied else jbest
                     elif kind == "carry":
                         active = jbest
                     elif parts_a[jbest].satisfied:
@@ -377,10 +387,12 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             qs = [state_act(p, m, a) if not p.satisfied else 0.0 for p in m.parts(goal)]
             q = max(qs, default=0.0)
             out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
-            if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie)
-                if active is None or qs[active] < q:
-                    jbest = qs.index(q)
-                    active = None if traj.models[i + 1].parts(goal)[jbest].satisfied else jbest
+            if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie;
+                # a tie among others leaves none in progress: the order of the goal's sub-goals is no evidence)
+                if active is None or qs[active] < q - TOL:
+                    tied = [j for j, v in enumerate(qs) if v >= q - TOL]
+                    jbest = tied[0]
+                    active = None if len(tied) > 1 or traj.models[i + 1].parts(goal)[jbest].satisfied else jbest
                 elif traj.models[i + 1].parts(goal)[active].satisfied:
                     active = None
     if n == 0:
@@ -562,6 +574,37 @@ class GoalIndex:
         ext[-1] = fill
         return ext[self.Gx[rows]]
 
+    def implied(self) -> np.ndarray | None:
+        """(goals, slots) bool: the slots whose sub-goal another sub-goal of the same goal implies
+        (`planning.cost.implied_slots`: the same ∀ placement with a strict superset of its states), or None when
+        no goal has one. Decided once per distinct pair of sub-goals."""
+        if not hasattr(self, "_implied"):
+            self._implied = None
+            keys: dict = {}
+            kid = np.array([keys.setdefault((s.subject_type, s.subject, s.relation, s.target, s.target_type),
+                                            len(keys)) if s.quantifier == "forall" else -1
+                            for s in self.subgoals] or [-1])
+            K = np.where(self.valid, kid[self.Gc], -1)
+            k = K.shape[1]
+            mask = np.zeros(self.G.shape, dtype=bool)
+            memo: dict = {}
+            for a in range(k):
+                for b in range(k):
+                    if a == b:
+                        continue
+                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (self.G[:, a] != self.G[:, b])
+                    if not cand.any():
+                        continue
+                    rows = np.flatnonzero(cand)
+                    pairs = np.stack([self.G[rows, a], self.G[rows, b]], axis=1)
+                    uniq, inv = np.unique(pairs, axis=0, return_inverse=True)
+                    hit = np.array([memo.setdefault((int(x), int(y)), implied_slots(
+                        [self.subgoals[int(x)], self.subgoals[int(y)]]) == {1}) for x, y in uniq.tolist()])
+                    mask[rows, b] |= hit[inv.reshape(-1)]
+            if mask.any():
+                self._implied = mask
+        return self._implied
+
     def gather(self, per_sub: np.ndarray, fill=0):
         """Per goal and column: the column's sub-goal's value in `per_sub`, `fill` on padding (one look-up into
         `per_sub` with `fill` appended: the same values and dtype as ``np.where(valid, per_sub[Gc], fill)``)."""
@@ -638,6 +681,50 @@ def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
     onehot = np.zeros((n, k))
     onehot[rows[act_ok], active[act_ok]] = 1.0
     return np.where(act_ok[:, None], onehot, w)
+
+
+def _remaining_plans(idx: GoalIndex, costs, model: CostModel, unsat: np.ndarray) -> np.ndarray:
+    """`CostModel.plan_cost` of every goal at once (the cut-off's remaining plan): the unfinished sub-goals'
+    plans, less a sub-goal another one implies, less a tool several sub-goals share counted again, less one
+    walk when the human stands where a remaining state is acted on."""
+    plan = np.array([c.plan if not c.satisfied else 0 for c in costs] or [0], dtype=np.int64)
+    per = np.where(unsat, plan[idx.Gc], 0)
+    implied = idx.implied()
+    if implied is not None:
+        per = np.where(implied, 0, per)
+    total = per.sum(axis=1)
+    if not idx.stateful:
+        return total
+    # the tools each unfinished sub-goal with states counts, as ids; a goal pays a shared one once
+    tool_ids: dict[str, int] = {}
+    tool_cost: list[int] = []
+    used: dict[int, list[int]] = {}
+    here = np.zeros(len(costs) or 1, dtype=bool)
+    at = model.human_at
+    for sid in idx.stateful:
+        c = costs[sid]
+        if c.satisfied or not c.states:
+            continue
+        for t, tc in model.state_tools_used(c.states):
+            if t is None:
+                continue
+            if t not in tool_ids:
+                tool_ids[t] = len(tool_cost)
+                tool_cost.append(tc)
+            used.setdefault(sid, []).append(tool_ids[t])
+        here[sid] = at is not None and at in model.state_here_places(c)
+    if used:
+        m = max(len(v) for v in used.values())
+        T = np.full((len(costs) or 1, m), -1, dtype=np.int64)
+        for sid, v in used.items():
+            T[sid, :len(v)] = v
+        G = np.where(unsat[:, :, None], T[idx.Gc], -1).reshape(len(total), -1)
+        G = np.sort(G, axis=1)
+        dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
+        costs_t = np.array(tool_cost, dtype=np.int64)
+        total = total - np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
+    total = total - (unsat & here[idx.Gc]).any(axis=1)
+    return np.maximum(0, total)
 
 
 def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
@@ -719,9 +806,11 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 chunk[picked] = (jf + jc).sum(axis=1)
             else:
                 ps = np.zeros(len(subs))
+                tool_s = np.zeros(len(subs), dtype=bool)
                 for sid in np.flatnonzero(fs).tolist():
                     c0, model0 = carry_from[sid]
                     ps[sid] = state_put(c0, model0, a, w_b, cfg.put_slip)
+                    tool_s[sid] = a.target in model0.state_tools(c0.states)
                 js = w_pick * f_state * idx.gather_rows(ps, picked)
                 chunk[picked] = (jf + jc + js).sum(axis=1)
             p_pick = (1 - eta) * pick_total + eta / traj.n_movable
@@ -744,9 +833,13 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 state = (bs > bf) & (bs > bc)
                 done_f = sat_after[lrows, jbf]
                 done_s = sat_after[lrows, jbs]
-                stay = (act >= 0) & (js[lrows, np.maximum(act, 0)] > 0)
-                new_active = np.where(carry, jbc, np.where(state, np.where(stay | done_s, act, jbs),
-                                                           np.where(done_f, -1, jbf)))
+                act0 = np.maximum(act, 0)
+                # a tool's put keeps an unfinished sub-goal in progress (a state action in the chunk may have set it)
+                tool_put = idx.gather_rows(tool_s, picked, False)[lrows, jbs]
+                stay = (act >= 0) & ((js[lrows, act0] > 0) | (tool_put & ~sat_after[lrows, act0]))
+                tie = ((js >= (bs - TOL)[:, None]) & (js > 0)).sum(axis=1) > 1
+                s_new = np.where(stay | done_s, act, np.where(tie, -1, jbs))
+                new_active = np.where(carry, jbc, np.where(state, s_new, np.where(done_f, -1, jbf)))
                 carry = carry | state
             active = active.copy()
             active[picked] = np.where(explained, new_active, act)
@@ -779,9 +872,10 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 lrows, act, bl = np.arange(live.size), active[live], best[live]
                 cur = np.where(act >= 0, qg[lrows, np.maximum(act, 0)], -1.0)
                 jb = qg.argmax(axis=1)
-                switch = (bl > 0) & ((act < 0) | (cur < bl))
+                tied = (qg >= (bl - TOL)[:, None]).sum(axis=1) > 1
+                switch = (bl > 0) & ((act < 0) | (cur < bl - TOL))
                 sat1 = idx.gather_rows(states.sat(i + 1), live, True)
-                new = np.where(switch, jb, act)
+                new = np.where(switch, np.where(tied, -1, jb), act)
                 done = (new >= 0) & sat1[lrows, np.maximum(new, 0)]
                 active = active.copy()
                 active[live] = np.where(bl > 0, np.where(done, -1, new), act)
@@ -816,8 +910,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
         share = (unsat_f & idx.gather(idx.exists, False)).sum(axis=1) / np.maximum(1, unsat_f.sum(axis=1))
         end += np.where(completed, np.log((1 - eta) * share + eta), 0.0)
     if cfg.cutoff:
-        plan = np.array([c.plan if not c.satisfied else 0 for c in states.costs(n)] or [0])
-        remaining = np.minimum(idx.gather(plan).sum(axis=1), 10**4)
+        remaining = np.minimum(_remaining_plans(idx, states.costs(n), traj.models[-1], unsat_f), 10**4)
         if cfg.walked_rest and k < n - 1:
             dest = traj.states[-1].human_at
             m0 = traj.models[k + 1]
