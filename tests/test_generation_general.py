@@ -55,6 +55,32 @@ def test_ff_counts_the_relaxed_plan():
     assert d.ff(s, unreachable) == INF
 
 
+def test_ff_final_branch_reads_the_goal_at_the_last_level_as_the_benchmark():
+    """The benchmark's h_FF reads the goal only at the level where all of it first holds: an "exists" clause
+    already met (book#1 is on the bed) may still send the relaxed plan after another book reached by then, the
+    first in the episode's order (its proposition set's order); "earliest" always takes the book already there.
+    Checked against the benchmark's own logged h_FF on real move_to episodes (docs/generator.md)."""
+    w = world(loc("floor"), loc("table"), loc("bed"), loc("shelf"), thing("book#0", "book", "table"),
+              thing("book#1", "book", "bed"), thing("book#2", "book", "shelf"),
+              thing("pen#0", "pen", "shelf", subclass="office"))
+    books = Subgoal("exists", "book", "ontop", "bed", "bed")
+    pen = Subgoal("the", "pen", "ontop", "bed", "bed", subject="pen#0")  # move, pick, move, put: level 3
+    names = [o.name for o in w]
+
+    def h(branch, first):
+        rank = {n: 0 if n == first else i + 1 for i, n in enumerate(names)}
+        d = HumanDomain(w, [books, pen], rank=rank, branch=branch)
+        return d.ff(d.state_of(w), d.clauses())
+
+    assert [h("earliest", b) for b in ("book#0", "book#1", "book#2")] == [4, 4, 4]
+    # book#0 (table): move there, pick, put; book#2 shares the shelf with the pen: pick, put
+    assert [h("final", b) for b in ("book#0", "book#1", "book#2")] == [7, 4, 6]
+    d = HumanDomain(w, [books], branch="final")
+    assert d.ff(d.state_of(w), d.clauses()) == 0  # met now: nothing to plan
+    with pytest.raises(ValueError):
+        HumanDomain(w, [books], branch="first")
+
+
 def test_the_human_soaks_the_rag_then_cleans_and_places():
     w = laundry_world()
     sg = Subgoal("forall", "shirt", "ontop", "bed", "bed", subject_states=(("dusty", False),))

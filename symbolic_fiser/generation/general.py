@@ -90,7 +90,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
                               "robot state operator is ever useful (the benchmark's generator loops here)")
     names = [o.name for o in w0]
     rank = {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}  # this episode's operator order
-    human = HumanDomain(w0, subgoals, rank=rank)
+    human = HumanDomain(w0, subgoals, rank=rank, branch="final")
     try:
         plan = _plan(human, w0, subgoals, rng, budget)
     except NoPlan:
@@ -107,7 +107,7 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
     # the scorer tracks what the robot's scored operators can change: for a hand-over, the object the human then
     # holds (and must set down); the other kinds act on objects the goal involves or on nothing it reads
     extra = relevance(cur, subgoals, gen.tasks).movable if kind.argument == "none" else ()
-    scorer = HumanDomain(cur, subgoals, extra=extra, rank=rank)
+    scorer = HumanDomain(cur, subgoals, extra=extra, rank=rank, branch="final")
     cost = scorer.ff_from(cur)
 
     use = pair_usefulness(kind, cur, subgoals, cut.left, gen.tasks, cost=cost)

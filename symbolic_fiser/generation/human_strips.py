@@ -85,13 +85,19 @@ def _cleaning_types(obj) -> list[str]:
 class HumanDomain:
     """The grounded human domain of one goal on one world (positions of untracked objects are taken from it)."""
 
-    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), rank=None):
+    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), rank=None,
+                 branch: str = "earliest"):
         """`extra`: more objects to track (e.g. every object the robot's operators may hand over or move).
         `rank` (name -> int, optional): the operator order, as the benchmark's grounding order (a set's order in
         its process): places and the alternatives of "some y" in this order, which decides FF's first achievers
-        and the alternative it takes among those reached first; default: the world's order."""
+        and the alternative it takes among those reached first; default: the world's order.
+        `branch`: which alternative of a clause `ff` extracts the relaxed plan of: "earliest", the one reached
+        first; "final", the benchmark's (`StripsHFFHeuristic`, see `ff`)."""
+        if branch not in ("earliest", "final"):
+            raise ValueError(f"branch: expected 'earliest' or 'final', got {branch!r}")
         self.world = world
         self.rank = rank
+        self.branch = branch
         self.subgoals = tuple(subgoals)
         self.robot = robot or load_robot_domain()
         w = world
@@ -440,7 +446,15 @@ class HumanDomain:
         self._pre_len = [len(p) for p in self._op_pre]
 
     def ff(self, state: frozenset, clauses) -> int:
-        """FF's relaxed plan length for the clauses from `state` (INF if the relaxation cannot reach them)."""
+        """FF's relaxed plan length for the clauses from `state` (INF if the relaxation cannot reach them).
+
+        The planning graph grows until every clause has a reached alternative (level L). With ``branch="earliest"``
+        each clause's plan is that of its alternative reached first. With ``branch="final"``, as the benchmark's
+        ``StripsHFFHeuristic``, the goal is read only at level L: a clause takes one of its alternatives true at L,
+        even when another was true earlier (an exists clause already met in `state` may still send the plan after
+        another object). Which one: for a clause of single changeable facts (the benchmark's simple disjunction,
+        ``next(iter(intersection))``, a string set's order in its process) the first by `_fact_rank`; otherwise
+        (a disjunction of conjunctions) the first in the clause's order."""
         if self.satisfied(state, clauses):
             return 0
         if not hasattr(self, "_fid"):
@@ -513,6 +527,8 @@ class HumanDomain:
             ready = []
             new = nxt
             k_level += 1
+        if self.branch == "final":
+            chosen = self._final_branches(clauses, alts, missing)
         goals: dict[int, set] = {}
         for a in chosen:
             for f in alts[a][1]:
@@ -534,6 +550,36 @@ class HumanDomain:
                     true_at.add((e, lv))
                     true_at.add((e, lv - 1))
         return len(plan)
+
+    def _fact_rank(self, fid_of: int) -> tuple:
+        """A fact's place in the order a set of the benchmark's proposition strings iterates in: the episode's
+        `rank` of the objects it names (default: the world's order), then the fact's text."""
+        f = self._facts[fid_of]
+        names = [x for x in f[1:] if isinstance(x, str) and x in self.world]
+        order = self.rank if self.rank is not None else self._world_rank
+        return tuple(order.get(n, len(order)) for n in names) + (repr(f),)
+
+    def _final_branches(self, clauses, alts, missing) -> list[int]:
+        """Per clause, the alternative (index into `alts`) the benchmark's FF extracts at the last level: among
+        the clause's alternatives reached by then, the first by `_fact_rank` when each is a single changeable
+        fact, else the first in the clause's order."""
+        if not hasattr(self, "_facts"):
+            self._facts = {i: f for f, i in self._fid.items()}
+            self._world_rank = {o.name: i for i, o in enumerate(self.world)}
+        per: list[list[int]] = [[] for _ in clauses]
+        for k, (ci, _) in enumerate(alts):
+            if missing[k] == 0:
+                per[ci].append(k)
+        out = []
+        for ks in per:
+            true = [k for k in ks if not alts[k][1]]  # met by facts no operator changes: the clause is true
+            if true:
+                out.append(true[0])
+            elif all(len(alts[k][1]) == 1 for k in ks):
+                out.append(min(ks, key=lambda k: self._fact_rank(alts[k][1][0])))
+            else:
+                out.append(ks[0])
+        return out
 
     def used_facts(self, clauses) -> frozenset:
         """The facts FF can read for these clauses: operators' preconditions and the clauses' facts. A state
