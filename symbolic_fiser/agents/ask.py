@@ -6,9 +6,12 @@ start, after each answer, after each wrong hand-over) the robot weighs acting no
 expected score (`asking.value.evaluate`): it asks the best question while that beats acting now, else hands
 over the first object of the best order (the plan's actions, one per step), or stops when nothing is worth a
 step. Each answer and each wrong hand-over narrows the belief. It reads only the texts it is given and the
-domain's data. In the partially observable game (the opening look shows only where the robot stands) it plays
-`fiser-explore`'s search over the scene belief instead (agents/fiser_explore.py). It does not ask there: by
-`benchmarks/asking_bound.py` no question strategy could add more than 1.7 points on any level (docs/game.md).
+domain's data. In the partially observable game (the opening look shows only where the robot stands) a bring-me
+request is searched for over the scene belief instead: in v2's goal space by `fiser-explore`
+(agents/fiser_explore.py), which does not ask (by `benchmarks/asking_bound.py` no question strategy could add
+more than 1.7 points on any v2 level, docs/game.md); in any other space by the task search every kind plays
+(`asking.explore.TaskExploreAgent`, below), which asks the type of a description that names none
+(`bring_me_search_class`).
 
 A move_to or change_state request (`game.request`) is played over (object, argument) pairs: fully observable by
 `asking.kinds.TaskAsker` (the task listener's posterior, the same weighing of acting and asking, the place
@@ -61,9 +64,10 @@ class AskingAgent:
     ask = True
     depth = DEPTH
 
-    #: the listener (fully observable) and the partially observable search of a bring-me request
+    #: the listener (fully observable) and the partially observable search of a bring-me request (None: by the
+    #: listener's goal space, `bring_me_search_class`)
     listener_class = FiserAgent
-    bring_me_search = FiserExploreAgent
+    bring_me_search: type | None = None
     goal_space: str | None = None  # the listener's and the search's goal space (None: the domain's default)
 
     def __init__(self, step_limit: int = STEP_LIMIT, domain=None, **plan_config):
@@ -86,7 +90,7 @@ class AskingAgent:
             peek = TextReader(domain)
             peek.read_opening(opening)
             kind = peek.request.kind if peek.request is not None else "bring_me"
-            if kind == "bring_me" and self.bring_me_search is FiserExploreAgent:
+            if kind == "bring_me" and self.bring_me_search_class() is FiserExploreAgent:
                 self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit,
                                                   goal_space=self.goal_space)
             else:
@@ -106,6 +110,16 @@ class AskingAgent:
         self.start(reader.observation())
         self.reader = reader
         self.fully = True
+
+    def bring_me_search_class(self) -> type:
+        """The partially observable search of a bring-me request: the class's own when it names one; else
+        `fiser-explore` in v2's goal space (its 25 pick-and-place goals, for which it was built and measured: the
+        v2 figures are its), and the task search (`TaskExploreAgent`, the one every other kind plays, with its
+        questions and its exhaustive search) in any other space."""
+        if self.bring_me_search is not None:
+            return self.bring_me_search
+        space = getattr(getattr(self.listener, "domain", None), "space", None)
+        return FiserExploreAgent if space == "v2" else TaskExploreAgent
 
     def start(self, observation) -> None:
         t0 = time.perf_counter()
@@ -287,7 +301,7 @@ class AskingAgent:
 
 @register("fiser-ask", description="the game's default agent, the asking robot: the fiser posterior over meanings; "
           "asks the question whose expected score beats acting now, hands over in the best order, retries; "
-          "partially observable, fiser-explore's search")
+          "partially observable, the task search (fiser-explore's in v2's goal space)")
 class FiserAskAgent(AskingAgent):
     name = "fiser-ask"
 
@@ -300,7 +314,8 @@ class FiserAskNeverAgent(AskingAgent):
 
 
 @register("fiser-ask-full", description="variant of fiser-ask: partially observable, a bring-me request is searched "
-          "for with the task search and its questions (fiser-ask uses fiser-explore's search there); slow")
+          "for with the task search and its questions in every goal space (fiser-ask uses fiser-explore's search "
+          "in v2's)")
 class FiserAskFullAgent(AskingAgent):
     name = "fiser-ask-full"
     bring_me_search = TaskExploreAgent

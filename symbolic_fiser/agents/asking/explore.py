@@ -1,5 +1,6 @@
-"""The partially observable game on a move_to or change_state task: `fiser-explore`'s search with the task's plan
-(and, in the `fiser-ask-full` variant, on bring-me too).
+"""The partially observable game on a task of any kind: `fiser-explore`'s search with the task's plan (fiser-ask's
+search for every kind outside v2's goal space, where bring-me keeps `fiser-explore`; `fiser-ask-full`'s in every
+space).
 
 The search is fiser-explore's (agents/fiser_explore.py: the scene belief, the listener over it, options weighed
 by P(meant here) / steps), with these changes:
@@ -14,8 +15,10 @@ by P(meant here) / steps), with these changes:
 * a description that names no type: the robot asks "which type do you mean" first and hears the description
   with the type it is told (a wrong thing costs a whole attempt here too); when the meaning has no type ("Not any
   specific type."), it asks "can you say it clearly" once and hears the description it is given;
-* when no option of the belief pays for its steps, it searches: it opens what is closed where it stands, goes
-  where it has not looked, then tries each known thing the description literally fits.
+* when no option of the belief pays for its steps, it searches: it tries each known thing the description
+  literally fits (the shortest plan first), then opens what is closed where it stands and goes where it has not
+  looked; an empty listening (the listener gives nothing left any mass) is heard again only when the
+  description changes or a new thing it fits is seen.
 
 Once a meant thing is found, the steps left to finish (the open / look options' cost) are the shortest plan
 among the known candidates' less its first move, at least fiser-explore's.
@@ -55,9 +58,33 @@ class TaskExploreAgent(FiserExploreAgent):
         self.guessed = False  # the destination is the prior's, not said or answered
         self.tried_with: dict[str | None, list[str]] = {}  # destination -> the things tried with it
         self.sentence = self.request.listener_sentence
+        self._empty_fits: frozenset[str] = frozenset()  # the known fits when the listening was last empty
 
     def heard_observation(self):
         return replace(self.reader.observation(), sentence=self.sentence)
+
+    def known_fits(self) -> frozenset[str]:
+        """The known things the description (as heard now) literally fits: none while the sentence does not read
+        on the known world (it names a type or place the robot has not seen; read leniently it would fit
+        anything)."""
+        from ...language.listener import read_sentence
+        from ...language.semantics import literal_objects
+        world = self.reader.observation().world
+        u, error, _ = read_sentence(self.sentence, world, lenient=False)
+        return frozenset() if error is not None else frozenset(literal_objects(u, world))
+
+    def listening(self):
+        """fiser-explore's listening, except that an empty one (no drawn world left anything to mean: the
+        listener gives no mass to what is left) is heard again only once the description changed or the robot
+        knows a thing it fits that it did not know then. Seeing other things, opening and handing over cannot
+        give a meaning mass where none had it, and an empty listening costs `max_draws` times a full one."""
+        last = self._listening
+        if last is not None and not last.worlds and self._key is not None and self.known_fits() <= self._empty_fits:
+            return last
+        result = super().listening()
+        if not result.worlds:
+            self._empty_fits = self.known_fits()
+        return result
 
     def description(self) -> dict:
         """The description as an {attr: value} dict (its first reading; {} for "it")."""
@@ -160,15 +187,27 @@ class TaskExploreAgent(FiserExploreAgent):
         return move
 
     def _search(self, why) -> "Move":
-        """When no option of the belief pays: look everywhere not yet seen (the nearest first: where it stands,
-        then the room's order), then try every known thing the description literally fits."""
+        """When no option of the belief pays: try the known things the description literally fits (the shortest
+        plan first; each is as likely meant as one not yet found, and needs no look), then look everywhere not
+        yet seen (the nearest first: where it stands, then the room's order)."""
         from ...game.play import Move
-        from ...language.listener import read_sentence
-        from ...language.semantics import literal_objects
         from ..game_baselines import _say
         world = self.world()
         left = self.step_limit - self.steps
         at, seen = self.here(), self.reader.seen
+        tries = []
+        for name in sorted(self.known_fits()):
+            if name in self.handed or name not in world or not self._reachable(world, name):
+                continue
+            steps = self._fetch_steps(world, name)
+            if 0 < len(steps) <= left:
+                tries.append((len(steps), name, steps))
+        if tries:  # a known thing it fits is as likely meant as one not yet found, and needs no look first
+            _, name, steps = min(tries)
+            self.handed.append(name)
+            self.queue = [(a, None) for a in steps[1:]]
+            return Move(steps[0], {"rule": "search: a known thing the description fits", "what": name,
+                                   "after": why})
         if at in world and world[at].is_location:
             o = world[at]
             if o.openable and not o.is_open:
@@ -180,15 +219,6 @@ class TaskExploreAgent(FiserExploreAgent):
         for loc in self.reader.locations:
             if loc != at and loc not in seen and left > 1:
                 return Move(f"move to {loc}", {"rule": "search: look where it has not", "after": why})
-        u, _, _ = read_sentence(self.sentence, world)
-        for name in literal_objects(u, world):
-            if name in self.handed or not self._reachable(world, name):
-                continue
-            steps = self._fetch_steps(world, name)
-            if 0 < len(steps) <= left:
-                self.handed.append(name)
-                self.queue = [(a, None) for a in steps[1:]]
-                return Move(steps[0], {"rule": "search: a thing the description fits", "what": name})
         return Move("stop", {"rule": "searched everywhere", "after": why})
 
     def destination_prior(self) -> dict[str, float]:
