@@ -301,7 +301,7 @@ class AskingAgent:
 
 @register("fiser-ask", description="the game's default agent, the asking robot: the fiser posterior over meanings; "
           "asks the question whose expected score beats acting now, hands over in the best order, retries; "
-          "partially observable, fiser-explore's search")
+          "partially observable, the task search (fiser-explore's in v2's goal space)")
 class FiserAskAgent(AskingAgent):
     name = "fiser-ask"
 
@@ -314,7 +314,8 @@ class FiserAskNeverAgent(AskingAgent):
 
 
 @register("fiser-ask-full", description="variant of fiser-ask: partially observable, a bring-me request is searched "
-          "for with the task search and its questions (fiser-ask uses fiser-explore's search there); slow")
+          "for with the task search and its questions in every goal space (fiser-ask uses fiser-explore's search "
+          "in v2's)")
 class FiserAskFullAgent(AskingAgent):
     name = "fiser-ask-full"
     bring_me_search = TaskExploreAgent
