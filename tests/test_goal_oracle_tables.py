@@ -69,7 +69,7 @@ def test_goal_oracle_drops_orders_with_no_useful_pair_and_falls_back_to_the_cost
     w = books_world()
     relaxed = SimpleNamespace(components=((1.0, {"book#2": -3.0}),))
     post = SimpleNamespace(model=CostModel(w), initial_world=w, trajectory=None,
-                           config=SimpleNamespace(order_evidence=False), reward_mixture=lambda goal: relaxed)
+                           config=SimpleNamespace(order_evidence=False), reward_mixture=lambda goal, *a, **k: relaxed)
     goal = GoalHypothesis((SOME_BOX,), template_id=37)
     agent = GoalOracleAgent(goal_space="full")
     monkeypatch.setattr(fiser, "table_mixture", lambda *a, **k: [(0.75, {}), (0.25, {("book#0", None): -2.0})])

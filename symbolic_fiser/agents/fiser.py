@@ -25,7 +25,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
-from ..inference.pair_rewards import ff_scored, table_mixture
+from ..inference.pair_rewards import TABLE_SAMPLES, ff_scored, table_mixture
 from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
 from ..language.task_listener import listen_task
@@ -157,6 +157,76 @@ def serving_objects(model: CostModel, goal) -> set[str]:
     return out
 
 
+def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, relaxed_samples: int = ORDER_SAMPLES,
+                evidence: bool = True) -> list:
+    """[(weight, {(object, argument): reward})]: one goal's useful pairs for a task kind as the generator scores
+    its template (`ff`: `inference.pair_rewards.ff_scored`), the one table source of `goal-oracle` (the true
+    goal) and `fiser` (each goal it keeps). With `ff` (a template outside v2): h_FF over the human's STRIPS
+    domain, mixed over `samples` operator orders (`table_mixture`); move_to on a v2 template: over `samples`
+    location orders, weighted by the human's actions when `evidence` and the config say so; bring_me on a v2
+    template: the relaxed cost's tables (`GoalPosterior.reward_mixture` over `relaxed_samples` orders). A v2
+    template poses no change_state: scored with h_FF as the rest. Orders under which no pair is useful are
+    dropped (the episode exists, so its goal had one); when none is left a hand-over falls back to the cost
+    model's tables and a task gets none (its listener falls back to the words)."""
+    def relaxed():
+        mix = post.reward_mixture(goal) if (relaxed_samples, evidence) == (ORDER_SAMPLES, True) else \
+            post.reward_mixture(goal, relaxed_samples, evidence=evidence)
+        return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in mix.components]
+    if kind == "bring_me" and not ff:
+        return relaxed()
+    if kind != "move_to" and not ff:
+        ff = True
+    order_ev = None
+    if not ff and evidence and post.config.order_evidence and post.trajectory is not None:
+        from ..inference.order_evidence import OrderEvidence
+        order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+    mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
+                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev)
+    mix = [(w, t) for w, t in mix if t]
+    total = sum(w for w, _ in mix)
+    if total > 0:
+        return [(w / total, t) for w, t in mix]
+    # none is useful under any order drawn (our h_FF is not the benchmark's FF: e.g. it can charge a hand-over
+    # the put-down the benchmark's does not)
+    return relaxed() if kind == "bring_me" else []
+
+
+def goal_serving(post, goal, ff: bool, mask: bool = True):
+    """The objects a meaning's first object must be among for `goal` (None: no mask): `serving_objects`, the
+    generator's rejection of meanings that serve no sub-goal, on a v2 template; none on the others (`ff`), where
+    the generator's test (its human planner's sub-goal plan shortens) keeps tools and state operators that
+    `serving_objects` (pick-and-place) would drop."""
+    if not mask or ff:
+        return None
+    return serving_objects(post.model, goal)
+
+
+def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask: bool = True) -> tuple:
+    """The context of the goals `keep` from each goal's generator tables (`goal_tables`): [(P(g | obs) ·
+    P(table | g), {(object, argument): reward})], the index (into `keep`) of each component's goal, and per
+    component the objects serving its goal (`goal_serving`; None: no mask). Goals lighter than
+    FEW_ORDERS_BELOW get 2 orders (and no order evidence), as in `context_components`; a goal with no useful
+    pair gets no component."""
+    total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    mixture, owner, serving = [], [], []
+    for k, i in enumerate(keep):
+        goal = posterior.goals[i]
+        wg = float(posterior.probs[i]) / total
+        heavy = wg >= FEW_ORDERS_BELOW
+        ff = ff_scored(domain, goal.template_id)
+        samples = TABLE_SAMPLES if heavy else 2
+        tables = goal_tables(posterior, goal, kind, ff, samples, ORDER_SAMPLES if heavy else 2, evidence=heavy)
+        serve = goal_serving(posterior, goal, ff, mask)
+        for wc, t in tables:
+            if t or kind == "bring_me":  # (an empty hand-over table stays, as in `context_components`)
+                mixture.append((wg * wc, t))
+                owner.append(k)
+                serving.append(serve)
+    if not mask or all(s is None for s in serving):
+        serving = None
+    return mixture, owner, serving
+
+
 def per_goal(weights, owner: Sequence[int], n: int) -> list[float]:
     """Sum component weights back to their goals."""
     out = [0.0] * n
@@ -263,6 +333,9 @@ class ListenerAgent:
     speakers = "per-goal"  # the speaker model the listener inverts: "per-goal" or "mixture"
     mask_serving = True  # drop meanings whose first object serves no sub-goal (the generator's rejection)
     lenient: bool | None = None  # read unparsable sentences with the fallback reader (None: LENIENT_DEFAULT)
+    #: where each kept goal's reward tables come from: "generator" (`goal_tables`, as goal-oracle's: h_FF over
+    #: operator orders outside v2) or "relaxed" (the tables before: `context_components`, `task_components`)
+    tables_from = "generator"
 
     plan_defaults: dict = {}  # plan-recognition options an ablation turns off (the caller's options win)
 
@@ -294,6 +367,10 @@ class ListenerAgent:
     def components(self, posterior, keep: Sequence[int]) -> tuple[list, list[int], list | None]:
         """The context mixture of the goals `keep`: [(weight, rewards)], the goal (index into `keep`) of each
         component, and per component the objects serving its goal (None: no mask)."""
+        if self.tables_from == "generator":
+            mixture, owner, serving = generator_components(posterior, keep, "bring_me", self.domain,
+                                                           self.mask_serving)
+            return [(w, {x: r for (x, _), r in t.items()}) for w, t in mixture], owner, serving
         mixture, owner = context_components(posterior, keep)
         serving = None
         if self.mask_serving:
@@ -333,6 +410,9 @@ class ListenerAgent:
         index of each component's goal) or None."""
         post = self.posterior(observation)
         keep, info = self.select_goals(post, truth)
+        if self.tables_from == "generator":
+            mixture, owner, serving = generator_components(post, keep, kind, self.domain, self.mask_serving)
+            return mixture, info, serving, (post, keep, [keep[k] for k in owner])
         mixture, serving, goals = task_components(post, keep, kind, self.mask_serving)
         return mixture, info, serving, (post, keep, goals)
 
@@ -383,6 +463,14 @@ class ListenerAgent:
 @register("fiser", description="plan recognition + pragmatic (RSA) listener + the object most likely to succeed")
 class FiserAgent(ListenerAgent):
     name = "fiser"
+
+
+@register("fiser-relaxed-tables", description="ablation: fiser with the reward tables before goal-oracle's: the "
+          "relaxed cost's hand-overs and the world-order h_FF pairs (`benchmark_pairs`) for every goal, with the "
+          "serving mask (goal-oracle's generator tables outside v2 not used)")
+class FiserRelaxedTablesAgent(ListenerAgent):
+    name = "fiser-relaxed-tables"
+    tables_from = "relaxed"
 
 
 @register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
@@ -467,41 +555,13 @@ class GoalOracleAgent(ListenerAgent):
         return goal, infer_goals(observation, goals=[goal], **self.plan_config)
 
     def tables(self, post, goal, kind: str) -> list:
-        """[(weight, {(object, argument): reward})]: the true goal's useful pairs as the generator scores its
-        template (`inference.pair_rewards.table_mixture`: over the operator orders for a template scored with
-        h_FF, over the location orders for move_to on a v2 template); bring_me on a v2 template keeps the
-        relaxed cost's tables (`GoalPosterior.reward_mixture`)."""
-        ff = ff_scored(self.domain, goal.template_id)
-
-        def relaxed():
-            return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in post.reward_mixture(goal).components]
-        if kind == "bring_me" and not ff:
-            return relaxed()
-        if kind != "move_to" and not ff:  # a v2 template poses no other kind; scored with h_FF as the rest
-            ff = True
-        evidence = None
-        if not ff and post.config.order_evidence and post.trajectory is not None:
-            from ..inference.order_evidence import OrderEvidence
-            evidence = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
-        mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
-                            int(post.model.plan_cost(goal)), ff, self.table_samples, evidence=evidence)
-        # the episode exists, so its goal had a useful pair: an order under which none is useful did not make it
-        mix = [(w, t) for w, t in mix if t]
-        total = sum(w for w, _ in mix)
-        if total > 0:
-            return [(w / total, t) for w, t in mix]
-        # none is useful under any order drawn (our h_FF is not the benchmark's FF: e.g. it can charge a
-        # hand-over the put-down the benchmark's does not): a hand-over falls back to the cost model's tables
-        return relaxed() if kind == "bring_me" else []
+        """[(weight, {(object, argument): reward})]: the true goal's tables as the generator scores its template
+        (`goal_tables`, over `table_samples` orders)."""
+        return goal_tables(post, goal, kind, ff_scored(self.domain, goal.template_id), self.table_samples)
 
     def serving(self, post, goal):
-        """The objects a meaning's first object must be among (None: no mask): `serving_objects`, the
-        generator's rejection of meanings that serve no sub-goal, on a v2 template; none on the others, where
-        the generator's test (its human planner's sub-goal plan shortens) keeps tools and state operators that
-        `serving_objects` (pick-and-place) would drop."""
-        if not self.mask_serving or ff_scored(self.domain, goal.template_id):
-            return None
-        return serving_objects(post.model, goal)
+        """The objects a meaning's first object must be among (None: no mask): `goal_serving`."""
+        return goal_serving(post, goal, ff_scored(self.domain, goal.template_id), self.mask_serving)
 
     def context(self, observation, truth):
         goal, post = self._true_goal(observation, truth)
