@@ -74,3 +74,15 @@ def test_fiser_uses_the_generator_tables_and_the_ablation_the_relaxed_ones():
     assert FiserAgent.tables_from == "generator"
     old = registry.get("fiser-relaxed-tables", goal_space="full")
     assert old.tables_from == "relaxed" and old.name == "fiser-relaxed-tables"
+
+
+def test_light_goals_on_new_templates_get_fewer_operator_orders(monkeypatch):
+    import symbolic_fiser.agents.fiser as fiser
+    seen = []
+    monkeypatch.setattr(fiser, "table_mixture", lambda kind, w, w0, subs, rem, ff, samples, **k:
+                        seen.append((ff, samples)) or [(1.0, {("book#0", "box#0"): -1.0})])
+    new_a, new_b = GoalHypothesis((SOME_BOX,), template_id=NEW), GoalHypothesis((SOME_BOX,), template_id=NEW)
+    light = FEW_ORDERS_BELOW / 2
+    post, _ = _posterior([new_a, new_b], [1 - light, light])
+    generator_components(post, [0, 1], "move_to", FULL)
+    assert seen == [(True, fiser.TABLE_SAMPLES), (True, fiser.LIGHT_FF_ORDERS)]

@@ -3,7 +3,9 @@
 * `fiser`: P(goal | actions) from plan recognition; per-goal speakers (each goal's own P(m | g)) inverted by the
   depth-10 RSA listener over the sentence, which also updates P(goal); hand over the object most likely to
   succeed within the step limit (`choose_expected`: in A(m), and no farther than the expert's plan for a random
-  member of A(m)).
+  member of A(m)). Each kept goal's reward tables are the generator's for its template (`goal_tables`, the
+  source goal-oracle also uses); `fiser-relaxed-tables` keeps the tables before (relaxed cost, world-order h_FF,
+  serving mask on every goal).
 * `fiser-mixture`: one RSA recursion over the mixture prior Σ_g P(g | obs) · P(m | g).
 * `fiser-literal`: the same goal prior, literal listener (L_0) instead of the pragmatic one.
 * `fiser-nogoal`: RSA with an uninformative context (every object possible, equal reward): no plan recognition.
@@ -41,6 +43,9 @@ CONTEXT_MASS = 0.999
 MAX_GOALS = 64
 #: Goals lighter than this in the context get their reward tables from 2 location orders, not ORDER_SAMPLES
 FEW_ORDERS_BELOW = 0.05
+#: Goals lighter than FEW_ORDERS_BELOW whose template is scored with h_FF get their tables from this many operator
+#: orders (TABLE_SAMPLES for the others): h_FF per order is most of the cost of their tables
+LIGHT_FF_ORDERS = 1
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
 #: The goal space the command line's agents recognise plans in unless told another (`--goal-space`): the whole
@@ -214,7 +219,7 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
         wg = float(posterior.probs[i]) / total
         heavy = wg >= FEW_ORDERS_BELOW
         ff = ff_scored(domain, goal.template_id)
-        samples = TABLE_SAMPLES if heavy else 2
+        samples = TABLE_SAMPLES if heavy else LIGHT_FF_ORDERS if ff else 2
         tables = goal_tables(posterior, goal, kind, ff, samples, ORDER_SAMPLES if heavy else 2, evidence=heavy)
         serve = goal_serving(posterior, goal, ff, mask)
         for wc, t in tables:
@@ -465,9 +470,8 @@ class FiserAgent(ListenerAgent):
     name = "fiser"
 
 
-@register("fiser-relaxed-tables", description="ablation: fiser with the reward tables before goal-oracle's: the "
-          "relaxed cost's hand-overs and the world-order h_FF pairs (`benchmark_pairs`) for every goal, with the "
-          "serving mask (goal-oracle's generator tables outside v2 not used)")
+@register("fiser-relaxed-tables", description="ablation: fiser with the reward tables before goal-oracle's (the "
+          "relaxed cost's hand-overs, world-order h_FF pairs, the serving mask on every goal)")
 class FiserRelaxedTablesAgent(ListenerAgent):
     name = "fiser-relaxed-tables"
     tables_from = "relaxed"
