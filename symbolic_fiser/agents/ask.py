@@ -40,7 +40,7 @@ from .asking.belief import Belief, fallback_belief, listener_belief, sentence_re
 from .asking.explore import TaskExploreAgent
 from .asking.kinds import TaskAsker
 from .asking.value import DEPTH, INF, evaluate
-from .fiser import FiserAgent
+from .fiser import FiserRelaxedTablesAgent
 from .fiser_explore import FETCH, FiserExploreAgent
 from .registry import Decision, register
 
@@ -66,7 +66,10 @@ class AskingAgent:
 
     #: the listener (fully observable) and the partially observable search of a bring-me request (None: by the
     #: listener's goal space, `bring_me_search_class`)
-    listener_class = FiserAgent
+    #: the game hears with the relaxed reward tables (`fiser-relaxed-tables`; on v2's templates the same as
+    #: fiser's): the generator's h_FF tables per kept goal, heard again on every world the partially observable
+    #: search draws, made those games minutes long (docs/game.md, "The game's listener")
+    listener_class = FiserRelaxedTablesAgent
     bring_me_search: type | None = None
     goal_space: str | None = None  # the listener's and the search's goal space (None: the domain's default)
 

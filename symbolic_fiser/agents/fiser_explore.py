@@ -38,7 +38,8 @@ FETCH = 3  # pick up, move to the human, give
 class FiserExploreAgent(_TextAgent):
     name = "fiser-explore"
     finish = FETCH  # the steps to finish once a meant thing is found (pick up, move to the human, give)
-    listener_name = "fiser"  # the listener it hears the sentence with (a registered agent)
+    listener_name = "fiser-relaxed-tables"  # the listener it hears the sentence with (a registered agent; the
+    # game's, `ask.AskingAgent.listener_class`: on v2's templates the same as fiser's)
 
     def __init__(self, domain=None, seed: int = 0, n_worlds: int = 4, step_limit: int = 40, weigh: str = "actions",
                  goal_space: str | None = None):
