@@ -271,6 +271,20 @@ def _subclass_types(world: World, domain) -> dict:
     return subclass_types
 
 
+def _candidates(plan, world, domain) -> list[list[str]] | None:
+    """Each variable's candidate values on the scene (subclass types present, objects of a type in name order),
+    or None when the goal can never be met there (an existential over an absent type)."""
+    present = world.types_present()
+    for p in plan.patterns:
+        if p.target is None and p.target_type not in present:
+            return None
+        if p.quantifier == "exists" and isinstance(p.subject, str) and p.subject not in present:
+            return None
+    subclass_types = _subclass_types(world, domain)
+    return [[t for t in subclass_types.get(v[1], ()) if t in present] if v[0] == "S"
+            else sorted(world.of_type(v[1]), key=_name_order) for v in plan.variables]
+
+
 def ground(template: Template, world: World, domain=None, _made: dict | None = None) -> list[GroundedGoal]:
     """Every grounded goal of `template` on `world` that obeys the slot rules, each once.
 
@@ -281,20 +295,9 @@ def ground(template: Template, world: World, domain=None, _made: dict | None = N
         from .grounding_general import ground_general
         return ground_general(template, world, _subclass_types(world, domain))
     plan = _plan(template)
-    present = world.types_present()
-    subclass_types = _subclass_types(world, domain)
-    # a goal that can never be met on this scene: an existential over an absent type
-    for p in plan.patterns:
-        if p.target is None and p.target_type not in present:
-            return []
-        if p.quantifier == "exists" and isinstance(p.subject, str) and p.subject not in present:
-            return []
-    candidates: list[list[str]] = []
-    for v in plan.variables:
-        if v[0] == "S":
-            candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
-        else:
-            candidates.append(sorted(world.of_type(v[1]), key=_name_order))
+    candidates = _candidates(plan, world, domain)
+    if candidates is None:
+        return []
 
     # per component: every filling with the sub-goals it makes (built once per filling)
     parts = []
@@ -409,20 +412,10 @@ def ground_block(template: Template, world: World, domain=None, _made: dict | No
     if not _is_pick_and_place(template):
         return None
     plan = _plan(template)
-    present = world.types_present()
-    subclass_types = _subclass_types(world, domain)
     empty = GoalBlock.empty(template, plan.labels)
-    for p in plan.patterns:
-        if p.target is None and p.target_type not in present:
-            return empty
-        if p.quantifier == "exists" and isinstance(p.subject, str) and p.subject not in present:
-            return empty
-    candidates: list[list[str]] = []
-    for v in plan.variables:
-        if v[0] == "S":
-            candidates.append([t for t in subclass_types.get(v[1], ()) if t in present])
-        else:
-            candidates.append(sorted(world.of_type(v[1]), key=_name_order))
+    candidates = _candidates(plan, world, domain)
+    if candidates is None:
+        return empty
     if min_fillings:
         n = 1
         for comp in plan.components:
