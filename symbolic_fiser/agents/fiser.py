@@ -174,8 +174,7 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     dropped (the episode exists, so its goal had one); when none is left a hand-over falls back to the cost
     model's tables and a task gets none (its listener falls back to the words)."""
     def relaxed():
-        mix = post.reward_mixture(goal) if (relaxed_samples, evidence) == (ORDER_SAMPLES, True) else \
-            post.reward_mixture(goal, relaxed_samples, evidence=evidence)
+        mix = post.reward_mixture(goal, relaxed_samples, evidence=evidence)  # (the defaults: one cache entry)
         return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in mix.components]
     if kind == "bring_me" and not ff:
         return relaxed()
@@ -210,8 +209,8 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
     """The context of the goals `keep` from each goal's generator tables (`goal_tables`): [(P(g | obs) ·
     P(table | g), {(object, argument): reward})], the index (into `keep`) of each component's goal, and per
     component the objects serving its goal (`goal_serving`; None: no mask). Goals lighter than
-    FEW_ORDERS_BELOW get 2 orders (and no order evidence), as in `context_components`; a goal with no useful
-    pair gets no component."""
+    FEW_ORDERS_BELOW get fewer orders and no order evidence: LIGHT_FF_ORDERS on a template scored with h_FF,
+    2 on a v2 template (as in `context_components`); a goal with no useful task pair gets no component."""
     total = float(np.sum(posterior.probs[list(keep)])) or 1.0
     mixture, owner, serving = [], [], []
     for k, i in enumerate(keep):
