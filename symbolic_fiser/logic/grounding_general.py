@@ -158,28 +158,15 @@ def _value(r, values):
 _FAIL = object()
 
 
-def ground_general(template: Template, world: World, subclass_types) -> list:
-    """Every grounded goal of `template` on `world` (one per distinct set of sub-goals, in the backtracking's
-    order: type slots, then object slots, then object slots of type slots; candidates in taxonomy / name order).
+def _resolver(plan: _GeneralPlan, world: World, present):
+    """(resolve, made): ``resolve(k, values)`` is the id in `made` (a list of (sub-goal, key), one per distinct
+    sub-goal) of pattern k's sub-goal on the filled values, or -1 if it can never be met on the scene.
+    Both grounders resolve their sub-goals with it."""
+    from .grounding import subgoal_key
+    ids: dict = {}  # sub-goal fields -> id in made
+    made: list = []
 
-    Each sub-goal is resolved as soon as the variables it reads are filled (a sub-goal that can never be met
-    prunes the whole branch) and memoised on those values; a filling whose swapped twin (`_symmetry`) comes
-    earlier is not made (it would repeat the twin's key)."""
-    from .grounding import _make_goal, subgoal_key
-    plan, reads, at_level, fixed, sym = _compiled(template)
-    differs = _differs(template)
-    variables = plan.variables
-    n = len(variables)
-    present = world.types_present()
-    labels = tuple(v.label for v in plan.variables)
-    out: dict = {}
-    made: dict = {}
-    memo = [dict() for _ in plan.patterns]
-    prefix = f"{template.id}: "
-    tid, tname = template.id, template.name
-
-    def resolve(k, values):
-        """Pattern k's (sub-goal, key) on the filled values, or _FAIL if it can never be met on the scene."""
+    def resolve(k, values) -> int:
         p = plan.patterns[k]
         sr, tr, ttr = plan.refs[k]
         subject = _value(sr, values)
@@ -188,22 +175,52 @@ def ground_general(template: Template, world: World, subclass_types) -> list:
         if target is not None:
             ttype = _type_of(target)
         if p.relation is not None and target is None and ttype not in present:
-            return _FAIL  # an existential target with none in the scene: never met
+            return -1  # an existential target with none in the scene: never met
         if p.quantifier == "the":
             sub_name, stype = subject, _type_of(subject)
             if sub_name not in world:
-                return _FAIL
+                return -1
         else:
             sub_name, stype = None, subject
             if p.quantifier == "exists" and stype not in present:
-                return _FAIL
+                return -1
         key = (p.quantifier, stype, p.relation, target, ttype, p.target_closed, sub_name, p.subject_states,
                p.target_states, p.target_each)
-        got = made.get(key)
+        got = ids.get(key)
         if got is None:
             sg = Subgoal(*key)
-            got = made[key] = (sg, subgoal_key(sg))
+            got = ids[key] = len(made)
+            made.append((sg, subgoal_key(sg)))
         return got
+
+    return resolve, made
+
+
+def ground_general(template: Template, world: World, subclass_types) -> list:
+    """Every grounded goal of `template` on `world` (one per distinct set of sub-goals, in the backtracking's
+    order: type slots, then object slots, then object slots of type slots; candidates in taxonomy / name order).
+
+    Each sub-goal is resolved as soon as the variables it reads are filled (a sub-goal that can never be met
+    prunes the whole branch) and memoised on those values; a filling whose swapped twin (`_symmetry`) comes
+    earlier is not made (it would repeat the twin's key)."""
+    from .grounding import _make_goal
+    plan, reads, at_level, fixed, sym = _compiled(template)
+    differs = _differs(template)
+    variables = plan.variables
+    n = len(variables)
+    present = world.types_present()
+    labels = tuple(v.label for v in plan.variables)
+    out: dict = {}
+    memo = [dict() for _ in plan.patterns]
+    prefix = f"{template.id}: "
+    tid, tname = template.id, template.name
+
+    resolve_id, sgs = _resolver(plan, world, present)
+
+    def resolve(k, values):
+        """Pattern k's (sub-goal, key) on the filled values, or _FAIL if it can never be met on the scene."""
+        got = resolve_id(k, values)
+        return _FAIL if got < 0 else sgs[got]
 
     values: list = [None] * n
     resolved: list = [None] * len(plan.patterns)
@@ -289,7 +306,6 @@ def ground_general_block(template: Template, world: World, subclass_types):
     import numpy as np
 
     from .goal_list import GoalBlock
-    from .grounding import subgoal_key
     plan, reads, at_level, fixed, sym = _compiled(template)
     differs = _differs(template)
     variables = plan.variables
@@ -307,35 +323,7 @@ def ground_general_block(template: Template, world: World, subclass_types):
             vals.append(x)
         return c
 
-    made: dict = {}  # as ground_general: one (sub-goal, key) per distinct sub-goal
-    sgs: list = []  # made id -> (sub-goal, key)
-
-    def resolve(k, values):
-        p = plan.patterns[k]
-        sr, tr, ttr = plan.refs[k]
-        subject = _value(sr, values)
-        target = _value(tr, values)
-        ttype = _value(ttr, values)
-        if target is not None:
-            ttype = _type_of(target)
-        if p.relation is not None and target is None and ttype not in present:
-            return -1
-        if p.quantifier == "the":
-            sub_name, stype = subject, _type_of(subject)
-            if sub_name not in world:
-                return -1
-        else:
-            sub_name, stype = None, subject
-            if p.quantifier == "exists" and stype not in present:
-                return -1
-        key = (p.quantifier, stype, p.relation, target, ttype, p.target_closed, sub_name, p.subject_states,
-               p.target_states, p.target_each)
-        got = made.get(key)
-        if got is None:
-            sg = Subgoal(*key)
-            got = made[key] = len(sgs)
-            sgs.append((sg, subgoal_key(sg)))
-        return got
+    resolve, sgs = _resolver(plan, world, present)  # as ground_general's: made id -> (sub-goal, key)
 
     empty = [None] * n
     fixed_ids = {}
