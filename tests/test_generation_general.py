@@ -19,6 +19,7 @@ from symbolic_fiser.logic.subgoal import Subgoal
 from symbolic_fiser.world import Obj
 
 from gen_worlds import loc, thing, world
+from helpers_generation import assert_demo_reaches_goal, generated_across_hash_seeds
 
 TASKS = load_tasks()
 
@@ -136,7 +137,6 @@ def general_episodes():
 
 def test_general_episodes_load_replay_and_follow_the_level_rule(general_episodes, tmp_path):
     from symbolic_fiser.episode import load_episode
-    from symbolic_fiser.game import GameEnv
     from symbolic_fiser.generation.run import write
     from symbolic_fiser.language.speaking import hardness_level
     for path, raw, (kind, goal) in zip(write(general_episodes, tmp_path), general_episodes, CASES):
@@ -153,14 +153,7 @@ def test_general_episodes_load_replay_and_follow_the_level_rule(general_episodes
                                               pairs["_objects_in_utterance"], pairs["_objects_in_rsa_meaning"])
         if kind == "change_state":
             assert raw["utterance"][2] == raw["_meaning"][2] in TASKS.verbs
-        env = GameEnv(path, step_limit=None)
-        env.reset()
-        done, r = False, 0
-        for a in t.demo_actions:
-            _, r, done, _ = env.step(a)
-            if done:
-                break
-        assert done and r > 0, (path.name, t.demo_actions)
+        assert_demo_reaches_goal(path, t.demo_actions)
 
 
 def test_change_state_only_on_goals_with_states_a_robot_verb_sets_on_movables():
@@ -189,18 +182,8 @@ def test_goal_all_reaches_the_69_templates():
 
 
 def test_general_output_does_not_depend_on_the_hash_seed_or_jobs(tmp_path):
-    import os
-    import subprocess
-    import sys
-    from conftest import ROOT
-    outs = []
-    for hs, jobs in (("1", "1"), ("4242", "2")):
-        out = tmp_path / f"h{hs}"
-        env = dict(os.environ, PYTHONHASHSEED=hs)
-        subprocess.run([sys.executable, "-m", "symbolic_fiser", "generate", "domains/handmethat", "--n", "4",
-                        "--seed", "4", "--kinds", "bring_me,change_state", "--goals", "4,29", "--out", str(out),
-                        "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
-        outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
+    outs = generated_across_hash_seeds(tmp_path, ["--n", "4", "--seed", "4", "--kinds", "bring_me,change_state",
+                                                  "--goals", "4,29"])
     assert outs[0] == outs[1] and len(outs[0]) == 4
 
 
@@ -253,3 +236,28 @@ def test_the_human_heats_in_a_switched_on_microwave_and_cools_in_the_refrigerato
     d = HumanDomain(w2, [sg])
     acts = [op.action() for op in d.plan(d.state_of(w2), d.clauses(), np.random.default_rng(0))]
     assert [a.name for a in acts] == ["human-move", "human-toggle-on-movable-at-location"]
+
+
+def test_cut_plan_is_the_cutoff_rule_and_the_world_then():
+    from symbolic_fiser.generation.cutoff import cut_off
+    from symbolic_fiser.generation.general import cut_plan
+    from symbolic_fiser.generation.human_planner import HumanPlan, plan_goal
+    from gen_worlds import books_world
+    w = books_world()
+    subs = read_benchmark_goal("(and (forall (?x - phyobj) (or (not (type-book ?x)) (ontop ?x shelf))))")
+    plan, _ = plan_goal(w, subs, np.random.default_rng(3))
+    flags = [s.quantifier == "forall" for s in plan.order]
+    kept = 0
+    for seed in range(6):
+        got = cut_plan(w, plan, flags, np.random.default_rng(seed))
+        want = cut_off(plan.sub_plans, flags, np.random.default_rng(seed))
+        if not want.keep:
+            assert got is None
+            continue
+        cut, done, cur = got
+        kept += 1
+        assert cut == want and done == plan.actions[:want.done] and cur.human_holding is None
+        assert cur == apply_plan(w, done)
+    assert kept
+    short = HumanPlan(plan.order[:1], (plan.sub_plans[0][:2],))  # 2 actions: the rule drops it
+    assert cut_plan(w, short, flags[:1], np.random.default_rng(0)) is None

@@ -20,6 +20,7 @@ from symbolic_fiser.logic.subgoal import Subgoal
 from symbolic_fiser.world import Obj
 
 from gen_worlds import books_world, loc, thing, world
+from helpers_generation import assert_demo_reaches_goal
 
 TASKS = load_tasks()
 KNOWN = (2, 3, 24, 25, 26, 30, 31, 32, 33, 35, 36, 46, 52, 53, 54, 55, 56, 57, 58, 60, 62, 63, 64, 65, 66)
@@ -209,7 +210,6 @@ def move_to_episodes():
 
 def test_move_to_episodes_load_and_the_game_replays_their_expert(move_to_episodes, tmp_path):
     from symbolic_fiser.episode import load_episode
-    from symbolic_fiser.game import GameEnv
     from symbolic_fiser.generation.run import write
     paths = write(move_to_episodes, tmp_path)
     assert all(p.name.startswith("task-move_to-") for p in paths)
@@ -228,14 +228,7 @@ def test_move_to_episodes_load_and_the_game_replays_their_expert(move_to_episode
         assert ep.observation.sentence.endswith(" over there." if said is None else ".")
         assert raw["level"] == hardness_level(useful, t.meant_pairs, au,
                                               {tuple(x) for x in raw["_objects_in_rsa_meaning"]})
-        env = GameEnv(p, step_limit=None)
-        env.reset()
-        done, r = False, 0
-        for a in t.demo_actions:
-            _, r, done, _ = env.step(a)
-            if done:
-                break
-        assert done and r > 0, (p.name, t.demo_actions)
+        assert_demo_reaches_goal(p, t.demo_actions)
 
 
 def test_move_to_level_mix_is_not_degenerate(move_to_episodes):

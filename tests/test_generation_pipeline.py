@@ -9,6 +9,7 @@ from symbolic_fiser.actions.human import HumanAction
 from symbolic_fiser.generation.text import action_line, expert_demo, task_description
 
 from gen_worlds import books_world
+from helpers_generation import generated_across_hash_seeds
 
 language = pytest.importorskip("symbolic_fiser.language")
 if not hasattr(language, "MeaningSpace"):
@@ -219,17 +220,7 @@ def test_placement_errors_name_the_file_and_field(tmp_path):
 
 
 def test_output_does_not_depend_on_the_hash_seed(tmp_path):
-    import os
-    import subprocess
-    import sys
-    from conftest import ROOT
-    outs = []
-    for hs, jobs in (("1", "1"), ("4242", "2")):
-        out = tmp_path / f"h{hs}"
-        env = dict(os.environ, PYTHONHASHSEED=hs)
-        subprocess.run([sys.executable, "-m", "symbolic_fiser", "generate", "domains/handmethat", "--n", "3",
-                        "--seed", "8", "--out", str(out), "--jobs", jobs, "--quiet"], cwd=ROOT, env=env, check=True)
-        outs.append({p.name: p.read_bytes() for p in out.glob("*.json")})
+    outs = generated_across_hash_seeds(tmp_path, ["--n", "3", "--seed", "8"])
     assert outs[0] == outs[1] and len(outs[0]) == 3
 
 

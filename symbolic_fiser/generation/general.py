@@ -116,6 +116,20 @@ def kind_episode(gen, kind: Kind, goal_id: int, w0: World, cur: World, goal, pla
                           sentence=sentence)
 
 
+def cut_plan(w0: World, plan: HumanPlan, is_forall, rng: np.random.Generator):
+    """The human's cut-off of `plan` from `w0` (`cutoff.cut_off`; `is_forall[k]`: the plan's k-th sub-goal counts
+    as ∀): (the cut-off, the actions done, the world then), or None when the rule drops the episode or the
+    human would stop holding an object."""
+    cut = cut_off(plan.sub_plans, is_forall, rng)
+    if not cut.keep:
+        return None
+    done = plan.actions[:cut.done]
+    cur = apply_plan(w0, done)
+    if cur.human_holding is not None:
+        return None
+    return cut, done, cur
+
+
 def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, budget=None) -> dict | None:
     """One try; None when this scene does not give an episode. `budget` (a `human_strips.Budget`): the
     episode's search expansions over all its tries; BudgetSpent when it runs out."""
@@ -137,13 +151,10 @@ def attempt_general(gen, kind: Kind, goal_id: int, rng: np.random.Generator, bud
         return None
     if len(plan) == 0:
         return None
-    cut = cut_off(plan.sub_plans, ["forall" in subgoal_pddl(s) for s in plan.order], rng)
-    if not cut.keep:
+    c = cut_plan(w0, plan, ["forall" in subgoal_pddl(s) for s in plan.order], rng)
+    if c is None:
         return None
-    done = plan.actions[:cut.done]
-    cur = apply_plan(w0, done)
-    if cur.human_holding is not None:
-        return None
+    cut, done, cur = c
     # the scorer tracks what the robot's scored operators can change: for a hand-over, the object the human then
     # holds (and must set down); the other kinds act on objects the goal involves or on nothing it reads
     extra = relevance(cur, subgoals, gen.tasks).movable if kind.argument == "none" else ()

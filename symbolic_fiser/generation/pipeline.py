@@ -24,10 +24,9 @@ from ..language.speaking import hardness_level
 from ..logic import Domain, load_domain
 from ..planning.human_strips import Budget, BudgetSpent
 from ..world import World
-from .cutoff import cut_off
-from .general import EPISODE_BUDGET, attempt_general, kind_episode, speak_pair
+from .general import EPISODE_BUDGET, attempt_general, cut_plan, kind_episode, speak_pair
 from .goals import GoalNotFillable, fill_goal, goal_ids
-from .human_planner import NoPlan, apply_plan, plan_goal, plan_subgoal
+from .human_planner import NoPlan, plan_goal, plan_subgoal
 from .kinds import DEFAULT_KINDS, Tasks, kind_possible, load_tasks
 from .operators import pair_usefulness
 from .relaxed import location_order
@@ -180,14 +179,10 @@ def _plan_and_cut(gen: Generator, goal_id: int, rng: np.random.Generator) -> _Cu
         return None
     if len(plan) == 0:
         return None
-    cut = cut_off(plan.sub_plans, [s.quantifier == "forall" for s in plan.order], rng)
-    if not cut.keep:
+    c = cut_plan(w0, plan, [s.quantifier == "forall" for s in plan.order], rng)
+    if c is None:
         return None
-    done = plan.actions[:cut.done]
-    cur = apply_plan(w0, done)
-    if cur.human_holding is not None:
-        return None
-    return _Cut(w0, goal, order, plan, cut, done, cur)
+    return _Cut(w0, goal, order, plan, *c)
 
 
 def attempt_kind(gen: Generator, kind: Kind, goal_id: int, rng: np.random.Generator) -> dict | None:
