@@ -88,6 +88,16 @@ def test_read_request(sentence, want):
     assert read_request(sentence) == want
 
 
+def test_a_request_kind_is_the_registry_value():
+    from symbolic_fiser.kinds import CHANGE_STATE, MOVE_TO, KindError
+    r = read_request("Put it over there.")
+    assert r.kind is MOVE_TO and r.destination_unsaid and r == Request(MOVE_TO, None, "it")
+    assert not read_request("Put it to the sink.").destination_unsaid
+    assert read_request("Soak it.").kind is CHANGE_STATE and not read_request("Soak it.").destination_unsaid
+    with pytest.raises(KindError):
+        Request("fetch", None, "it")
+
+
 def test_request_listener_sentence_and_errors():
     assert read_request("Soak it.").listener_sentence == "Bring me that."
     assert read_request("Put the clean one over there.").listener_sentence == "Bring me the clean one."
@@ -103,7 +113,7 @@ def test_every_full_dev_file_reads_its_actions_and_kind():
         r = TextReader()
         r.read_task(raw["task_description"])
         assert [a.to_dict() for a in r.actions] == [a.to_dict() for a in ep.observation.actions], f.name
-        assert r.request.kind == ep.truth.kind, f.name
+        assert r.request.kind.name == ep.truth.kind, f.name
         if ep.truth.kind == "change_state":
             assert r.request.argument == ep.truth.argument, f.name
 
@@ -137,6 +147,9 @@ def test_goals_that_hold_and_pairs_with_no_plan():
     assert plan_task(start, "change_state", rag, "soak")[-1] == f"soak {rag.replace('#', ' ')}"
     assert plan_task(start, "change_state", rag, "heat") is None  # a rag is not cookable
     assert plan_task(RobotState(w, "floor", None), "move_to", rag, rag) is None
+    from symbolic_fiser.kinds import CHANGE_STATE, MOVE_TO  # the kind as a value: the same answers
+    assert plan_task(start, CHANGE_STATE, rag, "soak") == plan_task(start, "change_state", rag, "soak")
+    assert satisfied(w, MOVE_TO, rag, w[rag].container) and not satisfied(w, CHANGE_STATE, rag, "soak")
 
 
 def test_destination_prior_counts_the_humans_puts_and_asks_unless_sure():

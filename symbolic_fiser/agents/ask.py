@@ -34,6 +34,7 @@ from ..game.play import Move
 from ..game.answers import is_question
 from ..game.reader import TextError, TextReader
 from ..game.request import RequestError, read_request
+from ..kinds import BRING_ME
 from ..language.listener import read_sentence
 from ..planning.bfs import plan_for, plan_lengths
 from .asking.belief import Belief, fallback_belief, listener_belief, sentence_readings
@@ -92,8 +93,8 @@ class AskingAgent:
             domain = getattr(self.listener, "_domain", None)
             peek = TextReader(domain)
             peek.read_opening(opening)
-            kind = peek.request.kind if peek.request is not None else "bring_me"
-            if kind == "bring_me" and self.bring_me_search_class() is FiserExploreAgent:
+            kind = peek.request.kind if peek.request is not None else BRING_ME
+            if kind is BRING_ME and self.bring_me_search_class() is FiserExploreAgent:
                 self.searcher = FiserExploreAgent(domain=domain, step_limit=self.step_limit,
                                                   goal_space=self.goal_space)
             else:
@@ -106,7 +107,7 @@ class AskingAgent:
         reader.read_opening(opening)
         reader.read_look(look)
         reader.read_inventory(inv)
-        if reader.request is not None and reader.request.kind != "bring_me":
+        if reader.request is not None and reader.request.kind is not BRING_ME:
             # move_to / change_state: the belief over (object, argument) pairs (asking/kinds.py)
             self.tasker = TaskAsker(self.listener, reader, self.step_limit, self.depth if self.ask else 0)
             return
@@ -188,8 +189,8 @@ class AskingAgent:
         try:
             kind = read_request(observation.sentence).kind
         except RequestError:
-            kind = "bring_me"
-        if kind != "bring_me":  # a move_to / change_state request: fiser's own decision over pairs
+            kind = BRING_ME
+        if kind is not BRING_ME:  # a move_to / change_state request: fiser's own decision over pairs
             return self.listener.act(observation, truth)
         self.start(observation)
         v = evaluate(self.belief, *self.lengths(), self.step_limit - self.moves, 0)

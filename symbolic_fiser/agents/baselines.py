@@ -5,6 +5,7 @@ from __future__ import annotations
 import random as _random
 import zlib
 
+from ..kinds import BRING_ME
 from ..planning.bfs import plan_handover
 from ..planning.tasks import pairs_of, plan_task
 from .registry import Decision, register
@@ -39,7 +40,7 @@ class OracleAgent:
             raise ValueError("the oracle agent needs the episode's ground truth")
         info = {"meant": list(truth.meant)}
         # a file without a meaning: a hand-over of A(m)
-        plan = plan_task(observation.world, truth.kind or "bring_me", pairs_of(truth))
+        plan = plan_task(observation.world, truth.kind or BRING_ME, pairs_of(truth))
         if plan is None:
             return Decision([], None, {**info, "reason": "no plan"})
         return Decision(plan.actions, plan.target, info, argument=plan.argument)

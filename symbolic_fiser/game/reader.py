@@ -258,7 +258,7 @@ class TextReader:
         except RequestError:
             self.request = None
         self.destination = None
-        if self.request is not None and self.request.kind == "move_to" and self.request.argument is not None:
+        if self.request is not None and self.request.kind.argument == "destination" and self.request.argument is not None:
             self.destination = self._wrapped(self.request.argument, self.sentence)
 
     def read_inventory(self, inv: str) -> None:

@@ -19,6 +19,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from ..kinds import BRING_ME, CHANGE_STATE, MOVE_TO, Kind, kind_of
+
 #: the change-state verbs and the particle the generator adds to each (its ``prep_mapping``)
 VERB_PARTICLES = {"toggle": "on", "clean": "up", "cool": "down", "heat": "up", "slice": "up", "soak": "", "open": ""}
 _POLITE = re.compile(r"^(?:please |can you )?")
@@ -34,9 +36,12 @@ class RequestError(ValueError):
 
 @dataclass(frozen=True)
 class Request:
-    kind: str  # a kind's name (`kinds.KIND_NAMES`)
+    kind: Kind  # the registry's kind (given by name, it is stored as the `Kind`)
     argument: str | None  # move_to: the destination as written (None: "over there"); change_state: the verb
     description: str  # "that" (bring_me) / "it" (the others) or "the ..."
+
+    def __post_init__(self):
+        object.__setattr__(self, "kind", kind_of(self.kind))
 
     @property
     def listener_sentence(self) -> str:
@@ -46,7 +51,7 @@ class Request:
 
     @property
     def destination_unsaid(self) -> bool:
-        return self.kind == "move_to" and self.argument is None
+        return self.kind.argument == "destination" and self.argument is None
 
 
 def read_request(sentence: str) -> Request:
@@ -57,13 +62,13 @@ def read_request(sentence: str) -> Request:
     s = _POLITE.sub("", s, count=1)
     m = re.fullmatch(r"(?:hand|bring|give) me (?P<d>that|the .+)", s)
     if m:
-        return Request("bring_me", None, m.group("d"))
+        return Request(BRING_ME, None, m.group("d"))
     m = re.fullmatch(r"put (?P<d>it|the .+) over there", s)
     if m:
-        return Request("move_to", None, m.group("d"))
+        return Request(MOVE_TO, None, m.group("d"))
     m = re.fullmatch(r"(?:move|put) (?P<d>it|the .+?) to the (?P<t>[^()]+?(?: \([a-z_]+ \d+\))?)", s)
     if m:
-        return Request("move_to", m.group("t"), m.group("d"))
+        return Request(MOVE_TO, m.group("t"), m.group("d"))
     verb, _, rest = s.partition(" ")
     if verb in VERB_PARTICLES:
         p = VERB_PARTICLES[verb]
@@ -72,6 +77,6 @@ def read_request(sentence: str) -> Request:
         elif p and rest.endswith(" " + p):
             rest = rest[:-len(p) - 1]
         if rest == "it" or rest.startswith("the "):
-            return Request("change_state", verb, rest)
+            return Request(CHANGE_STATE, verb, rest)
     raise RequestError("not a request of the benchmark's forms (bring me / put ... over there / move ... to "
                        "the ... / a state verb)", sentence)

@@ -30,6 +30,7 @@ from dataclasses import replace
 import numpy as np
 
 from ...game.answers import CLEARLY, PLACE, TYPE
+from ...kinds import MOVE_TO
 from ..fiser_explore import FETCH, FiserExploreAgent
 from .kinds import destination_prior, heard_place, place_effects, sure_destination
 from .task_plan import RobotState, plan_task, satisfied, with_off
@@ -128,13 +129,13 @@ class TaskExploreAgent(FiserExploreAgent):
 
     @property
     def argument(self) -> str | None:
-        return self.dest if self.kind == "move_to" else self.request.argument
+        return self.dest if self.kind.argument == "destination" else self.request.argument
 
     def robot_state(self, world) -> RobotState:
         return RobotState(world, self.here(), self.holding(), frozenset(self.off))
 
     def _plan(self, world, name: str) -> list[str] | None:
-        if self.kind == "move_to" and self.argument is None:
+        if self.kind.argument == "destination" and self.argument is None:
             return None
         if satisfied(with_off(world, self.off), self.kind, name, self.argument):
             return None
@@ -150,17 +151,17 @@ class TaskExploreAgent(FiserExploreAgent):
     def next_action(self):
         from ...game.play import Move
         if not self.asks:
-            if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
+            if not self.queue and self.kind.argument == "destination" and self.dest is None and not self.asked_place:
                 prior = self.destination_prior()
                 self.asked_place = True  # not asked: the most likely place
                 self.dest = max(prior, key=lambda d: (prior[d], d)) if prior else None
             return self._explore_step()
-        if (not self.queue and self.kind == "move_to" and self.guessed and not self.asked_place
+        if (not self.queue and self.kind.argument == "destination" and self.guessed and not self.asked_place
                 and self.tried_with.get(self.dest)):
             # an attempt with the guessed place failed: the thing or the place was wrong; ask which
             self.asked_place = True
             return Move(PLACE, {"rule": "an attempt with the guessed destination did not reach the goal"})
-        if not self.queue and self.kind == "move_to" and self.dest is None and not self.asked_place:
+        if not self.queue and self.kind.argument == "destination" and self.dest is None and not self.asked_place:
             prior = self.destination_prior()
             self.dest = sure_destination(prior)
             self.guessed = self.dest is not None
@@ -230,8 +231,8 @@ class TaskExploreAgent(FiserExploreAgent):
         obs = self.reader.observation()
         try:
             task = read_task(obs.sentence, obs.world, getattr(self.fiser, "lenient", None))
-            if task is not None and task.kind.name == "move_to":
-                mixture, _, serving = self.fiser.task_context(obs, None, "move_to")
+            if task is not None and task.kind is MOVE_TO:
+                mixture, _, serving = self.fiser.task_context(obs, None, MOVE_TO.name)
                 result = listen_task(task, obs.world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
                 w, rows = result.meaning_weights, result.meanings
                 if w is not None and rows is not None and np.sum(w) > 0:

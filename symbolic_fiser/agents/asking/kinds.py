@@ -31,6 +31,7 @@ import numpy as np
 from ...actions.human import STATE_EFFECTS
 from ...actions.robot import HUMAN
 from ...game.answers import PLACE, is_question
+from ...kinds import Kind, kind_of
 from ...world import World
 from .belief import ASKABLE, Belief, MeaningTable, clean, fallback_belief, sentence_readings
 from .task_plan import RobotState, plan_task, satisfied, with_off
@@ -85,7 +86,7 @@ def split_pair(name: str) -> tuple[str, str]:
     return o, a
 
 
-def listener_table(result, world: World, kind: str) -> Belief | None:
+def listener_table(result, world: World, kind: Kind | str) -> Belief | None:
     """The belief from the task listener's posterior: its rows with mass, their pairs (None: no posterior)."""
     pr, E, rows = result.meaning_weights, result.extension, getattr(result, "meanings", None)
     if pr is None or E is None or rows is None or not np.sum(pr) > 0:
@@ -96,16 +97,17 @@ def listener_table(result, world: World, kind: str) -> Belief | None:
     cols = np.flatnonzero(ext.any(axis=0))
     names = tuple(pair_name(*result.pairs[j]) for j in cols)
     args = {rows[i][1] for i in keep}
-    questions = tuple(ASKABLE) + ((PLACE,) if kind == "move_to" and len(args) > 1 else ())
-    table = MeaningTable(names, ext[:, cols], [[kind, dict(rows[i][0]), rows[i][1]] for i in keep], world, questions)
+    kind = kind_of(kind)
+    questions = tuple(ASKABLE) + ((PLACE,) if kind.argument == "destination" and len(args) > 1 else ())
+    table = MeaningTable(names, ext[:, cols], [[kind.name, dict(rows[i][0]), rows[i][1]] for i in keep], world, questions)
     w = pr[keep]
     return Belief(table, w / w.sum())
 
 
-def product_table(base: Belief, kind: str, argument: str) -> Belief:
+def product_table(base: Belief, kind: Kind | str, argument: str) -> Belief:
     """The object belief `base` with one known argument: rows (m, argument), columns (o, argument)."""
     t = base.table
-    meanings = [[kind, m, argument] for m in t.meanings]
+    meanings = [[kind_of(kind).name, m, argument] for m in t.meanings]
     table = MeaningTable(tuple(pair_name(o, argument) for o in t.names), t.extension, meanings, t.world, ASKABLE)
     return Belief(table, base.weights.copy(), base.heard, (), fallback=True)
 
@@ -114,7 +116,7 @@ def row_argument(belief: Belief, r: int):
     return belief.table.meanings[r][2]
 
 
-def narrowed(belief: Belief, kind: str, state: RobotState, wrong: set) -> tuple[Belief, np.ndarray]:
+def narrowed(belief: Belief, kind: Kind | str, state: RobotState, wrong: set) -> tuple[Belief, np.ndarray]:
     """The belief now: rows holding a tried pair or a pair whose goal holds are out, and rows none of whose pairs
     has a plan; and the plan length of every column from `state` (inf: no plan, or ruled out)."""
     table = belief.table
@@ -154,7 +156,7 @@ class TaskAsker:
         self.kind = req.kind
         self.observation = reader.observation()
         self.readings = sentence_readings(req.listener_sentence, self.observation.world)
-        self.dest = reader.destination if req.kind == "move_to" else req.argument  # None: unsaid (so far)
+        self.dest = reader.destination if req.kind.argument == "destination" else req.argument  # None: unsaid (so far)
         self.heard: list[tuple[str, str]] = []  # object questions and their answers
         self.wrong: set[tuple[str, str]] = set()
         self.off: set[str] = set()
@@ -174,9 +176,9 @@ class TaskAsker:
         obs = replace(self.observation, world=world)
         try:
             task = read_task(obs.sentence, world, getattr(self.listener, "lenient", None))
-            if task is None or task.kind.name != self.kind:
+            if task is None or task.kind is not self.kind:
                 return None
-            mixture, _, serving = self.listener.task_context(obs, None, self.kind)
+            mixture, _, serving = self.listener.task_context(obs, None, self.kind.name)
             result = listen_task(task, world, mixture, max_goals=LISTENER_MAX_GOALS, serving=serving)
         except (ValueError, KeyError):
             return None
@@ -198,7 +200,7 @@ class TaskAsker:
 
     def _at_place(self, b: Belief) -> Belief:
         """`b`'s rows with the known destination (all of them while it is unknown)."""
-        if self.dest is None or self.kind != "move_to":
+        if self.dest is None or self.kind.argument != "destination":
             return b
         keep = np.array([row_argument(b, r) == self.dest for r in range(len(b.table))], dtype=bool)
         return b._with(keep, heard=b.heard, wrong=b.wrong)
@@ -229,9 +231,9 @@ class TaskAsker:
             return Move(self.queue[0], None)
         state = self.state()
         belief, first = self._now(state)
-        why = {"kind": self.kind, "argument": self.dest}
+        why = {"kind": self.kind.name, "argument": self.dest}
         if belief is None:
-            if self.kind == "move_to" and self.dest is None and not self.asked_place and self.depth > 0:
+            if self.kind.argument == "destination" and self.dest is None and not self.asked_place and self.depth > 0:
                 self.asked_place = True
                 return Move(PLACE, dict(why, chose="ask", reason="nothing held possible is left and the place "
                                                                   "is unsaid"))

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 from ...planning.tasks import plan_task as _plan_task
 from ...tasks import task_states
+from ...kinds import Kind, kind_of
 from ...world import World
 
 
@@ -45,24 +46,26 @@ def with_off(world: World, off) -> World:
     return world.with_objects(changed) if changed else world
 
 
-def satisfied(world: World, kind: str, obj: str, argument: str | None) -> bool:
+def satisfied(world: World, kind: Kind | str, obj: str, argument: str | None) -> bool:
     """Whether the pair's goal holds in `world`: the object rests in / on the destination, or has the states the
     verb asks for (``task_states.txt``). A bring-me pair never holds before a hand-over."""
     if obj not in world:
         return False
     o = world[obj]
-    if kind == "move_to":
+    kind = kind_of(kind)
+    if kind.argument == "destination":
         return argument is not None and o.container == argument
-    if kind == "change_state":
+    if kind.argument == "verb":
         wanted = task_states().get(argument or "")
         return bool(wanted) and all(bool(o.states.get(k)) == v for k, v in wanted)
     return False
 
 
-def plan_task(state: RobotState, kind: str, obj: str, argument: str | None) -> list[str] | None:
+def plan_task(state: RobotState, kind: Kind | str, obj: str, argument: str | None) -> list[str] | None:
     """The shortest plan for the pair (obj, argument) of a task of `kind` from `state` (None: no plan)."""
     w = with_off(state.world, state.off)
-    if obj not in w or (kind == "move_to" and argument not in w):  # not known, or not where a text placed it
+    kind = kind_of(kind)
+    if obj not in w or (kind.argument == "destination" and argument not in w):  # not known, or not where a text placed it
         return None
     named = _Named(w.objects, w.human_at, w.human_holding)
     plan = _plan_task(named, kind, [(obj, argument)], state.at, state.holding)
