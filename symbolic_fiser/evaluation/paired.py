@@ -83,19 +83,20 @@ class ValueRow:
         return sign_test(self.a_higher, self.b_higher)
 
 
+def _by_level(a: dict[str, tuple], b: dict[str, tuple]):
+    """Per level, then for all, over the episodes both files scored (in name order): (level, a's values, b's)."""
+    common = sorted(set(a) & set(b))
+    for level in (*LEVELS, "all"):
+        eps = [e for e in common if level == "all" or a[e][0] == level]
+        yield level, [a[e][1] for e in eps], [b[e][1] for e in eps]
+
+
 def compare_values(a: dict[str, tuple[str, float]], b: dict[str, tuple[str, float]]) -> list[ValueRow]:
     """One row per level and one for all, over the episodes both files scored: the paired sign test on the
     per-episode difference of the values."""
-    common = sorted(set(a) & set(b))
-    rows = []
-    for level in (*LEVELS, "all"):
-        eps = [e for e in common if level == "all" or a[e][0] == level]
-        va = [a[e][1] for e in eps]
-        vb = [b[e][1] for e in eps]
-        rows.append(ValueRow(level, len(eps), sum(va) / len(eps) if eps else None,
-                             sum(vb) / len(eps) if eps else None,
-                             sum(x > y for x, y in zip(va, vb)), sum(y > x for x, y in zip(va, vb))))
-    return rows
+    return [ValueRow(level, len(va), sum(va) / len(va) if va else None, sum(vb) / len(vb) if vb else None,
+                     sum(x > y for x, y in zip(va, vb)), sum(y > x for x, y in zip(va, vb)))
+            for level, va, vb in _by_level(a, b)]
 
 
 def format_value_rows(rows: list[ValueRow], name_a: str = "A", name_b: str = "B") -> str:
@@ -112,15 +113,9 @@ def format_value_rows(rows: list[ValueRow], name_a: str = "A", name_b: str = "B"
 
 def compare(a: dict[str, tuple[str, bool]], b: dict[str, tuple[str, bool]]) -> list[PairedRow]:
     """One row per level and one for all, over the episodes both files scored."""
-    common = sorted(set(a) & set(b))
-    rows = []
-    for level in (*LEVELS, "all"):
-        eps = [e for e in common if level == "all" or a[e][0] == level]
-        sa = [a[e][1] for e in eps]
-        sb = [b[e][1] for e in eps]
-        rows.append(PairedRow(level, len(eps), sum(sa), sum(sb),
-                              sum(x and not y for x, y in zip(sa, sb)), sum(y and not x for x, y in zip(sa, sb))))
-    return rows
+    return [PairedRow(level, len(sa), sum(sa), sum(sb),
+                      sum(x and not y for x, y in zip(sa, sb)), sum(y and not x for x, y in zip(sa, sb)))
+            for level, sa, sb in _by_level(a, b)]
 
 
 def format_rows(rows: list[PairedRow], name_a: str = "A", name_b: str = "B") -> str:
