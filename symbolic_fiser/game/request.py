@@ -9,10 +9,10 @@ The benchmark's generator words a request (its ``text_utils.print_utterance``, t
 * change_state: ``[please |can you ]V P D.`` or ``... V D P.`` (V a verb of `VERB_PARTICLES`, P its particle: the
   particle comes first when the description is 20 characters or longer).
 
-`read_request` returns a `Request`: the kind, the argument (the destination's text or None for move_to, the verb
-for change_state, None for bring_me) and the description, plus the bring-me sentence with the same description
-(`listener_sentence`), which is what the object listener reads (it reads bring-me requests). A sentence of no
-such form is a `RequestError`.
+`read_request` returns a `Request`: the kind (the registry's `Kind`), the argument (the destination's text or
+None for move_to, the verb for change_state, None for bring_me) and the description, plus the bring-me sentence
+with the same description (`listener_sentence`), which is what the object listener reads (it reads bring-me
+requests). A sentence of no such form is a `RequestError`.
 """
 from __future__ import annotations
 
