@@ -302,3 +302,20 @@ def test_a_trailing_walk_may_open_the_container_of_another_object_it_still_needs
     any_ = infer_goals(obs, goals=[milk, cup])
     nxt = infer_goals(obs, goals=[milk, cup], trailing_opens="next")
     assert any_.probs[0] > 0.9 and nxt.probs[0] < 0.7
+
+
+def test_cutoff_kernel_trailing_applies_only_after_a_trailing_walk():
+    from types import SimpleNamespace
+
+    from symbolic_fiser.inference.likelihood import ModelConfig, _cutoff_probs
+    shifted = ((-1, 1.0),)
+    cfg = ModelConfig(cutoff_kernel_trailing=shifted)
+    as_main = ModelConfig(cutoff_kernel=shifted)
+    shipped = ModelConfig()
+    # six actions, the hand empty before each pick and after each put; a trailing walk after the put at index 4
+    trailing = SimpleNamespace(n=6, hand_empty=[True, True, False, True, True, True], last_step=3)
+    ends_with_put = SimpleNamespace(n=6, hand_empty=[True, True, False, True, True, True], last_step=5)
+    rem = [4, 5, 6, 7]
+    assert _cutoff_probs(trailing, rem, cfg) == _cutoff_probs(trailing, rem, as_main)
+    assert _cutoff_probs(trailing, rem, cfg) != _cutoff_probs(trailing, rem, shipped)
+    assert _cutoff_probs(ends_with_put, rem, cfg) == _cutoff_probs(ends_with_put, rem, shipped)

@@ -47,6 +47,10 @@ class ModelConfig:
     cutoff_noise: float = 0.05
     # the remaining plan length's error kernel: ((d, weight), ...) with L = n + remaining + d
     cutoff_kernel: tuple = ((-2, 1.0), (-1, 2.0), (0, 3.0), (1, 2.0), (2, 1.0))
+    # the kernel when the trajectory ends with a trailing walk (an empty-handed walk after the last put or state
+    # action); None: `cutoff_kernel`. That walk is the next fetch's first move, which the remaining plan counts
+    # again, so there L − (n + remaining) is −1 most often (docs/plan-recognition.md, "The cut-off kernel")
+    cutoff_kernel_trailing: tuple | None = None
     reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
     ff_carry_tie: float = 0.5  # P(the benchmark's FF count takes the carry-the-receptacle detour) when it ties
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
@@ -482,7 +486,9 @@ def _cutoff_probs(traj: Trajectory, remaining, cfg: ModelConfig, blocked: bool =
     if blocked and empty and empty[-1] == n - 1:
         empty = empty[:-1]
     prev = max(empty, default=-1)
-    weights = dict(cfg.cutoff_kernel)
+    trailing = traj.last_step < n - 1
+    kernel = cfg.cutoff_kernel_trailing if trailing and cfg.cutoff_kernel_trailing is not None else cfg.cutoff_kernel
+    weights = dict(kernel)
     return {r: _cutoff_at(n, prev, r, weights, cfg) for r in remaining}
 
 
