@@ -27,6 +27,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..inference.kind_prior import condition_on_kind
 from ..inference.pair_rewards import TABLE_SAMPLES, ff_scored, table_mixture
 from ..inference.rewards import ORDER_SAMPLES
 from ..language import listen_observation
@@ -409,10 +410,11 @@ class ListenerAgent:
         return _finish(observation.world, target, info, t0)
 
     def task_context(self, observation, truth, kind: str):
-        """The listener's context for a task kind: [(weight, {(object, argument): reward})], the info it adds,
-        per component the objects serving its goal (None: no mask), and (posterior, goals kept, the posterior
-        index of each component's goal) or None."""
-        post = self.posterior(observation)
+        """The listener's context for a task kind, from plan recognition's posterior given the kind
+        (`condition_on_kind`: no mass on a goal the benchmark cannot pose the kind on): [(weight, {(object,
+        argument): reward})], the info it adds, per component the objects serving its goal (None: no mask), and
+        (posterior, goals kept, the posterior index of each component's goal) or None."""
+        post = condition_on_kind(self.posterior(observation), kind, getattr(self.domain, "path", None))
         keep, info = self.select_goals(post, truth)
         if self.tables_from == "generator":
             mixture, owner, serving = generator_components(post, keep, kind, self.domain, self.mask_serving)
