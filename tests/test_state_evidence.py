@@ -320,3 +320,24 @@ def test_the_posterior_runs_on_every_full_dev_file():
         post.pair_rewards(top, ep.truth.kind)
     # not a tuned figure, a floor far below what the model reaches (benchmarks/plan_recognition_full.py)
     assert sum(r < 5 for r in ranks) >= 0.8 * len(ranks)
+
+
+def test_a_state_action_after_the_finishing_put_lifts_the_stop_rule():
+    # the pen shelved finishes a ∀ sub-goal; the human then switches the sink on and soaks the rag lying in it (the
+    # next ∀ sub-goal begun, a second rag still dry): the stop is not "right after finishing a ∀ sub-goal"
+    sink = Obj("sink", "LOCATION", "inside", "sink", ("has-inside", "toggleable"), states={"toggled": False})
+    rag0 = Obj("rag#0", "TOOL", "misc", "rag", ("soakable",), relation="inside", container="sink",
+               states={"soaked": False})
+    world = scene(loc("table"), loc("countertop"), sink, _tool("pen#0", "countertop"), rag0,
+                  _tool("rag#1", "table", ("soakable",)))
+    both = goal(6, onto("pen", "table"), soaked("rag"))
+    actions = [pick("pen#0", "countertop"), move("countertop", "table"), act("human-put-ontop-location", "pen#0",
+               "table"), move("table", "sink"), act("human-toggle-on-location", "sink"),
+               act("human-soak-obj", "rag#0", "sink")]
+    traj = Trajectory(observe(world.with_human(at="countertop"), actions))
+    cfg = ModelConfig(cutoff=False)
+    last = loglik_matrix([both], traj, cfg)[-1, 0]
+    assert last > np.log(0.5)  # the soak is explained, and no stop-rule floor (log η ≈ −3.9) is added
+    for c in (cfg, ModelConfig()):
+        np.testing.assert_allclose(loglik_matrix_fast([both] + GOALS, traj, c), loglik_matrix([both] + GOALS, traj, c),
+                                   rtol=0, atol=1e-9)

@@ -14,7 +14,8 @@ and the container. Under a goal g:
   so one odd action never zeroes a goal.
 * The end of the trajectory: a trailing walk with an empty hand is the first step of the next fetch (it must lead
   to an object the goal still needs); stopping right after finishing a ∀ sub-goal is only possible when an ∃x
-  sub-goal comes next (the benchmark never stops just before a new ∀ sub-goal); a goal already achieved is
+  sub-goal comes next (the benchmark never stops just before a new ∀ sub-goal; a state action after that put
+  is the next sub-goal begun, so a stop after it is not "right after"); a goal already achieved is
   (nearly) impossible; and the cut-off rule ties the number of observed actions n to the whole plan length
   L = n + remaining cost: the stop step is uniform on [⌊(L−4)/2⌋, L−5] and the human stops at the first
   empty-handed step after it.
@@ -391,6 +392,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             qs = [state_act(p, m, a) if not p.satisfied else 0.0 for p in m.parts(goal)]
             q = max(qs, default=0.0)
             out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
+            completed_last = False  # the human went on after the put that finished a sub-goal: no stop there
             if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie;
                 # a tie among others leaves none in progress: the order of the goal's sub-goals is no evidence)
                 if active is None or qs[active] < q - TOL:
@@ -874,6 +876,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             best = np.zeros(ng)
             best[live] = qg.max(axis=1)
             out[i] = np.log((1 - eta) * best + eta / traj.n_state_options)
+            completed = np.zeros(ng, dtype=bool)  # as the reference: no stop right after that finishing put
             if idx.stateful:  # as the reference: the explaining sub-goal becomes the one in progress
                 lrows, act, bl = np.arange(live.size), active[live], best[live]
                 cur = np.where(act >= 0, qg[lrows, np.maximum(act, 0)], -1.0)
