@@ -3,7 +3,7 @@ kernel fit to it does to plan recognition (reads the truth: a diagnostic for cho
 part of an agent; never run it on ../shared for a choice).
 
     python3 benchmarks/plan_recognition_kernel.py fit DIR [--every K]          # the empirical kernels
-    python3 benchmarks/plan_recognition_kernel.py score DIR --every K [--kernels FIT.json] [--space full]
+    python3 benchmarks/plan_recognition_kernel.py score DIR --every K --kernels FIT.json [--which trailing]
 
 `fit`: per episode, d = len(_possible_solution) − n − plan_cost(true goal) at the last state, tallied with and
 without a trailing walk (an empty-handed walk after the last put or state action), and the kernels on
@@ -57,14 +57,15 @@ def fit(files) -> dict:
             "tally": {str(k): dict(sorted(v.items())) for k, v in tally.items()}}
 
 
-def score(files, configs: dict, space: str, trailing_only: bool = False) -> dict:
+def score(files, configs: dict, space: str, which: str = "all") -> dict:
     """Mean log P(true goal) and top-1 per config, the goals and the trajectory built once per episode."""
     domain = logic.load_domain().goal_space(space)
     out = {name: {"logp": [], "top1": []} for name in configs}
     for f in files:
         ep = load_episode(f)
         traj = Trajectory(ep.observation)
-        if trailing_only and not traj.last_step < traj.n - 1:
+        trailing = traj.last_step < traj.n - 1
+        if (which == "trailing" and not trailing) or (which == "other" and trailing):
             continue
         goals = logic.ground_all_lazy(domain, ep.observation.world)
         truth = frozenset(logic.read_benchmark_goal(ep.truth.goal))
@@ -92,7 +93,8 @@ def main(argv=None) -> int:
     ap.add_argument("--offset", type=int, default=0)
     ap.add_argument("--kernels")
     ap.add_argument("--space", default="full")
-    ap.add_argument("--trailing-only", action="store_true")
+    ap.add_argument("--which", choices=("all", "trailing", "other"), default="all",
+                    help="score only the episodes with (without) a trailing walk")
     args = ap.parse_args(argv)
     files = sorted(Path(args.dir).glob("*.json"))[args.offset::args.every]
     if args.mode == "fit":
@@ -103,7 +105,7 @@ def main(argv=None) -> int:
     notrail = tuple(tuple(x) for x in fitted["no_trailing"])
     configs = {"shipped": {}, "trailing kernel": {"cutoff_kernel_trailing": trail},
                "both kernels": {"cutoff_kernel_trailing": trail, "cutoff_kernel": notrail}}
-    print(json.dumps(score(files, configs, args.space, args.trailing_only), indent=1))
+    print(json.dumps(score(files, configs, args.space, args.which), indent=1))
     return 0
 
 
