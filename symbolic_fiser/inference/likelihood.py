@@ -14,7 +14,8 @@ and the container. Under a goal g:
   so one odd action never zeroes a goal.
 * The end of the trajectory: a trailing walk with an empty hand is the first step of the next fetch (it must lead
   to an object the goal still needs); stopping right after finishing a ∀ sub-goal is only possible when an ∃x
-  sub-goal comes next (the benchmark never stops just before a new ∀ sub-goal); a goal already achieved is
+  sub-goal comes next (the benchmark never stops just before a new ∀ sub-goal; a state action after that put
+  is the next sub-goal begun, so a stop after it is not "right after"); a goal already achieved is
   (nearly) impossible; and the cut-off rule ties the number of observed actions n to the whole plan length
   L = n + remaining cost: the stop step is uniform on [⌊(L−4)/2⌋, L−5] and the human stops at the first
   empty-handed step after it.
@@ -47,6 +48,10 @@ class ModelConfig:
     cutoff_noise: float = 0.05
     # the remaining plan length's error kernel: ((d, weight), ...) with L = n + remaining + d
     cutoff_kernel: tuple = ((-2, 1.0), (-1, 2.0), (0, 3.0), (1, 2.0), (2, 1.0))
+    # the kernel when the trajectory ends with a trailing walk (an empty-handed walk after the last put or state
+    # action); None: `cutoff_kernel`. That walk is the next fetch's first move, which the remaining plan counts
+    # again, so there L − (n + remaining) is −1 most often (docs/plan-recognition.md, "The cut-off kernel")
+    cutoff_kernel_trailing: tuple | None = None
     reward_beta: float = 3.0  # spec section 5 step 5: P(m | g) ∝ exp(3 · reward); used for the sub-goal posterior
     ff_carry_tie: float = 0.5  # P(the benchmark's FF count takes the carry-the-receptacle detour) when it ties
     prior: str = "template"  # "template": uniform over templates, then over a template's groundings; "uniform"
@@ -387,6 +392,7 @@ def goal_loglik(goal, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             qs = [state_act(p, m, a) if not p.satisfied else 0.0 for p in m.parts(goal)]
             q = max(qs, default=0.0)
             out[i] = math.log((1 - eta) * q + eta / traj.n_state_options)
+            completed_last = False  # the human went on after the put that finished a sub-goal: no stop there
             if q > 0:  # the action shows which sub-goal the human serves (the one in progress stays on a tie;
                 # a tie among others leaves none in progress: the order of the goal's sub-goals is no evidence)
                 if active is None or qs[active] < q - TOL:
@@ -482,7 +488,9 @@ def _cutoff_probs(traj: Trajectory, remaining, cfg: ModelConfig, blocked: bool =
     if blocked and empty and empty[-1] == n - 1:
         empty = empty[:-1]
     prev = max(empty, default=-1)
-    weights = dict(cfg.cutoff_kernel)
+    trailing = traj.last_step < n - 1
+    kernel = cfg.cutoff_kernel_trailing if trailing and cfg.cutoff_kernel_trailing is not None else cfg.cutoff_kernel
+    weights = dict(kernel)
     return {r: _cutoff_at(n, prev, r, weights, cfg) for r in remaining}
 
 
@@ -868,6 +876,7 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
             best = np.zeros(ng)
             best[live] = qg.max(axis=1)
             out[i] = np.log((1 - eta) * best + eta / traj.n_state_options)
+            completed = np.zeros(ng, dtype=bool)  # as the reference: no stop right after that finishing put
             if idx.stateful:  # as the reference: the explaining sub-goal becomes the one in progress
                 lrows, act, bl = np.arange(live.size), active[live], best[live]
                 cur = np.where(act >= 0, qg[lrows, np.maximum(act, 0)], -1.0)
