@@ -5,7 +5,10 @@ that kind, then goal-stratified permutation tests of the level mix and of mean l
 
     python3 benchmarks/generator_fidelity.py [--kinds bring_me,move_to,change_state] [--per 8] [--seed 31]
                                              [--reference ../shared/data/hmt-full-dev[,MORE_REAL_EPISODES]]
-                                             [--save DIR]
+                                             [--save DIR] [--generated DIR]
+
+With --generated, the episodes of that folder (e.g. a whole `generate --kinds all --goals all` run) are tested
+instead of generating PER per goal (each kind on the goals the reference has for it).
 
 Slow (minutes: the goals outside v2 plan the human with STRIPS and FF); tests/test_generation_fidelity_kinds.py
 runs a fast subset.
@@ -34,10 +37,17 @@ def main(argv=None) -> int:
                          "with the benchmark's generator)")
     ap.add_argument("--save", default=None, help="also write the generated episodes to this folder")
     ap.add_argument("--perms", type=int, default=1000)
+    ap.add_argument("--generated", default=None, help="test this folder of generated episodes instead of generating")
     args = ap.parse_args(argv)
     ref = [e for folder in args.reference.split(",") if folder for e in load_folder(folder)]
     for kind in args.kinds.split(","):
         goals = sorted({e["goal_idx"] for e in ref if e["_meaning"][0] == kind})
+        if args.generated:
+            gen = [e for e in load_folder(args.generated) if e["_meaning"][0] == kind and e["goal_idx"] in goals]
+            print(f"{kind}: {len(gen)} episodes of {args.generated} on the reference's {len(goals)} goals")
+            tests, info = kind_fidelity(gen, ref, kind, n_perm=args.perms)
+            print(kind_table(tests, info))
+            continue
         t = time.perf_counter()
         gen = []
         for g in goals:
