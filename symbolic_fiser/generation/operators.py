@@ -192,6 +192,56 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]
     return out
 
 
+@dataclass(frozen=True)
+class ScoredOps:
+    """What `pair_usefulness` reads besides the cost, whatever the cost: the kind's operators (`robot_ops`), which
+    of them are scored (their object one the goal involves, for move_to their destination a position), the bonus
+    of a hand-over, and the order A(g) is listed in (the world's objects, then the arguments)."""
+
+    ops: tuple  # RobotOp, in `robot_ops` order
+    scored: tuple  # bool per operator
+    bonus: int
+    rank: dict  # object -> place in the world
+    arg_rank: dict  # argument -> place in `arguments`
+
+
+def scored_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> ScoredOps:
+    rel = relevance(world, subgoals, tasks)
+    ops = robot_ops(kind, world, subgoals, tasks)
+    places = set(rel.positions)
+    scored = []
+    for op in ops:
+        w = world[op.obj]
+        s = op.obj in places if w.is_location else op.obj in rel.movable
+        if kind.argument == "destination":
+            s = s and op.argument in places
+        scored.append(s)
+    args = arguments(kind, world, subgoals, tasks)
+    return ScoredOps(tuple(ops), tuple(scored), 1 if kind.argument == "none" else 0,
+                     {o.name: i for i, o in enumerate(world)}, {a: i for i, a in enumerate(args)})
+
+
+def usefulness_of(prepared: ScoredOps, subgoals, remaining_steps: int, h_now: int, costs) -> PairUsefulness:
+    """`pair_usefulness` from the goal's relaxed cost now (`h_now`) and after each scored operator (`costs`:
+    one per operator of `prepared`, None for the unscored)."""
+    rewards: dict = {}
+    by_pair = {}
+    for op, scored, h in zip(prepared.ops, prepared.scored, costs):
+        if not scored:  # the benchmark prunes it before scoring: -remaining steps
+            rewards[(op.obj, op.argument)] = -remaining_steps
+            continue
+        if h:
+            r = prepared.bonus - h
+        else:
+            r = 0 if all(sg.satisfied(op.after) for sg in subgoals) else -INF
+        rewards[(op.obj, op.argument)] = r
+        by_pair[(op.obj, op.argument)] = op
+    rank, arg_rank = prepared.rank, prepared.arg_rank
+    useful = tuple(sorted((p for p, r in rewards.items() if r > -h_now),
+                          key=lambda p: (rank[p[0]], arg_rank.get(p[1], len(arg_rank)))))
+    return PairUsefulness(h_now, rewards, useful, by_pair)
+
+
 def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, tasks: Tasks,
                     order=None, cost=None) -> PairUsefulness:
     """The rewards of the kind's (object, argument) pairs and A(g). `cost(world)`: the goal's relaxed cost
@@ -200,31 +250,7 @@ def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, ta
     if cost is None:
         def cost(w):
             return relaxed_cost(WorldView(w), w, subgoals, order)
-    rel = relevance(world, subgoals, tasks)
+    prepared = scored_ops(kind, world, subgoals, tasks)
     h_now = cost(world)
-    ops = robot_ops(kind, world, subgoals, tasks)
-    args = arguments(kind, world, subgoals, tasks)
-    places = set(rel.positions)
-    bonus = 1 if kind.argument == "none" else 0
-    rewards: dict = {}
-    by_pair = {}
-    for op in ops:
-        w = world[op.obj]
-        scored = op.obj in places if w.is_location else op.obj in rel.movable
-        if kind.argument == "destination":
-            scored = scored and op.argument in places
-        if not scored:  # the benchmark prunes it before scoring: -remaining steps
-            rewards[(op.obj, op.argument)] = -remaining_steps
-            continue
-        h = cost(op.after)
-        if h:
-            r = bonus - h
-        else:
-            r = 0 if all(sg.satisfied(op.after) for sg in subgoals) else -INF
-        rewards[(op.obj, op.argument)] = r
-        by_pair[(op.obj, op.argument)] = op
-    rank = {o.name: i for i, o in enumerate(world)}
-    arg_rank = {a: i for i, a in enumerate(args)}
-    useful = tuple(sorted((p for p, r in rewards.items() if r > -h_now),
-                          key=lambda p: (rank[p[0]], arg_rank.get(p[1], len(arg_rank)))))
-    return PairUsefulness(h_now, rewards, useful, by_pair)
+    costs = [cost(op.after) if s else None for op, s in zip(prepared.ops, prepared.scored)]
+    return usefulness_of(prepared, subgoals, remaining_steps, h_now, costs)

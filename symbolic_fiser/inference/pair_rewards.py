@@ -37,11 +37,11 @@ from typing import Callable, Iterator
 import numpy as np
 
 from ..generation.kinds import load_tasks
-from ..generation.operators import pair_usefulness, relevance
+from ..generation.operators import pair_usefulness, relevance, scored_ops, usefulness_of
 from ..generation.relaxed import location_order
 from ..kinds import kind_of
 from ..planning.cost import CostModel, state_spec
-from ..planning.human_strips import HumanDomain
+from ..planning.human_strips import Grounding, HumanDomain
 from ..planning.state_needs import load_state_means
 from ..world import World
 
@@ -142,14 +142,7 @@ def benchmark_pairs(world: World, subgoals, kind: str, remaining: int) -> PairRe
     above −h_FF(now). `remaining` is the listener's estimate of the human's remaining steps (the benchmark's is
     the rest of its own plan, which a listener does not see). Only the useful pairs are kept: the benchmark's
     P(m | g) is 0 for a meaning with an object outside A(g), so the other rewards never count."""
-    tasks = _tasks()
-    k = kind_of(kind)
-    # a hand-over leaves the human holding the object: FF then tracks every object the robot may hand over
-    extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
-    scorer = HumanDomain(world, subgoals, extra=extra)
-    cost = scorer.ff_from(world)
-
-    use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
+    use = _ff_scoring(kind_of(kind), world, subgoals, _tasks()).usefulness(None, remaining)
     return PairRewards(kind, {p: float(use.rewards[p]) for p in use.useful}, float(-remaining))
 
 
@@ -181,10 +174,80 @@ def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=
     if order is not None:
         use = pair_usefulness(k, world, subgoals, remaining, tasks, order)
     else:
-        extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
-        cost = HumanDomain(world, subgoals, extra=extra, rank=rank).ff_from(world)
-        use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
+        use = _ff_scoring(k, world, subgoals, tasks).usefulness(rank, remaining)
     return {p: float(use.rewards[p]) for p in use.useful}
+
+
+_NOW = object()
+
+
+class FFScoring:
+    """The h_FF scoring of one goal's pairs for a kind on one world, in any operator order: what the orders share
+    made once (the human's grounded domain, `planning.human_strips.Grounding`; the kind's operators and which are
+    scored, `generation.operators.scored_ops`; the state after each; each state's relaxed planning graph), so an
+    order costs only its FF extractions. `usefulness(rank, remaining)` is `generation.operators.pair_usefulness`
+    with the cost `HumanDomain(world, subgoals, extra, rank).ff_from(world)`, as `benchmark_pairs` and the
+    generator (generation/general.py) score."""
+
+    def __init__(self, kind, world: World, subgoals, tasks):
+        # a hand-over leaves the human holding the object: FF then tracks every object the robot may hand over
+        extra = relevance(world, subgoals, tasks).movable if kind.argument == "none" else ()
+        self.world = world
+        self.subgoals = tuple(subgoals)
+        self.grounding = g = Grounding(world, self.subgoals, extra=extra)
+        self.prepared = scored_ops(kind, world, self.subgoals, tasks)
+        plain = HumanDomain(world, self.subgoals, grounding=g)
+        used = plain.used_facts(plain.clauses())  # (the same facts in every order)
+        self.now = g.state_of(world)
+        self.after = []  # per operator: None (unscored), _NOW (changes nothing FF reads) or the state after it
+        for op, scored in zip(self.prepared.ops, self.prepared.scored):
+            if not scored:
+                self.after.append(None)
+                continue
+            s = g.state_of(op.after)
+            self.after.append(s if (s ^ self.now) & used else _NOW)
+        self._levels: dict = {}
+
+    def _graph(self, state):
+        lv = self._levels.get(state)
+        if lv is None:
+            lv = self._levels[state] = self.grounding.levels(state)
+        return lv
+
+    def usefulness(self, rank, remaining: int):
+        d = HumanDomain(self.world, self.subgoals, rank=rank, grounding=self.grounding)
+        clauses = d.clauses()
+        h_now = d.ff(self.now, clauses, self._graph(self.now))
+        costs = [None if s is None else h_now if s is _NOW else d.ff(s, clauses, self._graph(s))
+                 for s in self.after]
+        return usefulness_of(self.prepared, self.subgoals, remaining, h_now, costs)
+
+
+#: how many goals' `FFScoring` a world keeps (`table_mixture` scores one goal's orders in a row)
+FF_SCORINGS_KEPT = 4
+
+
+class _Kept(dict):
+    """A world's kept `FFScoring`s (oldest first); not pickled (made again when needed)."""
+
+    def __reduce__(self):
+        return (_Kept, ())
+
+
+def _ff_scoring(kind, world: World, subgoals, tasks) -> FFScoring:
+    """`world`'s FFScoring of this goal and kind, kept with the world (a World is immutable, so what is derived
+    from it stays right as long as it lives; World keeps its own derived indexes in its instance dict the same
+    way) for the last FF_SCORINGS_KEPT goals: no state outside the objects the listener already holds."""
+    kept = world.__dict__.get("_ff_scorings")
+    if kept is None:
+        kept = world.__dict__["_ff_scorings"] = _Kept()
+    key = (kind.name, tuple(subgoals))
+    out = kept.get(key)
+    if out is None:
+        out = kept[key] = FFScoring(kind, world, subgoals, tasks)
+        while len(kept) > FF_SCORINGS_KEPT:
+            kept.pop(next(iter(kept)))
+    return out
 
 
 def table_mixture(kind: str, world: World, initial_world: World, subgoals, remaining: int, ff: bool,

@@ -24,11 +24,20 @@ tool's readiness asks for; a close or toggle-off only when a goal literal asks f
 `ff` is FF's relaxed plan length: the relaxed planning graph until every clause has a reached alternative, for
 each clause the alternative reached first (first in the list among ties), and the relaxed plan extracted from
 the first achievers.
+
+**Orders.** Only the order of the operators depends on the operator order `rank` (the places' order); the
+operators, facts and the relaxed planning graph's levels do not. `Grounding` grounds a goal's domain once,
+`HumanDomain` is it in one order (the operators as grounding in that order lists them), and `ff` reads the
+levels of a state (`Grounding.levels`, numpy over flat precondition / add arrays) that every order shares; per
+order only the achievers (the first operator in the order among those reaching a fact first), the alternative a
+clause completes with and the extraction are left (tests/test_human_strips_shared.py holds it to the per-order
+search it replaced, tests/ff_reference.py).
 """
 from __future__ import annotations
 
 import heapq
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -40,6 +49,7 @@ from ..world import World
 G_WEIGHT = 0.7
 MAX_EXPANSIONS = 20000
 INF = 10 ** 6
+UNREACHED = 10 ** 9  # a fact or operator the relaxed planning graph never reaches
 H = "h"
 
 
@@ -84,23 +94,20 @@ def _cleaning_types(obj) -> list[str]:
     return [a[: -len(CLEANABLE)] for a in obj.abilities if a.endswith(CLEANABLE)]
 
 
-class HumanDomain:
-    """The grounded human domain of one goal on one world (positions of untracked objects are taken from it)."""
+class Grounding:
+    """The human's domain of one goal on one world grounded once for every operator order: the tracked objects,
+    places, operators and facts do not depend on `rank`, only the order of the places (and so of the operators)
+    does. `HumanDomain` is this grounding in one order; the relaxed planning graph's levels (`levels`) are shared
+    by every order. Facts have integer ids (`fid`), operators their precondition and add ids in the facts' text
+    order (`op_pre`, `op_add`), also as flat numpy arrays for the graph."""
 
-    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), rank=None,
-                 branch: str = "earliest"):
+    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), places_order=None):
         """`extra`: more objects to track (e.g. every object the robot's operators may hand over or move).
-        `rank` (name -> int, optional): the operator order, as the benchmark's grounding order (a set's order in
-        its process): places and the alternatives of "some y" in this order, which decides FF's first achievers
-        and the alternative it takes among those reached first; default: the world's order.
-        `branch`: which alternative of a clause `ff` extracts the relaxed plan of: "earliest", the one reached
-        first; "final", the benchmark's (`StripsHFFHeuristic`, see `ff`)."""
-        if branch not in ("earliest", "final"):
-            raise ValueError(f"branch: expected 'earliest' or 'final', got {branch!r}")
+        `places_order` (optional): the order to ground the places in (default: the world's order); `order` gives any
+        other order's operators without grounding again."""
         self.world = world
-        self.rank = rank
-        self.branch = branch
         self.subgoals = tuple(subgoals)
+        self.extra = frozenset(extra)
         self.robot = robot or load_robot_domain()
         w = world
         wanted: set[tuple[str, bool]] = set()  # state literals some sub-goal asks for
@@ -151,7 +158,10 @@ class HumanDomain:
             for o in w:
                 if o.is_location and a.places and o.type in a.places:
                     places.add(o.name)
-        self.places = self._ordered([o.name for o in w if o.is_location and o.name in places])
+        self.places = [o.name for o in w if o.is_location and o.name in places]
+        if places_order is not None:
+            assert sorted(places_order) == sorted(self.places), "places: another set of places"
+            self.places = list(places_order)
         # static receptacles: untracked receptacles holding tracked objects (they stay put; their open state can
         # change)
         self.static_recs = {}
@@ -162,19 +172,10 @@ class HumanDomain:
         recs = {r for r in tracked | set(self.static_recs) if w[r].child_relation is not None and not w[r].is_location}
         self.recs = [o.name for o in w if o.name in recs]
         self.ops: list[Op] = []
+        self._slots: list[tuple] = []  # per operator: where its grounding loop put it (see `order`)
+        self._slot: tuple = ()
         self._ground()
-        self.by_place: dict[str, list[int]] = {}
-        for i, op in enumerate(self.ops):
-            self.by_place.setdefault(op.place, []).append(i)
-        self._pre_of: dict[tuple, list[int]] = {}
-        for i, op in enumerate(self.ops):
-            for f in op.pre:
-                self._pre_of.setdefault(f, []).append(i)
-
-    def _ordered(self, names: list[str]) -> list[str]:
-        if self.rank is None:
-            return list(names)
-        return sorted(names, key=lambda n: self.rank.get(n, len(self.rank)))
+        self._index()
 
     # -- facts of a world --------------------------------------------------------------------------------------
     def _state_keys(self, o) -> list[str]:
@@ -205,6 +206,7 @@ class HumanDomain:
     # -- grounding ---------------------------------------------------------------------------------------------
     def _add(self, name, args, place, pre, add=(), dele=()):
         self.ops.append(Op(name, tuple(args), frozenset(pre), frozenset(add), frozenset(dele), place))
+        self._slots.append(self._slot)
 
     def _closed_inside(self, c: str) -> bool:
         o = self.world[c]
@@ -233,7 +235,9 @@ class HumanDomain:
             at = ("h", l)
             for l2 in self.places:
                 if l2 != l:
+                    self._slot = (0, l, 0, l2)
                     self._add("human-move", (l, l2), l, {at}, {("h", l2)}, {at})
+            self._slot = (0, l, 1, None)
             if "openable" in L.abilities:
                 self._add("human-open-location", (l,), l, {at, _s(l, "open", False)}, {_s(l, "open", True)},
                           {_s(l, "open", False)})
@@ -287,10 +291,11 @@ class HumanDomain:
             for a in self.actions:
                 self._ground_state_action(a, l)
         # cleaning a location with a held tool
-        for a in self.actions:
+        for ai, a in enumerate(self.actions):
             if a.verb != "clean":
                 continue
             for l in self.places:
+                self._slot = (1, ai, l)
                 L = w[l]
                 if not any(k in L.states for k in ("dusty", "stained")):
                     continue
@@ -348,6 +353,177 @@ class HumanDomain:
                 for k in sorted(w.of_type(a.hand)):
                     if k != x and k in self.tracked:
                         self._add(names[a.verb], (x, k, l), l, pre | {("hold", k)}, add, dele)
+
+    # -- indexes for FF ----------------------------------------------------------------------------------------
+    def _index(self):
+        """Fact ids (as the world's order numbers them: first in the operators' preconditions, then in their
+        adds, each operator's facts in text order), per operator its precondition and add ids in text order,
+        per fact the operators adding it, and the same as flat arrays."""
+        fid: dict = {}
+        text = {}
+
+        def ids(facts):
+            out = []
+            for f in sorted(facts, key=repr):
+                i = fid.get(f)
+                if i is None:
+                    i = fid[f] = len(fid)
+                    text[i] = repr(f)
+                out.append(i)
+            return tuple(out)
+
+        self.op_pre = [ids(op.pre) for op in self.ops]
+        self.op_add = [ids(op.add) for op in self.ops]
+        self.fid = fid
+        self.facts = list(fid)
+        n = len(fid)
+        by_text = sorted(range(n), key=text.__getitem__)
+        self.text_rank = [0] * n  # a fact's place in the text order of every fact
+        for r, i in enumerate(by_text):
+            self.text_rank[i] = r
+        self.adders: list[list[int]] = [[] for _ in range(n)]
+        for j, add in enumerate(self.op_add):
+            for f in add:
+                self.adders[f].append(j)
+        if any(not p for p in self.op_pre):
+            raise AssertionError("an operator without preconditions")  # (every one needs the human's place)
+
+        def flat(lists):
+            ids_ = np.fromiter((f for fs in lists for f in fs), dtype=np.int64)
+            op = np.repeat(np.arange(len(lists)), [len(fs) for fs in lists])
+            at = np.fromiter((k for fs in lists for k in range(len(fs))), dtype=np.int64)
+            return ids_, op, at
+
+        self.pre_flat, self.pre_op, self.pre_at = flat(self.op_pre)
+        self.add_flat, self.add_op, self.add_at = flat(self.op_add)
+        self.pre_starts = np.concatenate([[0], np.cumsum([len(p) for p in self.op_pre])[:-1]]).astype(np.int64)
+        slots = self._slots
+        place_ix = {p: i for i, p in enumerate(self.places)}
+        self._seg = np.array([s[0] for s in slots], dtype=np.int64)
+        self._first = np.array([place_ix[s[1]] if s[0] == 0 else s[1] for s in slots], dtype=np.int64)
+        self._second = np.array([s[2] if s[0] == 0 else place_ix[s[2]] for s in slots], dtype=np.int64)
+        self._third = np.array([place_ix[s[3]] if s[0] == 0 and s[3] is not None else -1 for s in slots],
+                               dtype=np.int64)
+        self.pre_facts = frozenset().union(*(op.pre for op in self.ops))
+
+    def order(self, places) -> np.ndarray:
+        """The operators (indices into `ops`) in the order grounding with the places in order `places` gives:
+        per place its moves (in the places' order), then its other operators; then the cleaning of locations by
+        cleaning action and place."""
+        pos = np.empty(len(self.places), dtype=np.int64)
+        ix = {p: i for i, p in enumerate(self.places)}
+        for r, p in enumerate(places):
+            pos[ix[p]] = r
+        block = self._seg == 0
+        k1 = np.where(block, pos[np.where(block, self._first, 0)], self._first)
+        k2 = np.where(block, self._second, pos[np.where(block, 0, self._second)])
+        k3 = np.where(self._third >= 0, pos[np.maximum(self._third, 0)], 0)
+        return np.lexsort((np.arange(len(self.ops)), k3, k2, k1, self._seg))
+
+    def fact_ids(self, pos: np.ndarray) -> np.ndarray:
+        """Per fact its id when the operators come in order `pos` (operator -> place in the order): ids in the
+        order facts first appear in the operators' preconditions, then in their adds (`_index` on that order)."""
+        pre = self.pre_flat[np.lexsort((self.pre_at, pos[self.pre_op]))]
+        add = self.add_flat[np.lexsort((self.add_at, pos[self.add_op]))]
+        _, first = np.unique(np.concatenate([pre, add]), return_index=True)
+        out = np.empty(len(first), dtype=np.int64)
+        out[np.argsort(first, kind="stable")] = np.arange(len(first))
+        return out
+
+    def levels(self, state: frozenset) -> "Levels":
+        """The relaxed planning graph from `state`, grown until nothing new is reached (the same in every
+        operator order)."""
+        fact = np.full(len(self.fid), UNREACHED, dtype=np.int64)
+        fid = self.fid
+        fact[[fid[f] for f in state if f in fid]] = 0
+        k = 0
+        while True:
+            op = np.maximum.reduceat(fact[self.pre_flat], self.pre_starts)
+            ready = op == k
+            if not ready.any():
+                break
+            reached = self.add_flat[ready[self.add_op]]
+            new = reached[fact[reached] == UNREACHED]
+            if not new.size:
+                break
+            fact[new] = k + 1
+            k += 1
+        return Levels(fact.tolist(), op.tolist())
+
+
+@dataclass
+class Levels:
+    """A relaxed planning graph: each fact's level (UNREACHED if never), each operator's (the level of its last
+    precondition, UNREACHED if never applicable); `ready` memoises, per fact, the operators that first reach it."""
+
+    fact: list
+    op: list
+    ready: dict = field(default_factory=dict)
+
+    def achievers(self, adders: list, f: int) -> list:
+        """The operators applicable one level below fact `f` that add it (any of them can be FF's achiever:
+        the first in the operator order is)."""
+        out = self.ready.get(f)
+        if out is None:
+            lv = self.fact[f] - 1
+            out = self.ready[f] = [j for j in adders[f] if self.op[j] == lv]
+        return out
+
+
+class HumanDomain:
+    """The grounded human domain of one goal on one world (positions of untracked objects are taken from it), in
+    one operator order."""
+
+    def __init__(self, world: World, subgoals, robot: RobotDomain | None = None, extra=(), rank=None,
+                 branch: str = "earliest", grounding: Grounding | None = None):
+        """`extra`: more objects to track (e.g. every object the robot's operators may hand over or move).
+        `rank` (name -> int, optional): the operator order, as the benchmark's grounding order (a set's order in
+        its process): places and the alternatives of "some y" in this order, which decides FF's first achievers
+        and the alternative it takes among those reached first; default: the world's order.
+        `branch`: which alternative of a clause `ff` extracts the relaxed plan of: "earliest", the one reached
+        first; "final", the benchmark's (`StripsHFFHeuristic`, see `ff`).
+        `grounding`: the `Grounding` of this world, goal and `extra` (made when not given): one grounding serves
+        every `rank`."""
+        if branch not in ("earliest", "final"):
+            raise ValueError(f"branch: expected 'earliest' or 'final', got {branch!r}")
+        g = grounding if grounding is not None else Grounding(world, subgoals, robot, extra)
+        if g.world is not world or g.subgoals != tuple(subgoals):
+            raise ValueError("grounding: made for another world or goal")
+        self.grounding = g
+        self.world = world
+        self.rank = rank
+        self.branch = branch
+        self.subgoals = g.subgoals
+        self.robot = g.robot
+        self.actions = g.actions
+        self.wanted = g.wanted
+        self.tracked = g.tracked
+        self.static_recs = g.static_recs
+        self.recs = g.recs
+        self.places = self._ordered(g.places)
+        perm = g.order(self.places)
+        self.ops: list[Op] = [g.ops[i] for i in perm.tolist()]
+        pos = np.empty(len(perm), dtype=np.int64)
+        pos[perm] = np.arange(len(perm))
+        self._perm = perm
+        self._pos = pos
+        self._pos_list = pos.tolist()
+        self._rfid = None
+
+    @cached_property
+    def by_place(self) -> dict[str, list[int]]:
+        out: dict[str, list[int]] = {}
+        for i, op in enumerate(self.ops):
+            out.setdefault(op.place, []).append(i)
+        return out
+
+    def _ordered(self, names: list[str]) -> list[str]:
+        if self.rank is None:
+            return list(names)
+        return sorted(names, key=lambda n: self.rank.get(n, len(self.rank)))
+
+    def state_of(self, world: World) -> frozenset:
+        return self.grounding.state_of(world)
 
     # -- goals -------------------------------------------------------------------------------------------------
     def _lits(self, o: str, lits) -> frozenset | None:
@@ -431,23 +607,13 @@ class HumanDomain:
         return out
 
     # -- FF --------------------------------------------------------------------------------------------------------
-    def _index(self):
-        """Integer ids of facts, per operator its precondition and add ids, per fact the operators it enables."""
-        fid: dict = {}
+    def _fact_ids(self) -> list:
+        """Per fact (the grounding's id) its id in this operator order (what orders FF's sets of facts)."""
+        if self._rfid is None:
+            self._rfid = self.grounding.fact_ids(self._pos).tolist()
+        return self._rfid
 
-        def ids(facts):
-            return tuple(fid.setdefault(f, len(fid)) for f in sorted(facts, key=repr))
-
-        self._op_pre = [ids(op.pre) for op in self.ops]
-        self._op_add = [ids(op.add) for op in self.ops]
-        self._fid = fid
-        self._enables: list[list[int]] = [[] for _ in range(len(fid))]
-        for i, pre in enumerate(self._op_pre):
-            for f in pre:
-                self._enables[f].append(i)
-        self._pre_len = [len(p) for p in self._op_pre]
-
-    def ff(self, state: frozenset, clauses) -> int:
+    def ff(self, state: frozenset, clauses, levels: Levels | None = None) -> int:
         """FF's relaxed plan length for the clauses from `state` (INF if the relaxation cannot reach them).
 
         The planning graph grows until every clause has a reached alternative (level L). With ``branch="earliest"``
@@ -456,13 +622,19 @@ class HumanDomain:
         even when another was true earlier (an exists clause already met in `state` may still send the plan after
         another object). Which one: for a clause of single changeable facts (the benchmark's simple disjunction,
         ``next(iter(intersection))``, a string set's order in its process) the first by `_fact_rank`; otherwise
-        (a disjunction of conjunctions) the first in the clause's order."""
+        (a disjunction of conjunctions) the first in the clause's order.
+
+        The graph's levels do not depend on the operator order (`Grounding.levels`; pass `levels` of `state`
+        to share them between orders); what does: a fact's achiever, the first operator in this order among
+        those that first reach it; which alternative of a clause completes first at its level (facts complete
+        in the order of their achievers, then of their text); and the order the extraction takes the goals of a
+        level in (sets of this order's fact ids)."""
         if self.satisfied(state, clauses):
             return 0
-        if not hasattr(self, "_fid"):
-            self._index()
-        fid = self._fid
-        n = len(fid)
+        g = self.grounding
+        lv = levels if levels is not None else g.levels(state)
+        level = lv.fact
+        fid = g.fid
         alts = []  # per alternative: (clause index, fact ids); facts the operators never add nor hold: unreachable
         for ci, c in enumerate(clauses):
             for a in c:
@@ -478,99 +650,85 @@ class HumanDomain:
                     ids.append(i)
                 if ok:
                     alts.append((ci, ids))
-        level = [-1] * n
-        missing = [len(ids) for _, ids in alts]
-        alts_of: dict[int, list[int]] = {}
-        for k, (_, ids) in enumerate(alts):
-            for i in ids:
-                alts_of.setdefault(i, []).append(k)
-        open_clauses = len(clauses)
-        clause_done = [False] * len(clauses)
-        chosen: list[int | None] = [None] * len(clauses)
-        unmet = list(self._pre_len)
-        enables = self._enables
-        ready: list[int] = []
-        new = [fid[f] for f in state if f in fid]
-        for k, (ci, ids) in enumerate(alts):
-            if missing[k] == 0 and not clause_done[ci]:
-                clause_done[ci] = True
-                chosen[ci] = k
-                open_clauses -= 1
-        achiever = [-1] * n
-        k_level = 0
-        op_add = self._op_add
-        while True:
-            for f in new:
-                if level[f] >= 0:
-                    continue
-                level[f] = k_level
-                for j in enables[f]:
-                    unmet[j] -= 1
-                    if unmet[j] == 0:
-                        ready.append(j)
-                for a in alts_of.get(f, ()):
-                    missing[a] -= 1
-                    if missing[a] == 0:
-                        ci = alts[a][0]
-                        if not clause_done[ci]:
-                            clause_done[ci] = True
-                            chosen[ci] = a
-                            open_clauses -= 1
-            if open_clauses == 0:
-                break
-            if not ready:
-                return INF
-            nxt = []
-            for j in sorted(ready):
-                for f in op_add[j]:
-                    if level[f] < 0 and achiever[f] < 0:
-                        achiever[f] = j
-                        nxt.append(f)
-            ready = []
-            new = nxt
-            k_level += 1
+        done = [UNREACHED] * len(clauses)  # the level each clause first holds at
+        alt_level = []
+        for ci, ids in alts:
+            m = max([level[i] for i in ids], default=0)
+            alt_level.append(m)
+            if m < done[ci]:
+                done[ci] = m
+        if any(d >= UNREACHED for d in done):
+            return INF
+        pos = self._pos_list
+        adders = g.adders
+
+        def achiever(f: int) -> int:
+            return min(lv.achievers(adders, f), key=pos.__getitem__)
+
         if self.branch == "final":
-            chosen = self._final_branches(clauses, alts, missing)
+            chosen = self._final_branches(clauses, alts, alt_level, max(done, default=0))
+        else:
+            text = g.text_rank
+            best: list = [None] * len(clauses)
+            for k, (ci, ids) in enumerate(alts):
+                d = done[ci]
+                if d == 0 or alt_level[k] != d:
+                    continue  # (a clause met in `state` adds nothing to the plan)
+                key = max((pos[achiever(f)], text[f]) for f in ids if level[f] == d)
+                if best[ci] is None or key < best[ci][0]:
+                    best[ci] = (key, k)
+            chosen = [b[1] if b is not None else None for b in best]
+        rfid = self._fact_ids()
+        of_id = {}
         goals: dict[int, set] = {}
         for a in chosen:
+            if a is None:
+                continue
             for f in alts[a][1]:
-                goals.setdefault(level[f], set()).add(f)
+                r = rfid[f]
+                of_id[r] = f
+                goals.setdefault(level[f], set()).add(r)
         plan: set[int] = set()
         true_at: set = set()
-        op_pre = self._op_pre
-        for lv in range(max(goals, default=0), 0, -1):
-            for f in goals.get(lv, ()):
-                if (f, lv) in true_at:
+        op_pre, op_add = g.op_pre, g.op_add
+        for lvl in range(max(goals, default=0), 0, -1):
+            for r in goals.get(lvl, ()):
+                if (r, lvl) in true_at:
                     continue
-                j = achiever[f]
+                j = achiever(of_id[r])
                 plan.add(j)
                 for p in op_pre[j]:
                     pl = level[p]
                     if pl > 0:
-                        goals.setdefault(pl, set()).add(p)
+                        rp = rfid[p]
+                        of_id[rp] = p
+                        goals.setdefault(pl, set()).add(rp)
                 for e in op_add[j]:
-                    true_at.add((e, lv))
-                    true_at.add((e, lv - 1))
+                    re = rfid[e]
+                    true_at.add((re, lvl))
+                    true_at.add((re, lvl - 1))
         return len(plan)
 
-    def _fact_rank(self, fid_of: int) -> tuple:
+    def _fact_rank(self, f: int) -> tuple:
         """A fact's place in the order a set of the benchmark's proposition strings iterates in: the episode's
         `rank` of the objects it names (default: the world's order), then the fact's text."""
-        f = self._facts[fid_of]
-        names = [x for x in f[1:] if isinstance(x, str) and x in self.world]
-        order = self.rank if self.rank is not None else self._world_rank
-        return tuple(order.get(n, len(order)) for n in names) + (repr(f),)
+        fact = self.grounding.facts[f]
+        names = [x for x in fact[1:] if isinstance(x, str) and x in self.world]
+        if self.rank is not None:
+            order = self.rank
+        else:
+            order = self.__dict__.get("_world_rank")
+            if order is None:
+                order = self._world_rank = {o.name: i for i, o in enumerate(self.world)}
+        return tuple(order.get(n, len(order)) for n in names) + (repr(fact),)
 
-    def _final_branches(self, clauses, alts, missing) -> list[int]:
+    def _final_branches(self, clauses, alts, alt_level, last: int) -> list[int]:
         """Per clause, the alternative (index into `alts`) the benchmark's FF extracts at the last level: among
         the clause's alternatives reached by then, the first by `_fact_rank` when each is a single changeable
         fact, else the first in the clause's order."""
-        if not hasattr(self, "_facts"):
-            self._facts = {i: f for f, i in self._fid.items()}
-            self._world_rank = {o.name: i for i, o in enumerate(self.world)}
         per: list[list[int]] = [[] for _ in clauses]
         for k, (ci, _) in enumerate(alts):
-            if missing[k] == 0:
+            if alt_level[k] <= last:
                 per[ci].append(k)
         out = []
         for ks in per:
@@ -586,9 +744,7 @@ class HumanDomain:
     def used_facts(self, clauses) -> frozenset:
         """The facts FF can read for these clauses: operators' preconditions and the clauses' facts. A state
         change outside them leaves `ff` as it is."""
-        out = set()
-        for op in self.ops:
-            out |= op.pre
+        out = set(self.grounding.pre_facts)
         for c in clauses:
             for a in c:
                 out |= a
