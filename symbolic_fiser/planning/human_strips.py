@@ -171,7 +171,18 @@ class Grounding:
                 self.static_recs[c] = w[c].container
         recs = {r for r in tracked | set(self.static_recs) if w[r].child_relation is not None and not w[r].is_location}
         self.recs = [o.name for o in w if o.name in recs]
-        self.ops: list[Op] = []
+        self._meta: list[tuple] = []  # per operator (name, arguments, place)
+        self._ids: dict = {}  # fact -> id while grounding (in first-seen order)
+        self._pre_ids: list[int] = []
+        self._pre_lens: list[int] = []
+        self._add_ids: list[int] = []
+        self._add_lens: list[int] = []
+        self._del_ids: list[int] = []
+        self._del_lens: list[int] = []
+        self._access_of: dict[str, set] = {}  # memos of the grounding (sets never changed in place)
+        self._tools_of: dict[str, list] = {}
+        self._ready_of: dict[str, set] = {}
+        self._subjects: dict[int, list] = {}  # (the actions are this grounding's own: `self.actions`)
         self._slots: list[tuple] = []  # per operator: where its grounding loop put it (see `order`)
         self._slot: tuple = ()
         self._ground()
@@ -205,7 +216,18 @@ class Grounding:
 
     # -- grounding ---------------------------------------------------------------------------------------------
     def _add(self, name, args, place, pre, add=(), dele=()):
-        self.ops.append(Op(name, tuple(args), frozenset(pre), frozenset(add), frozenset(dele), place))
+        # as flat lists of integers (few live objects per operator: the collector's walks stay short); `Op`s are
+        # made when `ops` is read
+        self._meta.append((name, args, place))
+        ids = self._ids
+        for out, lens, facts in ((self._pre_ids, self._pre_lens, pre), (self._add_ids, self._add_lens, add),
+                                 (self._del_ids, self._del_lens, dele)):
+            for f in facts:
+                i = ids.get(f)
+                if i is None:
+                    i = ids[f] = len(ids)
+                out.append(i)
+            lens.append(len(facts))
         self._slots.append(self._slot)
 
     def _closed_inside(self, c: str) -> bool:
@@ -213,8 +235,12 @@ class Grounding:
         return o.child_relation == "inside" and "openable" in o.abilities
 
     def _access(self, c: str) -> set:
-        """What reaching into c needs: c open, if it opens and holds things inside."""
-        return {_s(c, "open", True)} if self._closed_inside(c) else set()
+        """What reaching into c needs: c open, if it opens and holds things inside (one set per c: never
+        changed in place)."""
+        out = self._access_of.get(c)
+        if out is None:
+            out = self._access_of[c] = {_s(c, "open", True)} if self._closed_inside(c) else set()
+        return out
 
     def _rec_at(self, r: str, l: str) -> set | None:
         """Facts for receptacle r resting at place l (and l reachable), None if it cannot be there."""
@@ -227,6 +253,7 @@ class Grounding:
     def _ground(self):
         w = self.world
         movers = sorted(self.tracked)
+        plain_movers = [x for x in movers if not w[x].is_receptacle]
         want_close = ("open", False) in self.wanted
         want_off = ("toggled", False) in self.wanted
         want_on = ("toggled", True) in self.wanted
@@ -280,14 +307,14 @@ class Grounding:
                         self._add("human-close-receptacle-at-location", (r, l), l, base | {_s(r, "open", True)},
                                   {_s(r, "open", False)}, {_s(r, "open", True)})
                 rrel = R.child_relation
-                for x in movers:
-                    if x == r or w[x].is_receptacle:
+                reach = base | self._access(r)
+                put = f"human-put-{rrel}-receptacle-at-location"
+                for x in plain_movers:
+                    if x == r:
                         continue
-                    inner = self._access(r)
                     self._add("human-pick-up-from-receptacle-at-location", (x, r, l), l,
-                              base | inner | {("empty",), ("at", x, r)}, {("hold", x)}, {("at", x, r), ("empty",)})
-                    self._add(f"human-put-{rrel}-receptacle-at-location", (x, r, l), l,
-                              base | inner | {("hold", x)}, {("at", x, r), ("empty",)}, {("hold", x)})
+                              reach | {("empty",), ("at", x, r)}, {("hold", x)}, {("at", x, r), ("empty",)})
+                    self._add(put, (x, r, l), l, reach | {("hold", x)}, {("at", x, r), ("empty",)}, {("hold", x)})
             for a in self.actions:
                 self._ground_state_action(a, l)
         # cleaning a location with a held tool
@@ -305,14 +332,35 @@ class Grounding:
                               {_s(l, k, v) for k, v in eff}, {_s(l, k, not v) for k, v in eff})
 
     def _tools_for(self, o: str) -> list[str]:
-        types = _cleaning_types(self.world[o])
-        return sorted(t for t in self.tracked if self.world[t].type in types)
+        out = self._tools_of.get(o)
+        if out is None:
+            types = _cleaning_types(self.world[o])
+            out = self._tools_of[o] = sorted(t for t in self.tracked if self.world[t].type in types)
+        return out
 
     def _ready(self, tool: str) -> set:
-        out = set()
-        for ability, (k, v) in self.robot.ready.get("cleaning", ()):
-            if ability in self.world[tool].abilities:
-                out.add(_s(tool, k, v))
+        out = self._ready_of.get(tool)
+        if out is None:
+            out = self._ready_of[tool] = set()
+            for ability, (k, v) in self.robot.ready.get("cleaning", ()):
+                if ability in self.world[tool].abilities:
+                    out.add(_s(tool, k, v))
+        return out
+
+    def _subjects_of(self, a) -> list:
+        """(x, effects) of the tracked objects state action `a` applies to, in name order."""
+        out = self._subjects.get(id(a))
+        if out is None:
+            w = self.world
+            out = []
+            for x in sorted(self.tracked):
+                X = w[x]
+                if X.is_location or not a.applies_to(X.abilities, X.is_receptacle):
+                    continue
+                eff = [(k, v) for k, v in a.effects if k in X.states]
+                if eff:
+                    out.append((x, eff))
+            self._subjects[id(a)] = out
         return out
 
     def _ground_state_action(self, a, l: str):
@@ -329,13 +377,7 @@ class Grounding:
             return
         names = {"heat": "human-heat-obj", "cool": "human-cool-obj", "soak": "human-soak-obj",
                  "slice": "human-slice-obj", "clean": "human-clean-obj-at-location"}
-        for x in sorted(self.tracked):
-            X = w[x]
-            if X.is_location or not a.applies_to(X.abilities, X.is_receptacle):
-                continue
-            eff = [(k, v) for k, v in a.effects if k in X.states]
-            if not eff:
-                continue
+        for x, eff in self._subjects_of(a):
             pre = {at, ("at", x, l)} | place_pre
             if a.relation == "reach":
                 pre |= self._access(l)
@@ -355,48 +397,65 @@ class Grounding:
                         self._add(names[a.verb], (x, k, l), l, pre | {("hold", k)}, add, dele)
 
     # -- indexes for FF ----------------------------------------------------------------------------------------
+    @cached_property
+    def ops(self) -> list[Op]:
+        """The operators, in the grounding's order."""
+        facts = list(self._ids)
+        out = []
+        cut = [0, 0, 0]
+        for j, (name, args, place) in enumerate(self._meta):
+            sets = []
+            for k, (ids, lens) in enumerate(((self._pre_ids, self._pre_lens), (self._add_ids, self._add_lens),
+                                             (self._del_ids, self._del_lens))):
+                sets.append(frozenset(facts[i] for i in ids[cut[k]:cut[k] + lens[j]]))
+                cut[k] += lens[j]
+            out.append(Op(name, tuple(args), sets[0], sets[1], sets[2], place))
+        return out
+
     def _index(self):
-        """Fact ids (as the world's order numbers them: first in the operators' preconditions, then in their
-        adds, each operator's facts in text order), per operator its precondition and add ids in text order,
-        per fact the operators adding it, and the same as flat arrays."""
-        fid: dict = {}
-        text = {}
-
-        def ids(facts):
-            out = []
-            for f in sorted(facts, key=repr):
-                i = fid.get(f)
-                if i is None:
-                    i = fid[f] = len(fid)
-                    text[i] = repr(f)
-                out.append(i)
-            return tuple(out)
-
-        self.op_pre = [ids(op.pre) for op in self.ops]
-        self.op_add = [ids(op.add) for op in self.ops]
-        self.fid = fid
-        self.facts = list(fid)
-        n = len(fid)
-        by_text = sorted(range(n), key=text.__getitem__)
-        self.text_rank = [0] * n  # a fact's place in the text order of every fact
-        for r, i in enumerate(by_text):
-            self.text_rank[i] = r
-        self.adders: list[list[int]] = [[] for _ in range(n)]
-        for j, add in enumerate(self.op_add):
-            for f in add:
-                self.adders[f].append(j)
-        if any(not p for p in self.op_pre):
+        """Fact ids in the facts' text order (`repr`; the facts the operators need or add), per operator its
+        precondition and add ids (in that order: `pre(j)`, `add(j)`, also flat: `pre_flat` with `pre_starts`,
+        `add_flat` with `add_op`), per fact the operators adding it (`achievers`), and the operators' grounding
+        slots as arrays (for `order`)."""
+        if 0 in self._pre_lens:
             raise AssertionError("an operator without preconditions")  # (every one needs the human's place)
+        seen = list(self._ids)
+        pre_tmp = np.asarray(self._pre_ids, dtype=np.int64)
+        add_tmp = np.asarray(self._add_ids, dtype=np.int64)
+        used = np.zeros(len(seen), dtype=bool)
+        used[pre_tmp] = True
+        self.pre_facts = frozenset(seen[i] for i in np.flatnonzero(used).tolist())
+        used[add_tmp] = True
+        kept = np.flatnonzero(used).tolist()  # (facts only deleted are not FF's)
+        by_text = sorted(kept, key=lambda i: repr(seen[i]))
+        remap = np.full(len(seen), -1, dtype=np.int64)
+        remap[by_text] = np.arange(len(by_text))
+        self.facts = [seen[i] for i in by_text]
+        fid = self.fid = {f: i for i, f in enumerate(self.facts)}
+        n = len(fid)
+        n_ops = len(self._meta)
 
-        def flat(lists):
-            ids_ = np.fromiter((f for fs in lists for f in fs), dtype=np.int64)
-            op = np.repeat(np.arange(len(lists)), [len(fs) for fs in lists])
-            at = np.fromiter((k for fs in lists for k in range(len(fs))), dtype=np.int64)
-            return ids_, op, at
+        def flat(tmp, lens):
+            lens = np.asarray(lens, dtype=np.int64)
+            op = np.repeat(np.arange(n_ops), lens)
+            ids = remap[tmp]
+            order = np.lexsort((ids, op))  # each operator's facts in text order
+            ids = ids[order]
+            starts = np.concatenate([[0], np.cumsum(lens)[:-1]]).astype(np.int64)
+            at = np.arange(len(ids)) - np.repeat(starts, lens)
+            return ids, op, at, starts, lens
 
-        self.pre_flat, self.pre_op, self.pre_at = flat(self.op_pre)
-        self.add_flat, self.add_op, self.add_at = flat(self.op_add)
-        self.pre_starts = np.concatenate([[0], np.cumsum([len(p) for p in self.op_pre])[:-1]]).astype(np.int64)
+        self.pre_flat, self.pre_op, self.pre_at, self.pre_starts, pre_lens = flat(pre_tmp, self._pre_lens)
+        self.add_flat, self.add_op, self.add_at, add_starts, add_lens = flat(add_tmp, self._add_lens)
+        self.text_rank = list(range(n))  # a fact's place in the text order of every fact: its id
+
+        self._pre_list, self._add_list = self.pre_flat.tolist(), self.add_flat.tolist()
+        self._pre_cut = self.pre_starts.tolist() + [len(self._pre_list)]
+        self._add_cut = add_starts.tolist() + [len(self._add_list)]
+        by_fact = np.lexsort((self.add_op, self.add_flat))
+        self._adders = self.add_op[by_fact]  # per fact (cut at `_adders_cut`) the operators adding it, in order
+        self._adders_cut = np.searchsorted(self.add_flat[by_fact], np.arange(n + 1)).tolist()
+        self._adders_list = self._adders.tolist()
         slots = self._slots
         place_ix = {p: i for i, p in enumerate(self.places)}
         self._seg = np.array([s[0] for s in slots], dtype=np.int64)
@@ -404,7 +463,14 @@ class Grounding:
         self._second = np.array([s[2] if s[0] == 0 else place_ix[s[2]] for s in slots], dtype=np.int64)
         self._third = np.array([place_ix[s[3]] if s[0] == 0 and s[3] is not None else -1 for s in slots],
                                dtype=np.int64)
-        self.pre_facts = frozenset().union(*(op.pre for op in self.ops))
+
+    def pre(self, j: int) -> list:
+        """Operator j's precondition ids, in text order."""
+        return self._pre_list[self._pre_cut[j]:self._pre_cut[j + 1]]
+
+    def add(self, j: int) -> list:
+        """Operator j's add ids, in text order."""
+        return self._add_list[self._add_cut[j]:self._add_cut[j + 1]]
 
     def order(self, places) -> np.ndarray:
         """The operators (indices into `ops`) in the order grounding with the places in order `places` gives:
@@ -418,7 +484,7 @@ class Grounding:
         k1 = np.where(block, pos[np.where(block, self._first, 0)], self._first)
         k2 = np.where(block, self._second, pos[np.where(block, 0, self._second)])
         k3 = np.where(self._third >= 0, pos[np.maximum(self._third, 0)], 0)
-        return np.lexsort((np.arange(len(self.ops)), k3, k2, k1, self._seg))
+        return np.lexsort((np.arange(len(self._meta)), k3, k2, k1, self._seg))
 
     def fact_ids(self, pos: np.ndarray) -> np.ndarray:
         """Per fact its id when the operators come in order `pos` (operator -> place in the order): ids in the
@@ -448,26 +514,41 @@ class Grounding:
                 break
             fact[new] = k + 1
             k += 1
-        return Levels(fact.tolist(), op.tolist())
+        return Levels(fact.tolist(), op.tolist(), op)
+
+    def achievers(self, levels: "Levels", f: int):
+        """The operators applicable one level below fact `f` that add it (any of them can be FF's achiever:
+        the first in the operator order is): a list, or an array when many."""
+        out = levels.ready.get(f)
+        if out is None:
+            lo, hi = self._adders_cut[f], self._adders_cut[f + 1]
+            lv = levels.fact[f] - 1
+            if hi - lo > MANY:
+                seg = self._adders[lo:hi]
+                out = seg[levels.op_array[seg] == lv]
+                if len(out) <= MANY:
+                    out = out.tolist()
+            else:
+                op = levels.op
+                out = [j for j in self._adders_list[lo:hi] if op[j] == lv]
+            levels.ready[f] = out
+        return out
+
+
+#: a list of operators longer than this is filtered and searched with numpy
+MANY = 24
 
 
 @dataclass
 class Levels:
     """A relaxed planning graph: each fact's level (UNREACHED if never), each operator's (the level of its last
-    precondition, UNREACHED if never applicable); `ready` memoises, per fact, the operators that first reach it."""
+    precondition, UNREACHED if never applicable; also as an array); `ready` memoises, per fact, the operators
+    that first reach it (`Grounding.achievers`)."""
 
     fact: list
     op: list
+    op_array: np.ndarray
     ready: dict = field(default_factory=dict)
-
-    def achievers(self, adders: list, f: int) -> list:
-        """The operators applicable one level below fact `f` that add it (any of them can be FF's achiever:
-        the first in the operator order is)."""
-        out = self.ready.get(f)
-        if out is None:
-            lv = self.fact[f] - 1
-            out = self.ready[f] = [j for j in adders[f] if self.op[j] == lv]
-        return out
 
 
 class HumanDomain:
@@ -502,13 +583,18 @@ class HumanDomain:
         self.recs = g.recs
         self.places = self._ordered(g.places)
         perm = g.order(self.places)
-        self.ops: list[Op] = [g.ops[i] for i in perm.tolist()]
         pos = np.empty(len(perm), dtype=np.int64)
         pos[perm] = np.arange(len(perm))
         self._perm = perm
         self._pos = pos
         self._pos_list = pos.tolist()
         self._rfid = None
+
+    @cached_property
+    def ops(self) -> list[Op]:
+        """The operators in this order."""
+        ops = self.grounding.ops
+        return [ops[i] for i in self._perm.tolist()]
 
     @cached_property
     def by_place(self) -> dict[str, list[int]]:
@@ -660,10 +746,19 @@ class HumanDomain:
         if any(d >= UNREACHED for d in done):
             return INF
         pos = self._pos_list
-        adders = g.adders
+        pos_array = self._pos
+        first: dict = {}
 
         def achiever(f: int) -> int:
-            return min(lv.achievers(adders, f), key=pos.__getitem__)
+            j = first.get(f)
+            if j is None:
+                c = g.achievers(lv, f)
+                if isinstance(c, list):
+                    j = min(c, key=pos.__getitem__)
+                else:
+                    j = int(c[np.argmin(pos_array[c])])
+                first[f] = j
+            return j
 
         if self.branch == "final":
             chosen = self._final_branches(clauses, alts, alt_level, max(done, default=0))
@@ -690,20 +785,20 @@ class HumanDomain:
                 goals.setdefault(level[f], set()).add(r)
         plan: set[int] = set()
         true_at: set = set()
-        op_pre, op_add = g.op_pre, g.op_add
+        op_pre, op_add = g.pre, g.add
         for lvl in range(max(goals, default=0), 0, -1):
             for r in goals.get(lvl, ()):
                 if (r, lvl) in true_at:
                     continue
                 j = achiever(of_id[r])
                 plan.add(j)
-                for p in op_pre[j]:
+                for p in op_pre(j):
                     pl = level[p]
                     if pl > 0:
                         rp = rfid[p]
                         of_id[rp] = p
                         goals.setdefault(pl, set()).add(rp)
-                for e in op_add[j]:
+                for e in op_add(j):
                     re = rfid[e]
                     true_at.add((re, lvl))
                     true_at.add((re, lvl - 1))
