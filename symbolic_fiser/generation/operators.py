@@ -150,21 +150,24 @@ def relevant_world(world: World, subgoals, tasks: Tasks | None = None) -> tuple[
     return set(r.names), list(r.places)
 
 
-def arguments(kind: Kind, world: World, subgoals, tasks: Tasks) -> list:
+def arguments(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance | None = None) -> list:
+    """The kind's arguments: the goal's positions (`rel`, the goal's `relevance`, when known), the verbs, or
+    [None]."""
     if kind.argument == "destination":
-        return positions(world, subgoals, tasks)
+        return list((rel or relevance(world, subgoals, tasks)).positions)
     if kind.argument == "verb":
         return list(tasks.verbs)
     return [None]
 
 
-def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]:
+def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance | None = None) -> list[RobotOp]:
     """The robot's applicable operators of a kind over the goal's relevant objects and places (`relevance`):
     bring_me, every relevant movable object that rests somewhere handed to the human; move_to, every such object
     into/onto every relevant place that holds things (a receptacle only onto a location; its own container too:
     the operator then changes nothing); change_state, every relevant object or location with each verb its
-    abilities (and states) allow."""
-    names, places = relevant_world(world, subgoals, tasks)
+    abilities (and states) allow. `rel`: the goal's `relevance`, when known."""
+    r = rel or relevance(world, subgoals, tasks)
+    names, places = set(r.names), list(r.places)
     out: list[RobotOp] = []
     if kind.argument == "none":
         for o in world:
@@ -207,7 +210,7 @@ class ScoredOps:
 
 def scored_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> ScoredOps:
     rel = relevance(world, subgoals, tasks)
-    ops = robot_ops(kind, world, subgoals, tasks)
+    ops = robot_ops(kind, world, subgoals, tasks, rel)
     places = set(rel.positions)
     scored = []
     for op in ops:
@@ -216,7 +219,7 @@ def scored_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> ScoredOps:
         if kind.argument == "destination":
             s = s and op.argument in places
         scored.append(s)
-    args = arguments(kind, world, subgoals, tasks)
+    args = arguments(kind, world, subgoals, tasks, rel)
     return ScoredOps(tuple(ops), tuple(scored), 1 if kind.argument == "none" else 0,
                      {o.name: i for i, o in enumerate(world)}, {a: i for i, a in enumerate(args)})
 
@@ -243,14 +246,15 @@ def usefulness_of(prepared: ScoredOps, subgoals, remaining_steps: int, h_now: in
 
 
 def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, tasks: Tasks,
-                    order=None, cost=None) -> PairUsefulness:
+                    order=None, cost=None, prepared: ScoredOps | None = None) -> PairUsefulness:
     """The rewards of the kind's (object, argument) pairs and A(g). `cost(world)`: the goal's relaxed cost
     (default: `relaxed.relaxed_cost` with the location `order`, the v2 cost); a hand-over earns ``1 - h``, the
-    other kinds ``-h``."""
+    other kinds ``-h``. `prepared`: this kind, world and goal's `scored_ops`, when made already."""
     if cost is None:
         def cost(w):
             return relaxed_cost(WorldView(w), w, subgoals, order)
-    prepared = scored_ops(kind, world, subgoals, tasks)
+    if prepared is None:
+        prepared = scored_ops(kind, world, subgoals, tasks)
     h_now = cost(world)
     costs = [cost(op.after) if s else None for op, s in zip(prepared.ops, prepared.scored)]
     return usefulness_of(prepared, subgoals, remaining_steps, h_now, costs)

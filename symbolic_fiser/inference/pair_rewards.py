@@ -172,7 +172,8 @@ def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=
     tasks = _tasks()
     k = kind_of(kind)
     if order is not None:
-        use = pair_usefulness(k, world, subgoals, remaining, tasks, order)
+        ops = _kept(world, ("ops", k.name, tuple(subgoals)), lambda: scored_ops(k, world, subgoals, tasks))
+        use = pair_usefulness(k, world, subgoals, remaining, tasks, order, prepared=ops)
     else:
         use = _ff_scoring(k, world, subgoals, tasks).usefulness(rank, remaining)
     return {p: float(use.rewards[p]) for p in use.useful}
@@ -223,31 +224,36 @@ class FFScoring:
         return usefulness_of(self.prepared, self.subgoals, remaining, h_now, costs)
 
 
-#: how many goals' `FFScoring` a world keeps (`table_mixture` scores one goal's orders in a row)
+#: how many goals' scorings (`FFScoring`, `scored_ops`) a world keeps (`table_mixture` scores one goal's orders
+#: in a row)
 FF_SCORINGS_KEPT = 4
 
 
 class _Kept(dict):
-    """A world's kept `FFScoring`s (oldest first); not pickled (made again when needed)."""
+    """A world's kept scorings (oldest first); not pickled (made again when needed)."""
 
     def __reduce__(self):
         return (_Kept, ())
 
 
-def _ff_scoring(kind, world: World, subgoals, tasks) -> FFScoring:
-    """`world`'s FFScoring of this goal and kind, kept with the world (a World is immutable, so what is derived
-    from it stays right as long as it lives; World keeps its own derived indexes in its instance dict the same
-    way) for the last FF_SCORINGS_KEPT goals: no state outside the objects the listener already holds."""
+def _kept(world: World, key, make):
+    """What `make()` derives from `world` for `key`, kept with the world (a World is immutable, so what is
+    derived from it stays right as long as it lives; World keeps its own derived indexes in its instance dict
+    the same way) for the last FF_SCORINGS_KEPT keys: no state outside the objects the listener already holds."""
     kept = world.__dict__.get("_ff_scorings")
     if kept is None:
         kept = world.__dict__["_ff_scorings"] = _Kept()
-    key = (kind.name, tuple(subgoals))
     out = kept.get(key)
     if out is None:
-        out = kept[key] = FFScoring(kind, world, subgoals, tasks)
+        out = kept[key] = make()
         while len(kept) > FF_SCORINGS_KEPT:
             kept.pop(next(iter(kept)))
     return out
+
+
+def _ff_scoring(kind, world: World, subgoals, tasks) -> FFScoring:
+    """`world`'s FFScoring of this goal and kind (`_kept`)."""
+    return _kept(world, ("ff", kind.name, tuple(subgoals)), lambda: FFScoring(kind, world, subgoals, tasks))
 
 
 def table_mixture(kind: str, world: World, initial_world: World, subgoals, remaining: int, ff: bool,
