@@ -5,10 +5,12 @@ machine do not inflate) and wall clock, median / p95 / max.
     python3 benchmarks/bench_full_space.py [../shared/data/hmt-full-dev] [--space full] [--limit N] [--stages]
 
 Columns: `decision` = `FiserAgent(domain=<space>).act(observation)` (grounding, plan recognition, listener,
-choice: everything the agent does for an episode); with --stages also `ground` (`logic.ground_all_lazy`, the
-grounding `infer_goals` does: goals as arrays, made when looked at; `--eager` times `logic.ground_all`), `infer`
-(`infer_goals` on those goals) and `digest` (`plan_digest`, the QSVO and useful objects). Target (issue #24):
-decision ≤ 40 ms median on hmt-full-dev. Reads no truth.
+choice: everything the agent does for an episode); with --stages also `tables` (the part of `decision` spent in
+the listener's generator reward tables, `inference.pair_rewards.table_mixture`, timed from inside the decision),
+`ground` (`logic.ground_all_lazy`, the grounding `infer_goals` does: goals as arrays, made when looked at;
+`--eager` times `logic.ground_all`), `infer` (`infer_goals` on those goals) and `digest` (`plan_digest`, the QSVO
+and useful objects), the last three run again apart. Target (issue #24): decision ≤ 40 ms median on
+hmt-full-dev. Reads no truth.
 """
 from __future__ import annotations
 
@@ -64,10 +66,24 @@ def main(argv=None) -> int:
         w.append(wall)
 
     sizes = []
+    in_tables = [0.0, 0.0]
+    if args.stages:  # time the tables from inside the decision (this process only)
+        from symbolic_fiser.agents import fiser as fiser_module
+        mixture = fiser_module.table_mixture
+
+        def timed_mixture(*a, **kw):
+            out, cpu, wall = _timed(mixture, *a, **kw)
+            in_tables[0] += cpu
+            in_tables[1] += wall
+            return out
+
+        fiser_module.table_mixture = timed_mixture
     for ep in episodes:
+        in_tables[:] = [0.0, 0.0]
         _, cpu, wall = _timed(agent.act, ep.observation)
         add("decision", cpu, wall)
         if args.stages:
+            add("tables", *in_tables)
             ground = logic.ground_all if args.eager else logic.ground_all_lazy
             goals, cpu, wall = _timed(ground, domain, ep.observation.world)
             add("ground", cpu, wall)

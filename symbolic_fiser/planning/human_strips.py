@@ -36,8 +36,10 @@ search it replaced, tests/ff_reference.py).
 from __future__ import annotations
 
 import heapq
+from collections import defaultdict
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import count
 
 import numpy as np
 
@@ -172,7 +174,7 @@ class Grounding:
         recs = {r for r in tracked | set(self.static_recs) if w[r].child_relation is not None and not w[r].is_location}
         self.recs = [o.name for o in w if o.name in recs]
         self._meta: list[tuple] = []  # per operator (name, arguments, place)
-        self._ids: dict = {}  # fact -> id while grounding (in first-seen order)
+        self._ids: dict = defaultdict(count().__next__)  # fact -> id while grounding (in first-seen order)
         self._pre_ids: list[int] = []
         self._pre_lens: list[int] = []
         self._add_ids: list[int] = []
@@ -183,7 +185,10 @@ class Grounding:
         self._tools_of: dict[str, list] = {}
         self._ready_of: dict[str, set] = {}
         self._subjects: dict[int, list] = {}  # (the actions are this grounding's own: `self.actions`)
-        self._slots: list[tuple] = []  # per operator: where its grounding loop put it (see `order`)
+        # per operator where its grounding loop put it (see `order`): (0, place, 0, destination) a move, (0, place,
+        # 1, -1) another operator at a place, (1, cleaning action, place, -1) the cleaning of a location; places
+        # by their index in `places`
+        self._slots: list[tuple] = []
         self._slot: tuple = ()
         self._ground()
         self._index()
@@ -219,15 +224,13 @@ class Grounding:
         # as flat lists of integers (few live objects per operator: the collector's walks stay short); `Op`s are
         # made when `ops` is read
         self._meta.append((name, args, place))
-        ids = self._ids
-        for out, lens, facts in ((self._pre_ids, self._pre_lens, pre), (self._add_ids, self._add_lens, add),
-                                 (self._del_ids, self._del_lens, dele)):
-            for f in facts:
-                i = ids.get(f)
-                if i is None:
-                    i = ids[f] = len(ids)
-                out.append(i)
-            lens.append(len(facts))
+        id_of = self._ids.__getitem__  # (a new fact gets the next id)
+        self._pre_ids.extend(map(id_of, pre))
+        self._pre_lens.append(len(pre))
+        self._add_ids.extend(map(id_of, add))
+        self._add_lens.append(len(add))
+        self._del_ids.extend(map(id_of, dele))
+        self._del_lens.append(len(dele))
         self._slots.append(self._slot)
 
     def _closed_inside(self, c: str) -> bool:
@@ -254,6 +257,7 @@ class Grounding:
         w = self.world
         movers = sorted(self.tracked)
         plain_movers = [x for x in movers if not w[x].is_receptacle]
+        ix = {p: i for i, p in enumerate(self.places)}  # (a slot names places by their index)
         want_close = ("open", False) in self.wanted
         want_off = ("toggled", False) in self.wanted
         want_on = ("toggled", True) in self.wanted
@@ -262,9 +266,9 @@ class Grounding:
             at = ("h", l)
             for l2 in self.places:
                 if l2 != l:
-                    self._slot = (0, l, 0, l2)
+                    self._slot = (0, ix[l], 0, ix[l2])
                     self._add("human-move", (l, l2), l, {at}, {("h", l2)}, {at})
-            self._slot = (0, l, 1, None)
+            self._slot = (0, ix[l], 1, -1)
             if "openable" in L.abilities:
                 self._add("human-open-location", (l,), l, {at, _s(l, "open", False)}, {_s(l, "open", True)},
                           {_s(l, "open", False)})
@@ -278,12 +282,13 @@ class Grounding:
                     self._add("human-toggle-off-location", (l,), l, {at, _s(l, "toggled", True)},
                               {_s(l, "toggled", False)}, {_s(l, "toggled", True)})
             rel = L.child_relation
+            put = f"human-put-{rel}-location"
+            into = tuple(self._access(l))  # (the hot loops list facts in tuples, none twice, not sets)
             for x in movers:
-                pick_pre = {at, ("empty",), ("at", x, l)} | self._access(l)
-                self._add("human-pick-up-at-location", (x, l), l, pick_pre, {("hold", x)}, {("at", x, l), ("empty",)})
-                put_pre = {at, ("hold", x)} | self._access(l)
-                self._add(f"human-put-{rel}-location", (x, l), l, put_pre, {("at", x, l), ("empty",)},
-                          {("hold", x)})
+                held, here = ("hold", x), ("at", x, l)
+                self._add("human-pick-up-at-location", (x, l), l, (at, ("empty",), here) + into, (held,),
+                          (here, ("empty",)))
+                self._add(put, (x, l), l, (at, held) + into, (here, ("empty",)), (held,))
                 X = w[x]
                 if "toggleable" in X.abilities and (want_on or want_off):
                     reach = {at, ("at", x, l)} | self._access(l)
@@ -307,14 +312,15 @@ class Grounding:
                         self._add("human-close-receptacle-at-location", (r, l), l, base | {_s(r, "open", True)},
                                   {_s(r, "open", False)}, {_s(r, "open", True)})
                 rrel = R.child_relation
-                reach = base | self._access(r)
+                reach = tuple(base | self._access(r))
                 put = f"human-put-{rrel}-receptacle-at-location"
                 for x in plain_movers:
                     if x == r:
                         continue
+                    held, inside = ("hold", x), ("at", x, r)
                     self._add("human-pick-up-from-receptacle-at-location", (x, r, l), l,
-                              reach | {("empty",), ("at", x, r)}, {("hold", x)}, {("at", x, r), ("empty",)})
-                    self._add(put, (x, r, l), l, reach | {("hold", x)}, {("at", x, r), ("empty",)}, {("hold", x)})
+                              reach + (("empty",), inside), (held,), (inside, ("empty",)))
+                    self._add(put, (x, r, l), l, reach + (held,), (inside, ("empty",)), (held,))
             for a in self.actions:
                 self._ground_state_action(a, l)
         # cleaning a location with a held tool
@@ -322,7 +328,7 @@ class Grounding:
             if a.verb != "clean":
                 continue
             for l in self.places:
-                self._slot = (1, ai, l)
+                self._slot = (1, ai, ix[l], -1)
                 L = w[l]
                 if not any(k in L.states for k in ("dusty", "stained")):
                     continue
@@ -456,13 +462,8 @@ class Grounding:
         self._adders = self.add_op[by_fact]  # per fact (cut at `_adders_cut`) the operators adding it, in order
         self._adders_cut = np.searchsorted(self.add_flat[by_fact], np.arange(n + 1)).tolist()
         self._adders_list = self._adders.tolist()
-        slots = self._slots
-        place_ix = {p: i for i, p in enumerate(self.places)}
-        self._seg = np.array([s[0] for s in slots], dtype=np.int64)
-        self._first = np.array([place_ix[s[1]] if s[0] == 0 else s[1] for s in slots], dtype=np.int64)
-        self._second = np.array([s[2] if s[0] == 0 else place_ix[s[2]] for s in slots], dtype=np.int64)
-        self._third = np.array([place_ix[s[3]] if s[0] == 0 and s[3] is not None else -1 for s in slots],
-                               dtype=np.int64)
+        slots = np.array(self._slots, dtype=np.int64).reshape(-1, 4)
+        self._seg, self._first, self._second, self._third = slots.T
 
     def pre(self, j: int) -> list:
         """Operator j's precondition ids, in text order."""
