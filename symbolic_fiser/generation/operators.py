@@ -150,21 +150,24 @@ def relevant_world(world: World, subgoals, tasks: Tasks | None = None) -> tuple[
     return set(r.names), list(r.places)
 
 
-def arguments(kind: Kind, world: World, subgoals, tasks: Tasks) -> list:
+def arguments(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance | None = None) -> list:
+    """The kind's arguments: the goal's positions (`rel`, the goal's `relevance`, when known), the verbs, or
+    [None]."""
     if kind.argument == "destination":
-        return positions(world, subgoals, tasks)
+        return list((rel or relevance(world, subgoals, tasks)).positions)
     if kind.argument == "verb":
         return list(tasks.verbs)
     return [None]
 
 
-def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]:
+def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance | None = None) -> list[RobotOp]:
     """The robot's applicable operators of a kind over the goal's relevant objects and places (`relevance`):
     bring_me, every relevant movable object that rests somewhere handed to the human; move_to, every such object
     into/onto every relevant place that holds things (a receptacle only onto a location; its own container too:
     the operator then changes nothing); change_state, every relevant object or location with each verb its
-    abilities (and states) allow."""
-    names, places = relevant_world(world, subgoals, tasks)
+    abilities (and states) allow. `rel`: the goal's `relevance`, when known."""
+    r = rel or relevance(world, subgoals, tasks)
+    names, places = set(r.names), list(r.places)
     out: list[RobotOp] = []
     if kind.argument == "none":
         for o in world:
@@ -192,39 +195,66 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> list[RobotOp]
     return out
 
 
-def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, tasks: Tasks,
-                    order=None, cost=None) -> PairUsefulness:
-    """The rewards of the kind's (object, argument) pairs and A(g). `cost(world)`: the goal's relaxed cost
-    (default: `relaxed.relaxed_cost` with the location `order`, the v2 cost); a hand-over earns ``1 - h``, the
-    other kinds ``-h``."""
-    if cost is None:
-        def cost(w):
-            return relaxed_cost(WorldView(w), w, subgoals, order)
+@dataclass(frozen=True)
+class ScoredOps:
+    """What `pair_usefulness` reads besides the cost, whatever the cost: the kind's operators (`robot_ops`), which
+    of them are scored (their object one the goal involves, for move_to their destination a position), the bonus
+    of a hand-over, and the order A(g) is listed in (the world's objects, then the arguments)."""
+
+    ops: tuple  # RobotOp, in `robot_ops` order
+    scored: tuple  # bool per operator
+    bonus: int
+    rank: dict  # object -> place in the world
+    arg_rank: dict  # argument -> place in `arguments`
+
+
+def scored_ops(kind: Kind, world: World, subgoals, tasks: Tasks) -> ScoredOps:
     rel = relevance(world, subgoals, tasks)
-    h_now = cost(world)
-    ops = robot_ops(kind, world, subgoals, tasks)
-    args = arguments(kind, world, subgoals, tasks)
+    ops = robot_ops(kind, world, subgoals, tasks, rel)
     places = set(rel.positions)
-    bonus = 1 if kind.argument == "none" else 0
-    rewards: dict = {}
-    by_pair = {}
+    scored = []
     for op in ops:
         w = world[op.obj]
-        scored = op.obj in places if w.is_location else op.obj in rel.movable
+        s = op.obj in places if w.is_location else op.obj in rel.movable
         if kind.argument == "destination":
-            scored = scored and op.argument in places
+            s = s and op.argument in places
+        scored.append(s)
+    args = arguments(kind, world, subgoals, tasks, rel)
+    return ScoredOps(tuple(ops), tuple(scored), 1 if kind.argument == "none" else 0,
+                     {o.name: i for i, o in enumerate(world)}, {a: i for i, a in enumerate(args)})
+
+
+def usefulness_of(prepared: ScoredOps, subgoals, remaining_steps: int, h_now: int, costs) -> PairUsefulness:
+    """`pair_usefulness` from the goal's relaxed cost now (`h_now`) and after each scored operator (`costs`:
+    one per operator of `prepared`, None for the unscored)."""
+    rewards: dict = {}
+    by_pair = {}
+    for op, scored, h in zip(prepared.ops, prepared.scored, costs):
         if not scored:  # the benchmark prunes it before scoring: -remaining steps
             rewards[(op.obj, op.argument)] = -remaining_steps
             continue
-        h = cost(op.after)
         if h:
-            r = bonus - h
+            r = prepared.bonus - h
         else:
             r = 0 if all(sg.satisfied(op.after) for sg in subgoals) else -INF
         rewards[(op.obj, op.argument)] = r
         by_pair[(op.obj, op.argument)] = op
-    rank = {o.name: i for i, o in enumerate(world)}
-    arg_rank = {a: i for i, a in enumerate(args)}
+    rank, arg_rank = prepared.rank, prepared.arg_rank
     useful = tuple(sorted((p for p, r in rewards.items() if r > -h_now),
                           key=lambda p: (rank[p[0]], arg_rank.get(p[1], len(arg_rank)))))
     return PairUsefulness(h_now, rewards, useful, by_pair)
+
+
+def pair_usefulness(kind: Kind, world: World, subgoals, remaining_steps: int, tasks: Tasks,
+                    order=None, cost=None, prepared: ScoredOps | None = None) -> PairUsefulness:
+    """The rewards of the kind's (object, argument) pairs and A(g). `cost(world)`: the goal's relaxed cost
+    (default: `relaxed.relaxed_cost` with the location `order`, the v2 cost); a hand-over earns ``1 - h``, the
+    other kinds ``-h``. `prepared`: this kind, world and goal's `scored_ops`, when made already."""
+    if cost is None:
+        def cost(w):
+            return relaxed_cost(WorldView(w), w, subgoals, order)
+    if prepared is None:
+        prepared = scored_ops(kind, world, subgoals, tasks)
+    h_now = cost(world)
+    costs = [cost(op.after) if s else None for op, s in zip(prepared.ops, prepared.scored)]
+    return usefulness_of(prepared, subgoals, remaining_steps, h_now, costs)
