@@ -1,10 +1,12 @@
 """The listener's ceiling once the goal is known: the Bayes-optimal choice under the generator's OWN model.
 
-    python3 benchmarks/listener_ceiling.py generate --n 300 --seed S --out DIR --capture CAP.jsonl
+    python3 benchmarks/listener_ceiling.py generate --n 300 --seed S --out DIR --capture CAP.jsonl [--levels 3,4]
     python3 benchmarks/listener_ceiling.py table DIR CAP.jsonl [--agent goal-oracle=GO.jsonl ...] [--misses]
+                                                  [--levels 3,4]
 
 `generate` makes episodes exactly as ``symbolic_fiser generate domains/handmethat --kinds all --goals all`` does
-(same files, byte for byte: it calls `generation.pipeline.generate_episode` per index) and, for each episode,
+(same files, byte for byte: it calls `generation.pipeline.generate_episode` per index; ``--goals`` and ``--kinds``
+as generate's) and, for each episode,
 records what the generator itself knew when it spoke: per meaning m it could have had in mind, P(m | g) (its own
 useful pairs and rewards, `useful.usefulness` / `operators.pair_usefulness` with the generator's own cost,
 remaining steps and, on the new goals, its own operator order), S_10(u | m) for the utterance it said, whether
@@ -165,8 +167,8 @@ def cmd_generate(args):
     from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
     from symbolic_fiser.logic import load_domain
     tasks = load_tasks(DOMAIN)  # as `generate domains/handmethat --kinds all --goals all`
-    gen = Generator.load(DOMAIN, parse_goals("all", goal_ids(load_domain(DOMAIN).goal_space("full")), tasks),
-                         kinds=parse_kinds("all"))
+    gen = Generator.load(DOMAIN, parse_goals(args.goals, goal_ids(load_domain(DOMAIN).goal_space("full")), tasks),
+                         kinds=parse_kinds(args.kinds))
     p_choose, g_choose = _wrap()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -175,6 +177,7 @@ def cmd_generate(args):
     if cap_path.exists():
         done = {json.loads(line)["index"] for line in cap_path.open()}
     kept = len(done)
+    levels = parse_levels(args.levels)
     with cap_path.open("a") as cap:
         index = 0
         while kept < args.n:
@@ -185,6 +188,9 @@ def cmd_generate(args):
             try:
                 ep = generate_episode(gen, args.seed, index)
             except NoEpisode:
+                index += 1
+                continue
+            if levels is not None and ep["level"] not in levels:
                 index += 1
                 continue
             meanings = _record_v2(p_choose) if CAP.path == "v2" else _record_kind(p_choose, g_choose)
@@ -238,10 +244,32 @@ def ceiling_decision(world, kind: str, meanings, use_mask: bool = True):
     return pick
 
 
+def parse_levels(text: str | None) -> set[int] | None:
+    """"3,4" -> {3, 4}; None or "" -> None (every level)."""
+    if not text:
+        return None
+    out = {int(x) for x in text.split(",") if x.strip()}
+    if not out <= {1, 2, 3, 4}:
+        raise ValueError(f"levels are 1-4, got {text!r}")
+    return out
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """The Wilson score interval of a success rate k / n (95 % with the default z)."""
+    if n == 0:
+        return 0.0, 1.0
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return float(max(0.0, c - h)), float(min(1.0, c + h))
+
+
 def cmd_table(args):
     from symbolic_fiser.episode import load_episode
     from symbolic_fiser.evaluation.loop import simulate
-    caps = [json.loads(line) for line in open(args.capture)]
+    levels = parse_levels(args.levels)
+    caps = [c for c in (json.loads(line) for line in open(args.capture)) if levels is None or c["level"] in levels]
     agents = {}
     for spec in args.agent or []:
         name, f = spec.split("=", 1)
@@ -275,8 +303,8 @@ def cmd_table(args):
             if name in res and res["ceiling"] and not res[name]:
                 misses[name].append(c["file"])
     labels = ["ceiling", "ceiling-nomask"] + list(agents)
-    print("| kind | level | n | " + " | ".join(labels) + " |")
-    print("|---|---|---|" + "---|" * len(labels))
+    print("| kind | level | n | " + " | ".join(labels) + " | ceiling 95 % |")
+    print("|---|---|---|" + "---|" * (len(labels) + 1))
     for key in ("bring_me", "move_to", "change_state", "all"):
         for lv in (1, 2, 3, 4, "all"):
             cell = cells.get((key, lv))
@@ -284,18 +312,69 @@ def cmd_table(args):
                 continue
             n = len(cell["ceiling"])
             vals = [f"{100 * np.mean(cell[lab]):.1f}" if cell.get(lab) else "-" for lab in labels]
-            print(f"| {key} | {lv} | {n} | " + " | ".join(vals) + " |")
+            lo, hi = wilson(int(sum(cell["ceiling"])), n)
+            print(f"| {key} | {lv} | {n} | " + " | ".join(vals) + f" | {100 * lo:.1f}-{100 * hi:.1f} |")
         have = [lv for lv in (1, 2, 3, 4) if cells.get((key, lv))]
         if have:  # the levels weighted as in the v2 dev set (the target's "weighted" figure)
             z = sum(V2_WEIGHTS[lv] for lv in have)
             vals = [f"{100 * sum(V2_WEIGHTS[lv] * np.mean(cells[(key, lv)][lab]) for lv in have) / z:.1f}"
                     if all(cells[(key, lv)].get(lab) for lv in have) else "-" for lab in labels]
-            print(f"| {key} | weighted | - | " + " | ".join(vals) + " |")
+            print(f"| {key} | weighted | - | " + " | ".join(vals) + " | - |")
     if args.misses:
         for name, files in misses.items():
             print(f"\n{name} misses where the ceiling succeeds ({len(files)}):")
             for f in files:
                 print("  " + f)
+
+
+def table_match(ours, theirs: dict, tol: float = 1e-6) -> tuple[float, float]:
+    """(mass our mixture `ours` = [(weight, {pair: reward})] puts on the generator's table `theirs`: the same
+    useful pairs and rewards; mass on its useful pairs alone)."""
+    same = useful = 0.0
+    for w, t in ours:
+        if set(t) == set(theirs):
+            useful += w
+            if all(abs(t[p] - theirs[p]) <= tol for p in t):
+                same += w
+    return same, useful
+
+
+def cmd_tables(args):
+    """Per episode of the general path (a template scored with h_FF): the mass goal-oracle's table mixture
+    (`agents.fiser.goal_tables`, `--samples` orders) puts on the generator's own table, per kind and level."""
+    from symbolic_fiser.agents import registry
+    from symbolic_fiser.episode import load_episode
+    levels = parse_levels(args.levels)
+    agent = registry.get("goal-oracle", goal_space="full")
+    agent.table_samples = args.samples
+    if args.no_evidence:
+        agent.plan_config = dict(agent.plan_config, order_evidence=False)
+    cells = defaultdict(list)
+    rows = []
+    for line in open(args.capture):
+        c = json.loads(line)
+        if c["path"] != "general" or (levels is not None and c["level"] not in levels):
+            continue
+        path = Path(args.dir) / c["file"]
+        if not path.exists():
+            continue
+        ep = load_episode(path)
+        goal, post = agent._true_goal(ep.observation, ep.truth)
+        theirs = {(o, a): float(r) for o, a, r in c["useful"]}
+        same, useful = table_match(agent.tables(post, goal, c["kind"]), theirs)
+        rows.append({"file": c["file"], "kind": c["kind"], "level": c["level"], "same": same, "useful": useful})
+        for key in ((c["kind"], c["level"]), (c["kind"], "all"), ("all", "all")):
+            cells[key].append((same, useful))
+    if args.out:
+        with open(args.out, "w") as f:
+            for r in rows:
+                f.write(json.dumps(r) + "\n")
+    print("| kind | level | n | mass on the generator's table | on its useful set | table drawn (mass > 0) |")
+    print("|---|---|---|---|---|---|")
+    for key in sorted(cells, key=str):
+        v = np.asarray(cells[key])
+        print(f"| {key[0]} | {key[1]} | {len(v)} | {v[:, 0].mean():.3f} | {v[:, 1].mean():.3f} | "
+              f"{(v[:, 0] > 0).mean():.3f} |")
 
 
 def _success(r):
@@ -315,13 +394,25 @@ def main(argv=None):
     g.add_argument("--seed", type=int, required=True)
     g.add_argument("--out", required=True)
     g.add_argument("--capture", required=True)
+    g.add_argument("--levels", help="keep only episodes of these levels, e.g. 3,4")
+    g.add_argument("--goals", default="all", help="as `generate --goals` (default all)")
+    g.add_argument("--kinds", default="all", help="as `generate --kinds` (default all)")
     g.set_defaults(fn=cmd_generate)
     t = sub.add_parser("table")
     t.add_argument("dir")
     t.add_argument("capture")
     t.add_argument("--agent", action="append")
     t.add_argument("--misses", action="store_true")
+    t.add_argument("--levels", help="read only episodes of these levels, e.g. 3,4")
     t.set_defaults(fn=cmd_table)
+    m = sub.add_parser("tables", help="the mass goal-oracle's tables put on the generator's own")
+    m.add_argument("dir")
+    m.add_argument("capture")
+    m.add_argument("--samples", type=int, default=8)
+    m.add_argument("--levels")
+    m.add_argument("--no-evidence", action="store_true", help="the config's order evidence off")
+    m.add_argument("--out")
+    m.set_defaults(fn=cmd_tables)
     args = ap.parse_args(argv)
     args.fn(args)
 

@@ -111,3 +111,40 @@ def test_listener_ceiling_captures_the_generators_own_episodes(tmp_path):
     assert pick[0] == (a, None)
     pick = lc.ceiling_decision(world, "bring_me", [[0.7, False, [[a, None]], True], [0.3, True, [[b, None]], False]])
     assert pick[0] == (b, None)  # a meaning the generator would not have kept is out
+
+
+def test_table_mixture_scores_with_the_branch_it_is_given():
+    """`branch` reaches h_FF (`HumanDomain`): the default is the earlier reading, and "final" (the generator's
+    and the benchmark's extraction) is a valid, deterministic alternative."""
+    w = books_world()
+    assert table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True, branch="earliest") == \
+        table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True)
+    final = table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True, branch="final")
+    assert abs(sum(x for x, _ in final) - 1) < 1e-12
+    assert final == table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True, branch="final")
+    import pytest
+    with pytest.raises(ValueError):
+        table_mixture("move_to", w, w, [SOME_BOX], 14, ff=True, branch="latest")
+
+
+def test_over_remaining_makes_the_unscored_pairs_useful_only_when_the_plan_left_is_shorter_than_h_ff():
+    from symbolic_fiser.inference.pair_rewards import over_remaining
+    use = SimpleNamespace(h_now=5, rewards={("a", None): -3.0, ("b", None): -6.0, ("c", None): -9.0},
+                          ops={("a", None): object(), ("b", None): object()})
+    out = over_remaining(use, 6, ((-2, 0.25), (0, 0.5), (3, 0.25)))
+    assert [p for p, _ in out] == [0.25, 0.5, 0.25]
+    # remaining 4 < h_FF 5: the unscored pair c is useful at -4; 6 and 9: it is not; b (-6 <= -5) never is
+    assert out[0][1] == {("a", None): -3.0, ("c", None): -4.0}
+    assert out[1][1] == out[2][1] == {("a", None): -3.0}
+
+
+def test_table_mixture_spreads_each_order_over_the_remaining_offsets(monkeypatch):
+    import importlib
+    pr = importlib.import_module("symbolic_fiser.inference.pair_rewards")
+    use = SimpleNamespace(h_now=5, rewards={("a", None): -3.0, ("c", None): -9.0}, ops={("a", None): object()})
+    monkeypatch.setattr(pr, "_usefulness", lambda *a, **k: use)
+    w = books_world()
+    mix = table_mixture("bring_me", w, w, [SOME_BOX], 6, ff=True, samples=4,
+                        remaining_offsets=((-3, 0.2), (0, 0.8)))
+    assert [round(x, 9) for x, _ in mix] == [0.2, 0.8]  # the four orders agree: two tables
+    assert mix[0][1] == {("a", None): -3.0, ("c", None): -3.0} and mix[1][1] == {("a", None): -3.0}

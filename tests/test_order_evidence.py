@@ -149,3 +149,74 @@ def test_explain_shows_the_order_evidence_of_an_order_sensitive_goal():
     none = orders_section(Context(None, infer_goals(observe(one.with_human(at="floor"), [pick("book#0", "floor")]),
                                                     goals=[g2])))
     assert none["data"]["goals"] == [] and "No top goal" in none["lines"][0]
+
+
+# -- operator orders (ranks) of an h_FF template ---------------------------------------------------------------
+
+SOME_BOX_ONE_BOOK = Subgoal("exists", "book", "inside", None, "box")
+
+
+def _rank(first_box: str) -> dict:
+    other = "box#1" if first_box == "box#0" else "box#0"
+    return {"floor": 0, first_box: 1, other: 2, "shelf": 3, "table": 4, "book#0": 5, "book#1": 6, "book#2": 7}
+
+
+def test_the_rank_that_aims_at_the_used_box_explains_the_actions_better(monkeypatch):
+    """On this scene h_FF ties the two boxes under every order (a fact of FF here, not of the evidence), so h_FF
+    is replaced by one that aims at the first-ranked box's place: the observed walk to the table is then likely
+    only under the ranks that put box#0 first, and the evidence says so."""
+    from symbolic_fiser.inference.order_evidence import RankEvidence
+    from symbolic_fiser.planning.human_strips import HumanDomain
+
+    def ff(self, state, clauses):
+        box = min(("box#0", "box#1"), key=lambda b: self.rank[b])
+        place = {"box#0": "table", "box#1": "shelf"}[box]
+        if ("at", "book#0", box) in state:
+            return 0
+        return 1 + (("h", place) not in state) + (("hold", "book#0") not in state)
+
+    for box, where, other in (("box#0", "table", "box#1"), ("box#1", "shelf", "box#0")):
+        ev = RankEvidence(Trajectory(_observation(box, where)), (SOME_BOX_ONE_BOOK,))
+        assert ev.chunks, "the walk to the box is scored"
+        monkeypatch.setattr(HumanDomain, "ff", ff)
+        right, wrong = ev(_rank(box)), ev(_rank(other))
+        monkeypatch.undo()
+        assert right > wrong + 1.0, (box, right, wrong)
+        assert ev(_rank(box)) == ev(_rank(other))  # the true h_FF: tied here
+
+
+def test_rank_evidence_is_the_same_for_ranks_that_agree_on_the_objects_that_matter():
+    from symbolic_fiser.inference.order_evidence import RankEvidence
+    ev = RankEvidence(Trajectory(_observation("box#0", "table")), (SOME_BOX_ONE_BOOK,))
+    ranks = _rank("box#0")
+    assert ev(ranks) == ev({n: r + 10 for n, r in ranks.items()})  # the same relative order
+    assert RankEvidence(Trajectory(_observation("box#0", "table")), ())(ranks) == 0.0  # no goal: no evidence
+
+
+def test_goal_tables_weight_the_operator_orders_by_the_rank_evidence(monkeypatch):
+    """`goal_tables` on an h_FF template passes the rank evidence to `table_mixture`, whose ranks are weighted
+    ∝ exp(evidence); with RANK_EVIDENCE off (or the config's order evidence off) they are equal."""
+    import importlib
+    fiser = importlib.import_module("symbolic_fiser.agents.fiser")
+    pair_rewards = importlib.import_module("symbolic_fiser.inference.pair_rewards")
+    monkeypatch.setattr(fiser, "RANK_EVIDENCE", True)
+    obs = _observation("box#0", "table")
+    g = goal(60, SOME_BOX_ONE_BOOK)
+    post = infer_goals(obs, goals=[g])
+    calls = iter([{("book#1", None): -2.0}, {("book#2", None): -2.0}])
+    monkeypatch.setattr(pair_rewards, "_scored", lambda *a, **k: next(calls))
+    seen = []
+
+    def fake_evidence(rank):
+        seen.append(rank)
+        return 0.0 if len(seen) == 1 else float(__import__("math").log(3.0))
+    oe = importlib.import_module("symbolic_fiser.inference.order_evidence")
+    monkeypatch.setattr(oe, "RankEvidence", lambda *a, **k: fake_evidence)
+    mix = fiser.goal_tables(post, g, "bring_me", True, samples=2)
+    assert len(seen) == 2
+    assert sorted(round(w, 6) for w, _ in mix) == [0.25, 0.75]
+    calls = iter([{("book#1", None): -2.0}, {("book#2", None): -2.0}])
+    seen.clear()
+    monkeypatch.setattr(fiser, "RANK_EVIDENCE", False)
+    mix = fiser.goal_tables(post, g, "bring_me", True, samples=2)
+    assert not seen and [round(w, 6) for w, _ in mix] == [0.5, 0.5]

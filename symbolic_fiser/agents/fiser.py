@@ -46,6 +46,21 @@ FEW_ORDERS_BELOW = 0.05
 #: Goals lighter than FEW_ORDERS_BELOW whose template is scored with h_FF get their tables from this many operator
 #: orders (TABLE_SAMPLES for the others): h_FF per order is most of the cost of their tables
 LIGHT_FF_ORDERS = 1
+#: Weight a template's sampled operator orders by the human's actions (`inference.order_evidence.RankEvidence`:
+#: the generator plans the human under the order it scores the robot's operators with), at this rationality
+#: (per unit of h_FF), when the config's order evidence is on
+RANK_EVIDENCE = False
+RANK_BETA = 2.0
+#: Which alternative of a clause h_FF extracts on the tables of a template scored with h_FF
+#: (`planning.human_strips.HumanDomain`'s `branch`)
+TABLE_BRANCH = "earliest"
+#: On a template scored with h_FF, the generator's remaining steps (the rest of its human plan, which prices and
+#: may make useful the pairs it does not score) as the cost model's estimate + offset: (offset, probability),
+#: the distribution of (remaining − estimate) measured on generated episodes (seeds 5201-5202, 199 episodes on
+#: h_FF templates; tails folded into ±4). None: the estimate alone.
+REMAINING_OFFSETS = None
+MEASURED_OFFSETS = ((-4, 0.16), (-3, 0.035), (-2, 0.06), (-1, 0.126), (0, 0.322), (1, 0.101), (2, 0.146),
+                    (3, 0.025), (4, 0.025))
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
 #: The goal space the command line's agents recognise plans in unless told another (`--goal-space`): the whole
@@ -181,11 +196,15 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     if kind != "move_to" and not ff:
         ff = True
     order_ev = None
-    if not ff and evidence and post.config.order_evidence and post.trajectory is not None:
-        from ..inference.order_evidence import OrderEvidence
-        order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+    if evidence and post.config.order_evidence and post.trajectory is not None:
+        from ..inference.order_evidence import OrderEvidence, RankEvidence
+        if not ff:
+            order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+        elif RANK_EVIDENCE:
+            order_ev = RankEvidence(post.trajectory, goal.subgoals, beta=RANK_BETA, branch=TABLE_BRANCH)
     mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
-                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev)
+                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev, branch=TABLE_BRANCH,
+                        remaining_offsets=REMAINING_OFFSETS if ff else None)
     mix = [(w, t) for w, t in mix if t]
     total = sum(w for w, _ in mix)
     if total > 0:

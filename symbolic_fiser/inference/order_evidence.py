@@ -125,3 +125,98 @@ class OrderEvidence:
 def order_loglik(traj, subgoals, order, beta: float = 2.0) -> float:
     """`OrderEvidence(traj, subgoals, beta)(order)`, for one order."""
     return OrderEvidence(traj, subgoals, beta)(order)
+
+
+class RankEvidence:
+    """rank → log P(the human's actions | the goal `subgoals`, that operator order), for a goal the generator
+    plans and scores with h_FF (`inference.pair_rewards.ff_scored`), up to a term the same for every rank.
+
+    The generator draws one operator order per episode and uses it both to plan the human
+    (generation/general.py: `HumanDomain(w0, subgoals, rank=rank)`, weighted A* on h_FF per sub-goal) and to score
+    the robot's operators (the same `rank`); the benchmark's own generator does the same in one process (one
+    operator list and one set order for `solve_goal` and `get_robot_operators_upon_goal`). So the human's actions
+    carry evidence about the rank that decides the tables' ties. The model is `OrderEvidence`'s with h_FF for
+    the relaxed cost: per pick-and-place chunk (`_segments`), the human serves one of the sub-goals that fit it
+    (equally likely), and at each step takes one of the STRIPS domain's successors (`HumanDomain.successors`)
+    with P ∝ exp(−β · h_FF(child, the sub-goal's clauses)) under the rank. The successors and the observed
+    child do not depend on the rank (found once, on the domain in the world's order); a step whose observed
+    world is not one of them (an action outside the domain's tracked objects) ends the chunk's scoring.
+    `branch`: the h_FF extraction rule (`HumanDomain`'s), the one the tables are scored with."""
+
+    def __init__(self, traj, subgoals, beta: float = 2.0, branch: str = "earliest"):
+        self.traj = traj
+        self.subgoals = tuple(subgoals)
+        self.beta = beta
+        self.branch = branch
+        self._chunks: list | None = None
+
+    @property
+    def chunks(self) -> list:
+        """Per chunk: [(sub-goal index, [(child states, index of the observed one)])] of the fitting sub-goals
+        (rank-free)."""
+        if self._chunks is None:
+            self._chunks = self._find_chunks()
+        return self._chunks
+
+    def _domain(self, rank=None):
+        from ..planning.human_strips import HumanDomain
+        return HumanDomain(self.traj.states[0], self.subgoals, rank=rank, branch=self.branch)
+
+    def _find_chunks(self) -> list:
+        traj, subgoals = self.traj, self.subgoals
+        if not subgoals or traj.n == 0:
+            return []
+        try:
+            dom = self._domain()
+        except Exception:  # a goal the STRIPS domain cannot be grounded for: no evidence
+            return []
+        states = [dom.state_of(w) for w in traj.states]
+        steps: list = []
+        for i in range(traj.n):
+            children = [child for _, child in dom.successors(states[i])]
+            chosen = next((k for k, c in enumerate(children) if c == states[i + 1]), None)
+            steps.append(None if chosen is None or len(children) < 2 else (tuple(children), chosen))
+        chunks = []
+        for s0, s1, picked in _segments(traj):
+            world = traj.states[s0]
+            if world.human_holding is not None:
+                continue
+            unsat = [k for k, sg in enumerate(subgoals) if not sg.satisfied(world)]
+            if picked is not None:
+                ptype = world[picked].type
+                fits = [k for k in unsat if subgoals[k].subject_type == ptype
+                        or picked in subgoals[k].candidate_targets(world)]
+            else:
+                fits = unsat
+            scored = []
+            for i in range(s0, s1 + 1):
+                if steps[i] is None:
+                    if not any(c == states[i + 1] for _, c in dom.successors(states[i])):
+                        break  # not one of the domain's steps: stop scoring the chunk here
+                    continue  # a forced step (one successor) says nothing
+                scored.append(steps[i])
+            if fits and scored:
+                chunks.append([(k, scored) for k in fits])
+        return chunks
+
+    def __call__(self, rank) -> float:
+        if not self.chunks:
+            return 0.0
+        dom = self._domain(rank)
+        clauses = {}
+        total = 0.0
+        for walks in self.chunks:
+            parts = []
+            for k, steps in walks:
+                if k not in clauses:
+                    clauses[k] = dom.clauses([self.subgoals[k]])
+                cl = clauses[k]
+                ll = 0.0
+                for children, chosen in steps:
+                    hs = np.array([min(dom.ff(c, cl), 10 ** 3) for c in children], dtype=float)
+                    z = -self.beta * (hs - hs.min())
+                    ll += float(z[chosen] - math.log(np.exp(z).sum()))
+                parts.append(ll)
+            m = max(parts)
+            total += m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
+        return total

@@ -172,7 +172,8 @@ def ff_scored(domain, template_id: int | None) -> bool:
 TABLE_SAMPLES = 8
 
 
-def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=None) -> dict:
+def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=None, branch: str = "earliest"
+            ) -> dict:
     """{(object, argument): reward} of the useful pairs, scored as the generator scores them: with h_FF over
     the human's STRIPS domain in operator order `rank` (generation/general.py), or, with a location `order`,
     the relaxed cost and its quirks (the v2 path, generation/pipeline.py `attempt_kind`)."""
@@ -182,29 +183,67 @@ def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=
         use = pair_usefulness(k, world, subgoals, remaining, tasks, order)
     else:
         extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
-        cost = HumanDomain(world, subgoals, extra=extra, rank=rank).ff_from(world)
+        cost = HumanDomain(world, subgoals, extra=extra, rank=rank, branch=branch).ff_from(world)
         use = pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
     return {p: float(use.rewards[p]) for p in use.useful}
 
 
+def _usefulness(kind: str, world: World, subgoals, remaining: int, rank=None, branch: str = "earliest"):
+    """The generator's `PairUsefulness` (every pair's reward, h_FF now, the scored pairs' operators) under the
+    operator order `rank` (the h_FF scoring of `_scored`, all pairs kept)."""
+    tasks = _tasks()
+    k = kind_of(kind)
+    extra = relevance(world, subgoals, tasks).movable if k.argument == "none" else ()
+    cost = HumanDomain(world, subgoals, extra=extra, rank=rank, branch=branch).ff_from(world)
+    return pair_usefulness(k, world, subgoals, remaining, tasks, cost=cost)
+
+
+def over_remaining(use, estimate: int, offsets) -> list[tuple[float, dict]]:
+    """[(P(offset), {pair: reward} of the useful pairs)]: one h_FF scoring `use` (`_usefulness`) read under the
+    generator's remaining steps `estimate` + offset, for each (offset, probability) of `offsets`. The remaining
+    steps only price the pairs the generator does not score (−remaining each); they are useful when the rest of
+    the human's plan is shorter than h_FF now (h_FF is no lower bound), which the listener, who does not see that
+    plan, cannot tell for sure."""
+    scored = {p: float(r) for p, r in use.rewards.items() if p in use.ops and r > -use.h_now}
+    unscored = [p for p in use.rewards if p not in use.ops]
+    out = []
+    for d, pr in offsets:
+        left = max(1, int(estimate) + int(d))
+        t = dict(scored)
+        if -left > -use.h_now:
+            t.update({p: float(-left) for p in unscored})
+        out.append((float(pr), t))
+    return out
+
+
 def table_mixture(kind: str, world: World, initial_world: World, subgoals, remaining: int, ff: bool,
-                  samples: int = TABLE_SAMPLES, seed: int = 0, evidence=None) -> list[tuple[float, dict]]:
+                  samples: int = TABLE_SAMPLES, seed: int = 0, evidence=None, branch: str = "earliest",
+                  remaining_offsets=None) -> list[tuple[float, dict]]:
     """[(weight, {(object, argument): reward})]: the useful pairs and rewards of a goal for a task kind as the
     generator scores them, over what it draws per episode and the listener does not see: with `ff` (a template
     the generator scores with h_FF, `ff_scored`) the operator order, a uniform permutation of the scene's
     objects (generation/general.py's ``rank``); otherwise (move_to on a v2 template) the relaxed cost's
     location order (`generation.relaxed.location_order` over `initial_world`). `samples` orders from a fixed
-    seed (the agent stays deterministic), equally weighted or, with `evidence` (location order -> log P(the
-    human's actions | order), `inference.order_evidence.OrderEvidence`; location orders only) by how well each
-    explains the human's actions; identical tables merged (in first-drawn order)."""
+    seed (the agent stays deterministic), equally weighted or, with `evidence` (order -> log P(the human's
+    actions | order): `inference.order_evidence.RankEvidence` for an operator order, `OrderEvidence` for a
+    location order) by how well each explains the human's actions (the generator plans the human and scores the
+    robot's operators under the same order); identical tables merged (in first-drawn order)."""
     rng = np.random.default_rng(seed)
     names = [o.name for o in initial_world]
     drawn, logw = [], []
     for _ in range(samples):
         if ff:
             rank = {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}
-            drawn.append(_scored(kind, world, subgoals, remaining, rank=rank))
-            logw.append(0.0)
+            ev = float(evidence(rank)) if evidence is not None else 0.0
+            if remaining_offsets:
+                use = _usefulness(kind, world, subgoals, remaining, rank=rank, branch=branch)
+                for pr, t in over_remaining(use, remaining, remaining_offsets):
+                    if pr > 0:
+                        drawn.append(t)
+                        logw.append(ev + float(np.log(pr)))
+                continue
+            drawn.append(_scored(kind, world, subgoals, remaining, rank=rank, branch=branch))
+            logw.append(ev)
         else:
             order = location_order(initial_world, subgoals, rng)
             drawn.append(_scored(kind, world, subgoals, remaining, order=order))
