@@ -377,6 +377,94 @@ def cmd_tables(args):
               f"{(v[:, 0] > 0).mean():.3f} |")
 
 
+def cmd_marginal(args):
+    """The ceiling with the operator order unknown (templates scored with h_FF, the general path): the
+    generator's own model (its world, remaining steps, branch, speaker) under `--ranks` operator orders drawn as
+    it draws them, P(m | g, u) ∝ Σ_rank P(m | g, rank) S_rank(u | m) (no acceptance test), the agents' decision
+    rule. Its gap to `ceiling` is what not knowing the order costs a listener that knows everything else."""
+    from symbolic_fiser.episode import load_episode
+    from symbolic_fiser.evaluation.loop import simulate
+    from symbolic_fiser.generation.goals import goal_ids
+    from symbolic_fiser.generation.kinds import load_tasks, parse_goals, parse_kinds
+    from symbolic_fiser.generation.operators import pair_usefulness, relevance
+    from symbolic_fiser.generation.pipeline import Generator, generate_episode
+    from symbolic_fiser.logic import load_domain
+    from symbolic_fiser.planning.human_strips import HumanDomain
+    tasks = load_tasks(DOMAIN)
+    gen = Generator.load(DOMAIN, parse_goals(args.goals, goal_ids(load_domain(DOMAIN).goal_space("full")), tasks),
+                         kinds=parse_kinds(args.kinds))
+    _wrap()
+    seen = {}
+    g_domain, g_use = general.HumanDomain, general.pair_usefulness
+
+    def domain(world, subgoals, **k):
+        if "extra" in k:
+            seen["subgoals"], seen["rank"] = tuple(subgoals), k.get("rank")
+        return g_domain(world, subgoals, **k)
+
+    def usefulness(kind, world, subgoals, remaining, *a, **k):
+        seen["remaining"] = remaining
+        return g_use(kind, world, subgoals, remaining, *a, **k)
+    general.HumanDomain, general.pair_usefulness = domain, usefulness
+    levels = parse_levels(args.levels)
+    cells = defaultdict(lambda: defaultdict(list))
+    for line in open(args.capture):
+        c = json.loads(line)
+        if c["path"] != "general" or (levels is not None and c["level"] not in levels):
+            continue
+        path = Path(args.dir) / c["file"]
+        if not path.exists():
+            continue
+        CAP.reset()
+        generate_episode(gen, args.seed, c["index"])
+        kind, world, _use, kargs, spoken = CAP.speak
+        subgoals, remaining = seen["subgoals"], seen["remaining"]
+        extra = relevance(world, subgoals, tasks).movable if kind.argument == "none" else ()
+        unsaid = spoken.said_argument is None and kind.unsaid_argument
+        said = -1 if unsaid else kargs.index(spoken.said_argument)
+        names = [o.name for o in world]
+        rng = np.random.default_rng(0)
+        rows: dict = {}
+        n_ranks = max(1, args.ranks)
+        for _ in range(n_ranks):
+            rank = {names[i]: r for r, i in enumerate(rng.permutation(len(names)))}
+            if args.ranks == 0:  # the check: the generator's own order (= the ceiling without acceptance test)
+                rank = seen["rank"]
+            cost = HumanDomain(world, subgoals, extra=extra, rank=rank, branch="final").ff_from(world)
+            use = pair_usefulness(kind, world, subgoals, remaining, tasks, cost=cost)
+            prior = kind_prior(kind, world, use, kargs)
+            if prior is None:
+                continue
+            rsa = kind_rsa(kind, prior)
+            cols = [k for k in range(len(rsa.u_desc)) if int(rsa.u_arg[k]) == said
+                    and rsa.utterances.utterance(int(rsa.u_desc[k])) == spoken.utterance]
+            if len(cols) != 1:
+                continue  # this order's speaker cannot say it
+            S = rsa.tables().speaker[:, cols[0]]
+            for k in np.flatnonzero(S > 0):
+                arg = kargs[int(prior.arg[k])]
+                pairs = tuple((n, arg) for n in prior.space.objects(int(prior.desc[k])))
+                rows[pairs] = rows.get(pairs, 0.0) + float(prior.p[k] * S[k]) / n_ranks
+        ep = load_episode(path)
+        meanings = [[w, True, [list(p) for p in ps], False] for ps, w in rows.items()]
+        pick = ceiling_decision(ep.observation.world, c["kind"], meanings, False) if meanings else None
+        ok = bool(pick is not None and simulate(ep, list(pick[1])).success_at_demo)
+        for key in (c["kind"], "all"):
+            cells[(key, c["level"])]["marginal"].append(ok)
+            cells[(key, "all")]["marginal"].append(ok)
+        print(f"\r{sum(len(v['marginal']) for k, v in cells.items() if k[0] == 'all' and k[1] == 'all')}",
+              end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+    print("| kind | level | n | ceiling, order unknown | 95 % |")
+    print("|---|---|---|---|---|")
+    for key in ("bring_me", "move_to", "change_state", "all"):
+        for lv in (1, 2, 3, 4, "all"):
+            v = cells.get((key, lv), {}).get("marginal")
+            if v:
+                lo, hi = wilson(int(sum(v)), len(v))
+                print(f"| {key} | {lv} | {len(v)} | {100 * np.mean(v):.1f} | {100 * lo:.1f}-{100 * hi:.1f} |")
+
+
 def _success(r):
     for k in ("success_at_demo",):
         if k in r:
@@ -413,6 +501,15 @@ def main(argv=None):
     m.add_argument("--no-evidence", action="store_true", help="the config's order evidence off")
     m.add_argument("--out")
     m.set_defaults(fn=cmd_tables)
+    q = sub.add_parser("marginal", help="the ceiling with the operator order unknown (h_FF templates)")
+    q.add_argument("dir")
+    q.add_argument("capture")
+    q.add_argument("--seed", type=int, required=True, help="the seed the capture was generated with")
+    q.add_argument("--ranks", type=int, default=16, help="orders drawn; 0: the generator's own (a check)")
+    q.add_argument("--goals", default="all")
+    q.add_argument("--kinds", default="all")
+    q.add_argument("--levels")
+    q.set_defaults(fn=cmd_marginal)
     args = ap.parse_args(argv)
     args.fn(args)
 

@@ -148,3 +148,35 @@ def test_table_mixture_spreads_each_order_over_the_remaining_offsets(monkeypatch
                         remaining_offsets=((-3, 0.2), (0, 0.8)))
     assert [round(x, 9) for x, _ in mix] == [0.2, 0.8]  # the four orders agree: two tables
     assert mix[0][1] == {("a", None): -3.0, ("c", None): -3.0} and mix[1][1] == {("a", None): -3.0}
+
+
+def test_listener_ceiling_helpers_levels_intervals_and_table_match():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    import listener_ceiling as lc
+    import pytest
+    assert lc.parse_levels("3,4") == {3, 4} and lc.parse_levels(None) is None and lc.parse_levels("") is None
+    with pytest.raises(ValueError):
+        lc.parse_levels("5")
+    lo, hi = lc.wilson(50, 100)
+    assert lo < 0.5 < hi and abs((0.5 - lo) - (hi - 0.5)) < 1e-12 and 0.40 < lo < 0.41
+    assert lc.wilson(0, 10)[0] == 0.0 and lc.wilson(10, 10)[1] == 1.0 and lc.wilson(0, 0) == (0.0, 1.0)
+    theirs = {("a", None): -3.0, ("b", None): -4.0}
+    ours = [(0.5, {("a", None): -3.0, ("b", None): -4.0}), (0.3, {("a", None): -3.0, ("b", None): -5.0}),
+            (0.2, {("a", None): -3.0})]
+    assert lc.table_match(ours, theirs) == (0.5, 0.8)
+
+
+def test_listener_ceiling_generate_keeps_only_the_levels_asked(tmp_path):
+    import json
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "benchmarks"))
+    import listener_ceiling as lc
+    cap = tmp_path / "cap.jsonl"
+    lc.main(["generate", "--n", "1", "--seed", "5", "--levels", "3", "--out", str(tmp_path / "gen"),
+             "--capture", str(cap)])
+    rows = [json.loads(line) for line in cap.open()]
+    assert len(rows) == 1 and rows[0]["level"] == 3
+    assert [p.name for p in (tmp_path / "gen").iterdir()] == [rows[0]["file"]]
