@@ -182,7 +182,8 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     """[(weight, {(object, argument): reward})]: one goal's useful pairs for a task kind as the generator scores
     its template (`ff`: `inference.pair_rewards.ff_scored`), the one table source of `goal-oracle` (the true
     goal) and `fiser` (each goal it keeps). With `ff` (a template outside v2): h_FF over the human's STRIPS
-    domain, mixed over `samples` operator orders (`table_mixture`); move_to on a v2 template: over `samples`
+    domain (extraction `TABLE_BRANCH`), mixed over `samples` operator orders (`table_mixture`; weighted by the
+    human's actions with RANK_EVIDENCE, each spread over REMAINING_OFFSETS when set: both off); move_to on a v2 template: over `samples`
     location orders, weighted by the human's actions when `evidence` and the config say so; bring_me on a v2
     template: the relaxed cost's tables (`GoalPosterior.reward_mixture` over `relaxed_samples` orders). A v2
     template poses no change_state: scored with h_FF as the rest. Orders under which no pair is useful are
