@@ -47,6 +47,21 @@ FEW_ORDERS_BELOW = 0.05
 #: Goals lighter than FEW_ORDERS_BELOW whose template is scored with h_FF get their tables from this many operator
 #: orders (TABLE_SAMPLES for the others): h_FF per order is most of the cost of their tables
 LIGHT_FF_ORDERS = 1
+#: Weight a template's sampled operator orders by the human's actions (`inference.order_evidence.RankEvidence`:
+#: the generator plans the human under the order it scores the robot's operators with), at this rationality
+#: (per unit of h_FF), when the config's order evidence is on
+RANK_EVIDENCE = False
+RANK_BETA = 2.0
+#: Which alternative of a clause h_FF extracts on the tables of a template scored with h_FF
+#: (`planning.human_strips.HumanDomain`'s `branch`)
+TABLE_BRANCH = "earliest"
+#: On a template scored with h_FF, the generator's remaining steps (the rest of its human plan, which prices and
+#: may make useful the pairs it does not score) as the cost model's estimate + offset: (offset, probability),
+#: the distribution of (remaining − estimate) measured on generated episodes (seeds 5201-5202, 199 episodes on
+#: h_FF templates; tails folded into ±4). None: the estimate alone.
+REMAINING_OFFSETS = None
+MEASURED_OFFSETS = ((-4, 0.16), (-3, 0.035), (-2, 0.06), (-1, 0.126), (0, 0.322), (1, 0.101), (2, 0.146),
+                    (3, 0.025), (4, 0.025))
 #: At most this many (goal, reward table) components get their own RSA speaker in the per-goal listener.
 LISTENER_MAX_GOALS = 32
 #: The goal space the command line's agents recognise plans in unless told another (`--goal-space`): the whole
@@ -168,7 +183,8 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     """[(weight, {(object, argument): reward})]: one goal's useful pairs for a task kind as the generator scores
     its template (`ff`: `inference.pair_rewards.ff_scored`), the one table source of `goal-oracle` (the true
     goal) and `fiser` (each goal it keeps). With `ff` (a template outside v2): h_FF over the human's STRIPS
-    domain, mixed over `samples` operator orders (`table_mixture`); move_to on a v2 template: over `samples`
+    domain (extraction `TABLE_BRANCH`), mixed over `samples` operator orders (`table_mixture`; weighted by the
+    human's actions with RANK_EVIDENCE, each spread over REMAINING_OFFSETS when set: both off); move_to on a v2 template: over `samples`
     location orders, weighted by the human's actions when `evidence` and the config say so; bring_me on a v2
     template: the relaxed cost's tables (`GoalPosterior.reward_mixture` over `relaxed_samples` orders). A v2
     template poses no change_state: scored with h_FF as the rest. Orders under which no pair is useful are
@@ -182,11 +198,15 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     if kind != "move_to" and not ff:
         ff = True
     order_ev = None
-    if not ff and evidence and post.config.order_evidence and post.trajectory is not None:
-        from ..inference.order_evidence import OrderEvidence
-        order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+    if evidence and post.config.order_evidence and post.trajectory is not None:
+        from ..inference.order_evidence import OrderEvidence, RankEvidence
+        if not ff:
+            order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
+        elif RANK_EVIDENCE:
+            order_ev = RankEvidence(post.trajectory, goal.subgoals, beta=RANK_BETA, branch=TABLE_BRANCH)
     mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
-                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev)
+                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev, branch=TABLE_BRANCH,
+                        remaining_offsets=REMAINING_OFFSETS if ff else None)
     mix = [(w, t) for w, t in mix if t]
     total = sum(w for w, _ in mix)
     if total > 0:
