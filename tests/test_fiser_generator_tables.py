@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from symbolic_fiser.agents import registry
-from symbolic_fiser.agents.fiser import (FEW_ORDERS_BELOW, FiserAgent, GoalHypothesis, GoalOracleAgent,
+from symbolic_fiser.agents.fiser import (FEW_ORDERS_BELOW, TABLE_BRANCH, FiserAgent, GoalHypothesis, GoalOracleAgent,
                                          generator_components, goal_serving, goal_tables, serving_objects)
 from symbolic_fiser.inference.pair_rewards import benchmark_pairs, table_mixture
 from symbolic_fiser.logic import load_domain
@@ -47,7 +47,7 @@ def test_fiser_scores_a_new_template_over_operator_orders_without_the_mask():
     v2, new = GoalHypothesis((SOME_BOX,), template_id=V2), GoalHypothesis((SOME_BOX,), template_id=NEW)
     post, calls = _posterior([v2, new], [0.25, 0.75])
     mixture, owner, serving = generator_components(post, [1, 0], "move_to", FULL)
-    ff = table_mixture("move_to", w, w, [SOME_BOX], int(post.model.plan_cost(new)), ff=True)
+    ff = table_mixture("move_to", w, w, [SOME_BOX], int(post.model.plan_cost(new)), ff=True, branch=TABLE_BRANCH)
     loc = table_mixture("move_to", w, w, [SOME_BOX], int(post.model.plan_cost(v2)), ff=False)
     assert [t for _, t in mixture] == [t for _, t in ff] + [t for _, t in loc]
     assert np.allclose([x for x, _ in mixture], [0.75 * x for x, _ in ff] + [0.25 * x for x, _ in loc])

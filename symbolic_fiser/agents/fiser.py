@@ -53,8 +53,12 @@ LIGHT_FF_ORDERS = 1
 RANK_EVIDENCE = False
 RANK_BETA = 2.0
 #: Which alternative of a clause h_FF extracts on the tables of a template scored with h_FF
-#: (`planning.human_strips.HumanDomain`'s `branch`)
-TABLE_BRANCH = "earliest"
+#: (`planning.human_strips.HumanDomain`'s `branch`): "final", the benchmark's rule (its StripsHFFHeuristic reads
+#: the goal at the last planning-graph level; the generator does the same), which reproduces the generator's own
+#: table given its order where "earliest" does not. Chosen on generated episodes: goal-oracle final vs earliest,
+#: every paired run on generated data pooled (648 + 150 + 109 episodes), 32 gained / 13 lost, sign test p = 0.007
+#: (docs/language.md, "Session 10")
+TABLE_BRANCH = "final"
 #: On a template scored with h_FF, the generator's remaining steps (the rest of its human plan, which prices and
 #: may make useful the pairs it does not score) as the cost model's estimate + offset: (offset, probability),
 #: the distribution of (remaining − estimate) measured on generated episodes (seeds 5201-5202, 199 episodes on
