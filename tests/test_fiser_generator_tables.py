@@ -86,3 +86,27 @@ def test_light_goals_on_new_templates_get_fewer_operator_orders(monkeypatch):
     post, _ = _posterior([new_a, new_b], [1 - light, light])
     generator_components(post, [0, 1], "move_to", FULL)
     assert seen == [(True, fiser.TABLE_SAMPLES), (True, fiser.LIGHT_FF_ORDERS)]
+
+
+def test_the_tables_extract_the_earliest_alternative_and_the_variant_the_benchmarks_last_level_one(monkeypatch):
+    import symbolic_fiser.agents.fiser as fiser
+    assert fiser.TABLE_BRANCH == "earliest" and FiserAgent.table_branch == "earliest"
+    assert GoalOracleAgent.table_branch == "earliest"
+    old = registry.get("fiser-final-tables", goal_space="full")
+    assert old.table_branch == "final" and old.tables_from == "generator"
+    seen = []
+    monkeypatch.setattr(fiser, "table_mixture", lambda kind, w, w0, subs, rem, ff, samples, **k:
+                        seen.append(k["branch"]) or [(1.0, {("book#0", "box#0"): -1.0})])
+    post, _ = _posterior([GoalHypothesis((SOME_BOX,), template_id=NEW)], [1.0])
+    generator_components(post, [0], "move_to", FULL)
+    generator_components(post, [0], "move_to", FULL, branch=old.table_branch)
+    assert seen == ["earliest", "final"]
+
+
+def test_the_two_branches_give_different_tables_on_a_scene_with_a_choice():
+    # two boxes, books to box up: which box FF's relaxed plan uses decides the useful pairs under some orders
+    w = books_world()
+    rem = int(CostModel(w).plan_cost(GoalHypothesis((SOME_BOX,), template_id=NEW)))
+    final = table_mixture("move_to", w, w, [SOME_BOX], rem, ff=True, branch="final")
+    earliest = table_mixture("move_to", w, w, [SOME_BOX], rem, ff=True, branch="earliest")
+    assert final and earliest and final != earliest

@@ -53,12 +53,12 @@ LIGHT_FF_ORDERS = 1
 RANK_EVIDENCE = False
 RANK_BETA = 2.0
 #: Which alternative of a clause h_FF extracts on the tables of a template scored with h_FF
-#: (`planning.human_strips.HumanDomain`'s `branch`): "final", the benchmark's rule (its StripsHFFHeuristic reads
-#: the goal at the last planning-graph level; the generator does the same), which reproduces the generator's own
-#: table given its order where "earliest" does not. Chosen on generated episodes: goal-oracle final vs earliest,
-#: every paired run on generated data pooled (648 + 150 + 109 episodes), 32 gained / 13 lost, sign test p = 0.007
-#: (docs/language.md, "Session 10")
-TABLE_BRANCH = "final"
+#: (`planning.human_strips.HumanDomain`'s `branch`): "earliest". The benchmark's rule, "final" (its
+#: StripsHFFHeuristic reads the goal at the last planning-graph level; our generator does the same), reproduces
+#: the generator's own table given its order, but by the rule fixed before the test (gains >= losses on 109
+#: generated episodes of every goal and kind, seed 5203) it lost 1 / 2 and was not adopted; it is the variant
+#: `fiser-final-tables` (docs/language.md, "Session 10")
+TABLE_BRANCH = "earliest"
 #: On a template scored with h_FF, the generator's remaining steps (the rest of its human plan, which prices and
 #: may make useful the pairs it does not score) as the cost model's estimate + offset: (offset, probability),
 #: the distribution of (remaining − estimate) measured on generated episodes (seeds 5201-5202, 199 episodes on
@@ -183,11 +183,11 @@ def serving_objects(model: CostModel, goal) -> set[str]:
 
 
 def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, relaxed_samples: int = ORDER_SAMPLES,
-                evidence: bool = True) -> list:
+                evidence: bool = True, branch: str = TABLE_BRANCH) -> list:
     """[(weight, {(object, argument): reward})]: one goal's useful pairs for a task kind as the generator scores
     its template (`ff`: `inference.pair_rewards.ff_scored`), the one table source of `goal-oracle` (the true
     goal) and `fiser` (each goal it keeps). With `ff` (a template outside v2): h_FF over the human's STRIPS
-    domain (extraction `TABLE_BRANCH`), mixed over `samples` operator orders (`table_mixture`; weighted by the
+    domain (extraction `branch`, default TABLE_BRANCH), mixed over `samples` operator orders (`table_mixture`; weighted by the
     human's actions with RANK_EVIDENCE, each spread over REMAINING_OFFSETS when set: both off); move_to on a v2 template: over `samples`
     location orders, weighted by the human's actions when `evidence` and the config say so; bring_me on a v2
     template: the relaxed cost's tables (`GoalPosterior.reward_mixture` over `relaxed_samples` orders). A v2
@@ -207,9 +207,9 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
         if not ff:
             order_ev = OrderEvidence(post.trajectory, goal.subgoals, beta=post.config.order_beta)
         elif RANK_EVIDENCE:
-            order_ev = RankEvidence(post.trajectory, goal.subgoals, beta=RANK_BETA, branch=TABLE_BRANCH)
+            order_ev = RankEvidence(post.trajectory, goal.subgoals, beta=RANK_BETA, branch=branch)
     mix = table_mixture(kind, post.model.world, post.initial_world, goal.subgoals,
-                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev, branch=TABLE_BRANCH,
+                        int(post.model.plan_cost(goal)), ff, samples, evidence=order_ev, branch=branch,
                         remaining_offsets=REMAINING_OFFSETS if ff else None)
     mix = [(w, t) for w, t in mix if t]
     total = sum(w for w, _ in mix)
@@ -230,7 +230,8 @@ def goal_serving(post, goal, ff: bool, mask: bool = True):
     return serving_objects(post.model, goal)
 
 
-def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask: bool = True) -> tuple:
+def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask: bool = True,
+                         branch: str = TABLE_BRANCH) -> tuple:
     """The context of the goals `keep` from each goal's generator tables (`goal_tables`): [(P(g | obs) ·
     P(table | g), {(object, argument): reward})], the index (into `keep`) of each component's goal, and per
     component the objects serving its goal (`goal_serving`; None: no mask). Goals lighter than
@@ -244,7 +245,8 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
         heavy = wg >= FEW_ORDERS_BELOW
         ff = ff_scored(domain, goal.template_id)
         samples = TABLE_SAMPLES if heavy else LIGHT_FF_ORDERS if ff else 2
-        tables = goal_tables(posterior, goal, kind, ff, samples, ORDER_SAMPLES if heavy else 2, evidence=heavy)
+        tables = goal_tables(posterior, goal, kind, ff, samples, ORDER_SAMPLES if heavy else 2, evidence=heavy,
+                             branch=branch)
         serve = goal_serving(posterior, goal, ff, mask)
         for wc, t in tables:
             if t or kind == "bring_me":  # (an empty hand-over table stays, as in `context_components`)
@@ -365,6 +367,7 @@ class ListenerAgent:
     #: where each kept goal's reward tables come from: "generator" (`goal_tables`, as goal-oracle's: h_FF over
     #: operator orders outside v2) or "relaxed" (the tables before: `context_components`, `task_components`)
     tables_from = "generator"
+    table_branch = TABLE_BRANCH  # the h_FF extraction of those tables (`goal_tables`' branch)
 
     plan_defaults: dict = {}  # plan-recognition options an ablation turns off (the caller's options win)
 
@@ -398,7 +401,7 @@ class ListenerAgent:
         component, and per component the objects serving its goal (None: no mask)."""
         if self.tables_from == "generator":
             mixture, owner, serving = generator_components(posterior, keep, "bring_me", self.domain,
-                                                           self.mask_serving)
+                                                           self.mask_serving, self.table_branch)
             return [(w, {x: r for (x, _), r in t.items()}) for w, t in mixture], owner, serving
         mixture, owner = context_components(posterior, keep)
         serving = None
@@ -441,7 +444,8 @@ class ListenerAgent:
         post = condition_on_kind(self.posterior(observation), kind, getattr(self.domain, "path", None))
         keep, info = self.select_goals(post, truth)
         if self.tables_from == "generator":
-            mixture, owner, serving = generator_components(post, keep, kind, self.domain, self.mask_serving)
+            mixture, owner, serving = generator_components(post, keep, kind, self.domain, self.mask_serving,
+                                                           self.table_branch)
             return mixture, info, serving, (post, keep, [keep[k] for k in owner])
         mixture, serving, goals = task_components(post, keep, kind, self.mask_serving)
         return mixture, info, serving, (post, keep, goals)
@@ -500,6 +504,13 @@ class FiserAgent(ListenerAgent):
 class FiserRelaxedTablesAgent(ListenerAgent):
     name = "fiser-relaxed-tables"
     tables_from = "relaxed"
+
+
+@register("fiser-final-tables", description="variant: fiser whose h_FF tables extract the benchmark's last-level "
+          "alternative of each clause (the generator's rule) instead of the earliest one")
+class FiserFinalTablesAgent(ListenerAgent):
+    name = "fiser-final-tables"
+    table_branch = "final"
 
 
 @register("fiser-lenient", description="fiser with the lenient fallback reader on (= fiser since issue #14, "
@@ -586,7 +597,8 @@ class GoalOracleAgent(ListenerAgent):
     def tables(self, post, goal, kind: str) -> list:
         """[(weight, {(object, argument): reward})]: the true goal's tables as the generator scores its template
         (`goal_tables`, over `table_samples` orders)."""
-        return goal_tables(post, goal, kind, ff_scored(self.domain, goal.template_id), self.table_samples)
+        return goal_tables(post, goal, kind, ff_scored(self.domain, goal.template_id), self.table_samples,
+                           branch=self.table_branch)
 
     def serving(self, post, goal):
         """The objects a meaning's first object must be among (None: no mask): `goal_serving`."""
