@@ -585,23 +585,32 @@ class GoalIndex:
                                             len(keys)) if s.quantifier == "forall" else -1
                             for s in self.subgoals] or [-1])
             K = np.where(self.valid, kid[self.Gc], -1)
+            # only the goals with two ∀ slots of one key can have one (most have none): the pairs of slots are
+            # looked at on those rows alone
+            Ks = np.sort(K, axis=1)
+            some = np.flatnonzero(((Ks[:, 1:] == Ks[:, :-1]) & (Ks[:, 1:] >= 0)).any(axis=1))
+            if some.size == 0:
+                return None
+            K, G = K[some], self.G[some]
             k = K.shape[1]
-            mask = np.zeros(self.G.shape, dtype=bool)
+            sub_mask = np.zeros(G.shape, dtype=bool)
             memo: dict = {}
             for a in range(k):
                 for b in range(k):
                     if a == b:
                         continue
-                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (self.G[:, a] != self.G[:, b])
+                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (G[:, a] != G[:, b])
                     if not cand.any():
                         continue
                     rows = np.flatnonzero(cand)
-                    pairs = np.stack([self.G[rows, a], self.G[rows, b]], axis=1)
+                    pairs = np.stack([G[rows, a], G[rows, b]], axis=1)
                     uniq, inv = np.unique(pairs, axis=0, return_inverse=True)
                     hit = np.array([memo.setdefault((int(x), int(y)), implied_slots(
                         [self.subgoals[int(x)], self.subgoals[int(y)]]) == {1}) for x, y in uniq.tolist()])
-                    mask[rows, b] |= hit[inv.reshape(-1)]
-            if mask.any():
+                    sub_mask[rows, b] |= hit[inv.reshape(-1)]
+            if sub_mask.any():
+                mask = np.zeros(self.G.shape, dtype=bool)
+                mask[some] = sub_mask
                 self._implied = mask
         return self._implied
 
@@ -716,13 +725,19 @@ def _remaining_plans(idx: GoalIndex, costs, model: CostModel, unsat: np.ndarray)
     if used:
         m = max(len(v) for v in used.values())
         T = np.full((len(costs) or 1, m), -1, dtype=np.int64)
+        n_used = np.zeros(len(costs) or 1, dtype=np.int64)
         for sid, v in used.items():
             T[sid, :len(v)] = v
-        G = np.where(unsat[:, :, None], T[idx.Gc], -1).reshape(len(total), -1)
-        G = np.sort(G, axis=1)
-        dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
-        costs_t = np.array(tool_cost, dtype=np.int64)
-        total = total - np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
+            n_used[sid] = len(v)
+        # a tool counted twice needs two tool entries in a goal's unfinished slots: only those goals are sorted
+        two = np.flatnonzero(np.where(unsat, n_used[idx.Gc], 0).sum(axis=1) >= 2)
+        if two.size:
+            G = np.where(unsat[two][:, :, None], T[idx.Gc[two]], -1).reshape(two.size, -1)
+            G = np.sort(G, axis=1)
+            dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
+            costs_t = np.array(tool_cost, dtype=np.int64)
+            total = total.copy()
+            total[two] -= np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
     total = total - (unsat & here[idx.Gc]).any(axis=1)
     return np.maximum(0, total)
 

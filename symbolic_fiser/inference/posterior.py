@@ -66,11 +66,25 @@ class GoalPosterior:
     trajectory: Any = field(default=None, repr=False)  # the `Trajectory` of the actions (for order evidence)
     _cache: dict = field(default_factory=dict, repr=False)
 
+    def _parts(self, goal) -> tuple[list, tuple]:
+        """The goal's `CostModel.parts` and a key for them: the parts' identities in order. Goals with the same
+        parts (many groundings share sub-goals) have the same hand-overs and sub-goal weights, so those are
+        computed once per key (the model keeps its parts, so an identity is never reused while it lives)."""
+        parts = self.model.parts(goal)
+        return parts, tuple(map(id, parts))
+
     def _handover(self, goal) -> dict[str, int]:
         key = ("h", id(goal))
-        if key not in self._cache:
-            self._cache[key] = self.model.handover(goal)
-        return self._cache[key]
+        out = self._cache.get(key)
+        if out is None:
+            # `CostModel.handover` reads only the unfinished parts, in order: one result per distinct list
+            parts, ids = self._parts(goal)
+            pkey = ("hp",) + tuple(i for i, p in zip(ids, parts) if not p.satisfied)
+            out = self._cache.get(pkey)
+            if out is None:
+                out = self._cache[pkey] = self.model.handover(goal)
+            self._cache[key] = out
+        return out
 
     def reweighted(self, probs: np.ndarray) -> "GoalPosterior":
         """The same goals and cost facts with another distribution over them (e.g. updated by the sentence);
@@ -85,7 +99,13 @@ class GoalPosterior:
         """`ranked_goals` of this posterior (the goals' key ranks kept: they do not change with `reweighted`)."""
         if "key_rank" not in self._cache:
             self._cache["key_rank"] = key_ranks(self.goals)
-        return ranked_goals(self.probs, self.goals, self._cache["key_rank"])
+        # kept per distribution (the cache is shared with `reweighted` posteriors: the entry holds its probs, so
+        # a reused id never matches another array)
+        hit = self._cache.get(("ranked", id(self.probs)))
+        if hit is None or hit[0] is not self.probs:
+            hit = self._cache[("ranked", id(self.probs))] = (
+                self.probs, ranked_goals(self.probs, self.goals, self._cache["key_rank"]))
+        return list(hit[1])
 
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
         return [(self.goals[i], float(self.probs[i])) for i in self._ranked()[:k]]
@@ -146,8 +166,18 @@ class GoalPosterior:
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
         weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
-        rewards = self._handover(goal)
-        parts = self.model.parts(goal)
+        return [(goal.subgoals[j], w) for j, w in self._slot_weights(goal)]
+
+    def _slot_weights(self, goal) -> list[tuple[int, float]]:
+        """`subgoal_weights` as (slot, weight): a function of the goal's parts alone, computed once per parts key."""
+        parts, ids = self._parts(goal)
+        key = ("sw",) + ids
+        out = self._cache.get(key)
+        if out is None:
+            out = self._cache[key] = self._slot_weights_of(parts, self._handover(goal))
+        return out
+
+    def _slot_weights_of(self, parts, rewards) -> list[tuple[int, float]]:
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
@@ -156,7 +186,7 @@ class GoalPosterior:
                         serve.setdefault(x, []).append(j)
         if not serve:
             unsat = [j for j, p in enumerate(parts) if not p.satisfied]
-            return [(goal.subgoals[j], 1.0 / len(unsat)) for j in unsat]
+            return [(j, 1.0 / len(unsat)) for j in unsat]
         beta = self.config.reward_beta
         top = max(rewards[x] for x in serve)
         weight: dict[int, float] = {}
@@ -165,7 +195,7 @@ class GoalPosterior:
             for j in js:
                 weight[j] = weight.get(j, 0.0) + w
         z = sum(weight.values())
-        return [(goal.subgoals[j], w / z) for j, w in sorted(weight.items())]
+        return [(j, w / z) for j, w in sorted(weight.items())]
 
     # -- marginals -------------------------------------------------------------------------------------------
     def qsvo(self, meant: dict[str, float] | None = None) -> dict[tuple[str, str, str, str], float]:
@@ -179,8 +209,9 @@ class GoalPosterior:
         for i in self._live():
             g, pg = self.goals[i], float(self.probs[i])
             if meant is None:
-                for sub, w in self.subgoal_weights(g):
-                    out[sub.qsvo] += pg * w
+                subs = g.subgoals
+                for j, w in self._slot_weights(g):
+                    out[subs[j].qsvo] += pg * w
                 continue
             rewards = self._handover(g)
             parts = self.model.parts(g)
