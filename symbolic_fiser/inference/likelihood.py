@@ -584,11 +584,18 @@ class GoalIndex:
             kid = np.array([keys.setdefault((s.subject_type, s.subject, s.relation, s.target, s.target_type),
                                             len(keys)) if s.quantifier == "forall" else -1
                             for s in self.subgoals] or [-1])
+            # a key only one sub-goal has cannot pair two different sub-goals: it is dropped before the rows
+            # are looked at
+            counts = np.bincount(kid[kid >= 0], minlength=len(keys))
+            kid = np.where((kid >= 0) & (counts[np.maximum(kid, 0)] >= 2), kid, -1)
+            if not (kid >= 0).any():
+                return None
             K = np.where(self.valid, kid[self.Gc], -1)
             # only the goals with two ∀ slots of one key can have one (most have none): the pairs of slots are
             # looked at on those rows alone
-            Ks = np.sort(K, axis=1)
-            some = np.flatnonzero(((Ks[:, 1:] == Ks[:, :-1]) & (Ks[:, 1:] >= 0)).any(axis=1))
+            two = np.flatnonzero((K >= 0).sum(axis=1) >= 2)
+            Ks = np.sort(K[two], axis=1)
+            some = two[((Ks[:, 1:] == Ks[:, :-1]) & (Ks[:, 1:] >= 0)).any(axis=1)]
             if some.size == 0:
                 return None
             K, G = K[some], self.G[some]
@@ -710,18 +717,28 @@ def _remaining_plans(idx: GoalIndex, costs, model: CostModel, unsat: np.ndarray)
     used: dict[int, list[int]] = {}
     here = np.zeros(len(costs) or 1, dtype=bool)
     at = model.human_at
+    # both facts read only the part's states, which many sub-goals share: asked once per distinct states
+    tools_of: dict = {}
+    here_of: dict = {}
     for sid in idx.stateful:
         c = costs[sid]
         if c.satisfied or not c.states:
             continue
-        for t, tc in model.state_tools_used(c.states):
+        tools = tools_of.get(c.states)
+        if tools is None:
+            tools = tools_of[c.states] = model.state_tools_used(c.states)
+        for t, tc in tools:
             if t is None:
                 continue
             if t not in tool_ids:
                 tool_ids[t] = len(tool_cost)
                 tool_cost.append(tc)
             used.setdefault(sid, []).append(tool_ids[t])
-        here[sid] = at is not None and at in model.state_here_places(c)
+        if at is not None:
+            h = here_of.get(c.states)
+            if h is None:
+                h = here_of[c.states] = at in model.state_here_places(c)
+            here[sid] = h
     if used:
         m = max(len(v) for v in used.values())
         T = np.full((len(costs) or 1, m), -1, dtype=np.int64)
