@@ -9,7 +9,7 @@ import numpy as np
 
 from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel, has_states
-from ..ranking import at_least, order
+from ..ranking import at_least, order, snap
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .order_evidence import OrderEvidence
 from .pair_rewards import pair_rewards
@@ -38,6 +38,10 @@ def _ranked_dict(values: dict) -> dict:
     is canonical here (built goal by goal in `ranked_goals` order, each goal's sub-goals in their fixed order)."""
     keys = list(values)
     return {keys[i]: values[keys[i]] for i in order([values[k] for k in keys], np.arange(len(keys)))}
+
+
+#: `GoalPosterior._head` sorts at most this many tied goals by their keys; more, and it ranks every goal's key.
+HEAD_KEYS = 256
 
 
 @dataclass
@@ -108,17 +112,75 @@ class GoalPosterior:
         return list(hit[1])
 
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
-        return [(self.goals[i], float(self.probs[i])) for i in self._ranked()[:k]]
+        head = self._head(int(self._tie_groups()[1].searchsorted(k, side="left")) + 1)  # the group of place k
+        if head is None or len(head) < min(k, len(self.goals)):
+            head = self._ranked()
+        return [(self.goals[i], float(self.probs[i])) for i in head[:k]]
 
     def most_probable(self, mass: float = 1 - 1e-4, limit: int | None = None) -> list[int]:
         """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`):
         ranked by `ranked_goals`, cut where the running sum first reaches `mass` up to `ranking.TOL`."""
-        order = np.asarray(self._ranked(), dtype=np.int64)
-        cum = np.cumsum(self.probs[order])
-        k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
+        order = None
+        if len(self.goals):
+            # where the running sum crosses `mass` in the order without the key tie-break (within a tie group
+            # only the summation order differs): rank that far and one tie group more, then cut exactly
+            o, ends = self._tie_groups()
+            cross = at_least(np.cumsum(self.probs[o]), mass)
+            if cross.any():
+                head = self._head(int(ends.searchsorted(int(np.argmax(cross)), side="right")) + 1)
+                if head is not None:
+                    hit = at_least(np.cumsum(self.probs[head]), mass)
+                    if hit.any():
+                        order = head[:int(np.argmax(hit)) + 1]
+        if order is None:  # the whole ranking (the sum never reaches `mass`, or a tie group too large to key)
+            order = np.asarray(self._ranked(), dtype=np.int64)
+            cum = np.cumsum(self.probs[order])
+            k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
+            order = order[:k]
         if limit is not None:
-            k = min(k, limit)
-        return [int(i) for i in order[:k]]
+            order = order[:limit]
+        return [int(i) for i in order]
+
+    def _tie_groups(self) -> tuple[np.ndarray, np.ndarray]:
+        """(the goals by snapped probability, highest first, exact ties in index order; the end of each tie
+        group in that order, ascending): `ranked_goals` is this order with each group sorted by goal key."""
+        hit = self._cache.get(("groups", id(self.probs)))
+        if hit is None or hit[0] is not self.probs:
+            v = snap(self.probs)
+            o = np.argsort(-v, kind="stable")
+            sv = v[o]
+            ends = np.append(np.flatnonzero(sv[1:] != sv[:-1]) + 1, len(sv)).astype(np.int64)
+            hit = self._cache[("groups", id(self.probs))] = (self.probs, (o, ends))
+        return hit[1]
+
+    def _head(self, n_groups: int) -> np.ndarray | None:
+        """The first `n_groups` tie groups of `ranked_goals`' order (each group's goals sorted by key, as
+        `ranked_goals` sorts them): the head of that order, without ranking every goal's key. None when the
+        groups hold more than `HEAD_KEYS` goals to sort by key and the goals' key ranks are not kept yet."""
+        o, ends = self._tie_groups()
+        n_groups = min(n_groups, len(ends))
+        if n_groups == 0:
+            return o[:0]
+        stop = int(ends[n_groups - 1])
+        starts = np.concatenate(([0], ends[:n_groups - 1]))
+        multi = np.flatnonzero(ends[:n_groups] - starts > 1)
+        if multi.size == 0:
+            return o[:stop]
+        head = o[:stop].copy()
+        kr = self._cache.get("key_rank")
+        if kr is None and int((ends[multi] - starts[multi]).sum()) > HEAD_KEYS:
+            return None
+        for gi in multi.tolist():
+            a, b = int(starts[gi]), int(ends[gi])
+            members = head[a:b]
+            if kr is not None:
+                head[a:b] = members[np.argsort(kr[members], kind="stable")]
+                continue
+            keys = [self.goals[int(i)].key for i in members]
+            if len(set(keys)) < len(keys):  # equal keys: only the full key ranks order them as `ranked_goals`
+                return None
+            head[a:b] = members[sorted(range(len(keys)), key=keys.__getitem__)]
+        return head
 
     def _live(self, mass: float = 1 - 1e-4) -> list[int]:
         return self.most_probable(mass)
