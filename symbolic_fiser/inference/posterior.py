@@ -366,10 +366,12 @@ def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
         raise ValueError(f"unknown prior {kind!r}: use 'template' or 'uniform'")
     tids = goals.template_ids() if hasattr(goals, "template_ids") else [getattr(g, "template_id", None)
                                                                          for g in goals]
-    counts = Counter(tids)
-    n_t = len(counts)
-    per_template = {t: -np.log(n_t) - np.log(c) for t, c in counts.items()}  # one log per template
-    return np.array([per_template[t] for t in tids])
+    code = {t: i for i, t in enumerate(dict.fromkeys(tids))}  # templates in order of first use
+    codes = np.fromiter(map(code.__getitem__, tids), dtype=np.int64, count=n)
+    counts = np.bincount(codes, minlength=len(code)).tolist()
+    n_t = len(code)
+    per_template = np.array([-np.log(n_t) - np.log(c) for c in counts])  # one log per template
+    return per_template[codes]
 
 
 def model_config(config: dict) -> ModelConfig:
