@@ -125,3 +125,24 @@ def test_implied_and_remaining_plans_equal_the_plain_computations(posts):
         for r in rows:
             assert remaining[r] == model.plan_cost(goals[r])
     assert n_implied > 0 and n_two_tools > 0  # both shortcuts were exercised
+
+
+def test_floor_log_is_the_whole_row_expression():
+    """`_floor_log` (the log only on the goals a pick or a put can explain) gives the row, bit for bit, that the
+    log of the whole row gives."""
+    from symbolic_fiser.inference.likelihood import _floor_log
+    rng = np.random.default_rng(3)
+    n, eta, floor = 1000, 0.1, 1 / 37
+    for k in (0, 1, 17, 1000):
+        rows = np.sort(rng.choice(n, k, replace=False))
+        total = np.zeros(n)
+        total[rows] = rng.random(k)
+        want = np.log((1 - eta) * total + eta * floor)
+        got = _floor_log(rows, (1 - eta) * total[rows] + eta * floor, n, eta * floor)
+        assert np.array_equal(got, want)
+        chunk = np.zeros(n)
+        chunk[rows] = rng.random(k) * total[rows]
+        want = np.log((1 - eta) * chunk + eta * 0.01) - np.log((1 - eta) * total + eta * floor)
+        on = np.log((1 - eta) * chunk[rows] + eta * 0.01) - np.log((1 - eta) * total[rows] + eta * floor)
+        got = _floor_log(rows, on, n, None, np.log(np.array([eta * 0.01])) - np.log(np.array([eta * floor])))
+        assert np.array_equal(got, want)

@@ -687,6 +687,19 @@ class SubgoalStates:
             self._costs[j], self._sat[j] = costs, sat
 
 
+def _floor_log(rows: np.ndarray, values: np.ndarray, n: int, floor: float | None, log_floor=None) -> np.ndarray:
+    """A row of per-goal log terms that are `values` (already on the probability or log scale, see below) on
+    the goals `rows` and the noise floor elsewhere: `np.log(values)` and `np.log(floor)` when `floor` is given,
+    else `values` and `log_floor` as they are. Each element is computed by the same ufunc as on the whole row,
+    so the row is the one the whole-row expression gives."""
+    if floor is not None:
+        log_floor = np.log(np.array([floor]))
+        values = np.log(values)
+    out = np.full(n, log_floor[0])
+    out[rows] = values
+    return out
+
+
 def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
     """P(current sub-goal column) per goal: the active column if still unfinished, else uniform over unfinished."""
     n, k = unsat.shape
@@ -818,7 +831,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 pick_total[picked] = (w_pick * (f_fetch + f_carry)).sum(axis=1)
             else:
                 pick_total[picked] = (w_pick * (f_fetch + f_carry + f_state)).sum(axis=1)
-            out[i] = np.log((1 - eta) * pick_total + eta / traj.n_movable)
+            out[i] = _floor_log(picked, (1 - eta) * pick_total[picked] + eta / traj.n_movable, ng,
+                                eta / traj.n_movable)
         elif a.verb == "put":
             if w_pick is None:
                 continue
@@ -845,8 +859,11 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     tool_s[sid] = a.target in model0.state_tools(c0.states)
                 js = w_pick * f_state * idx.gather_rows(ps, picked)
                 chunk[picked] = (jf + jc + js).sum(axis=1)
-            p_pick = (1 - eta) * pick_total + eta / traj.n_movable
-            out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
+            # off the goals `picked` the chunk and the pick are both at the noise floor
+            p_pick = (1 - eta) * pick_total[picked] + eta / traj.n_movable
+            on = np.log((1 - eta) * chunk[picked] + eta * traj.noise_chunk()) - np.log(p_pick)
+            off = np.log(np.array([eta * traj.noise_chunk()])) - np.log(np.array([eta / traj.n_movable]))
+            out[i] = _floor_log(picked, on, ng, None, off)
             # the sub-goal in progress: only the goals `picked` can have one explaining the chunk
             lrows = np.arange(picked.size)
             act = active[picked]
