@@ -146,3 +146,18 @@ def test_floor_log_is_the_whole_row_expression():
         on = np.log((1 - eta) * chunk[rows] + eta * 0.01) - np.log((1 - eta) * total[rows] + eta * floor)
         got = _floor_log(rows, on, n, None, np.log(np.array([eta * 0.01])) - np.log(np.array([eta * floor])))
         assert np.array_equal(got, want)
+
+
+def test_implied_without_forall_sub_goals():
+    """Goals with no ∀ sub-goal (e.g. one ∃ goal, as an oracle gives) have no implied slot."""
+    from symbolic_fiser.logic.subgoal import Subgoal
+
+    class G:
+        def __init__(self, *subgoals):
+            self.subgoals = subgoals
+            self.key = repr(subgoals)
+
+    a = Subgoal("exists", "apple", "inside", "fridge#0", "fridge", False)
+    b = Subgoal("exists", "pear", "ontop", "table#0", "table", False)
+    assert GoalIndex([G(a), G(a, b)]).implied() is None
+    assert _implied_every_row(GoalIndex([G(a), G(a, b)])) is None

@@ -584,6 +584,8 @@ class GoalIndex:
             kid = np.array([keys.setdefault((s.subject_type, s.subject, s.relation, s.target, s.target_type),
                                             len(keys)) if s.quantifier == "forall" else -1
                             for s in self.subgoals] or [-1])
+            if not keys:  # no ∀ sub-goal
+                return None
             # a key only one sub-goal has cannot pair two different sub-goals: it is dropped before the rows
             # are looked at
             counts = np.bincount(kid[kid >= 0], minlength=len(keys))
