@@ -592,24 +592,42 @@ class GoalIndex:
             kid = np.array([keys.setdefault((s.subject_type, s.subject, s.relation, s.target, s.target_type),
                                             len(keys)) if s.quantifier == "forall" else -1
                             for s in self.subgoals] or [-1])
+            if not keys:  # no ∀ sub-goal
+                return None
+            # a key only one sub-goal has cannot pair two different sub-goals: it is dropped before the rows
+            # are looked at
+            counts = np.bincount(kid[kid >= 0], minlength=len(keys))
+            kid = np.where((kid >= 0) & (counts[np.maximum(kid, 0)] >= 2), kid, -1)
+            if not (kid >= 0).any():
+                return None
             K = np.where(self.valid, kid[self.Gc], -1)
+            # only the goals with two ∀ slots of one key can have one (most have none): the pairs of slots are
+            # looked at on those rows alone
+            two = np.flatnonzero((K >= 0).sum(axis=1) >= 2)
+            Ks = np.sort(K[two], axis=1)
+            some = two[((Ks[:, 1:] == Ks[:, :-1]) & (Ks[:, 1:] >= 0)).any(axis=1)]
+            if some.size == 0:
+                return None
+            K, G = K[some], self.G[some]
             k = K.shape[1]
-            mask = np.zeros(self.G.shape, dtype=bool)
+            sub_mask = np.zeros(G.shape, dtype=bool)
             memo: dict = {}
             for a in range(k):
                 for b in range(k):
                     if a == b:
                         continue
-                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (self.G[:, a] != self.G[:, b])
+                    cand = (K[:, a] == K[:, b]) & (K[:, a] >= 0) & (G[:, a] != G[:, b])
                     if not cand.any():
                         continue
                     rows = np.flatnonzero(cand)
-                    pairs = np.stack([self.G[rows, a], self.G[rows, b]], axis=1)
+                    pairs = np.stack([G[rows, a], G[rows, b]], axis=1)
                     uniq, inv = np.unique(pairs, axis=0, return_inverse=True)
                     hit = np.array([memo.setdefault((int(x), int(y)), implied_slots(
                         [self.subgoals[int(x)], self.subgoals[int(y)]]) == {1}) for x, y in uniq.tolist()])
-                    mask[rows, b] |= hit[inv.reshape(-1)]
-            if mask.any():
+                    sub_mask[rows, b] |= hit[inv.reshape(-1)]
+            if sub_mask.any():
+                mask = np.zeros(self.G.shape, dtype=bool)
+                mask[some] = sub_mask
                 self._implied = mask
         return self._implied
 
@@ -679,6 +697,19 @@ class SubgoalStates:
             self._costs[j], self._sat[j] = costs, sat
 
 
+def _floor_log(rows: np.ndarray, values: np.ndarray, n: int, floor: float | None, log_floor=None) -> np.ndarray:
+    """A row of per-goal log terms that are `values` (already on the probability or log scale, see below) on
+    the goals `rows` and the noise floor elsewhere: `np.log(values)` and `np.log(floor)` when `floor` is given,
+    else `values` and `log_floor` as they are. Each element is computed by the same ufunc as on the whole row,
+    so the row is the one the whole-row expression gives."""
+    if floor is not None:
+        log_floor = np.log(np.array([floor]))
+        values = np.log(values)
+    out = np.full(n, log_floor[0])
+    out[rows] = values
+    return out
+
+
 def _weights(unsat: np.ndarray, active: np.ndarray) -> np.ndarray:
     """P(current sub-goal column) per goal: the active column if still unfinished, else uniform over unfinished."""
     n, k = unsat.shape
@@ -709,28 +740,44 @@ def _remaining_plans(idx: GoalIndex, costs, model: CostModel, unsat: np.ndarray)
     used: dict[int, list[int]] = {}
     here = np.zeros(len(costs) or 1, dtype=bool)
     at = model.human_at
+    # both facts read only the part's states, which many sub-goals share: asked once per distinct states
+    tools_of: dict = {}
+    here_of: dict = {}
     for sid in idx.stateful:
         c = costs[sid]
         if c.satisfied or not c.states:
             continue
-        for t, tc in model.state_tools_used(c.states):
+        tools = tools_of.get(c.states)
+        if tools is None:
+            tools = tools_of[c.states] = model.state_tools_used(c.states)
+        for t, tc in tools:
             if t is None:
                 continue
             if t not in tool_ids:
                 tool_ids[t] = len(tool_cost)
                 tool_cost.append(tc)
             used.setdefault(sid, []).append(tool_ids[t])
-        here[sid] = at is not None and at in model.state_here_places(c)
+        if at is not None:
+            h = here_of.get(c.states)
+            if h is None:
+                h = here_of[c.states] = at in model.state_here_places(c)
+            here[sid] = h
     if used:
         m = max(len(v) for v in used.values())
         T = np.full((len(costs) or 1, m), -1, dtype=np.int64)
+        n_used = np.zeros(len(costs) or 1, dtype=np.int64)
         for sid, v in used.items():
             T[sid, :len(v)] = v
-        G = np.where(unsat[:, :, None], T[idx.Gc], -1).reshape(len(total), -1)
-        G = np.sort(G, axis=1)
-        dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
-        costs_t = np.array(tool_cost, dtype=np.int64)
-        total = total - np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
+            n_used[sid] = len(v)
+        # a tool counted twice needs two tool entries in a goal's unfinished slots: only those goals are sorted
+        two = np.flatnonzero(np.where(unsat, n_used[idx.Gc], 0).sum(axis=1) >= 2)
+        if two.size:
+            G = np.where(unsat[two][:, :, None], T[idx.Gc[two]], -1).reshape(two.size, -1)
+            G = np.sort(G, axis=1)
+            dup = (G[:, 1:] == G[:, :-1]) & (G[:, 1:] >= 0)
+            costs_t = np.array(tool_cost, dtype=np.int64)
+            total = total.copy()
+            total[two] -= np.where(dup, costs_t[np.maximum(G[:, 1:], 0)], 0).sum(axis=1)
     total = total - (unsat & here[idx.Gc]).any(axis=1)
     return np.maximum(0, total)
 
@@ -794,7 +841,8 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                 pick_total[picked] = (w_pick * (f_fetch + f_carry)).sum(axis=1)
             else:
                 pick_total[picked] = (w_pick * (f_fetch + f_carry + f_state)).sum(axis=1)
-            out[i] = np.log((1 - eta) * pick_total + eta / traj.n_movable)
+            out[i] = _floor_log(picked, (1 - eta) * pick_total[picked] + eta / traj.n_movable, ng,
+                                eta / traj.n_movable)
         elif a.verb == "put":
             if w_pick is None:
                 continue
@@ -821,8 +869,11 @@ def loglik_matrix_fast(goals, traj: Trajectory, cfg: ModelConfig) -> np.ndarray:
                     tool_s[sid] = a.target in model0.state_tools(c0.states)
                 js = w_pick * f_state * idx.gather_rows(ps, picked)
                 chunk[picked] = (jf + jc + js).sum(axis=1)
-            p_pick = (1 - eta) * pick_total + eta / traj.n_movable
-            out[i] = np.log((1 - eta) * chunk + eta * traj.noise_chunk()) - np.log(p_pick)
+            # off the goals `picked` the chunk and the pick are both at the noise floor
+            p_pick = (1 - eta) * pick_total[picked] + eta / traj.n_movable
+            on = np.log((1 - eta) * chunk[picked] + eta * traj.noise_chunk()) - np.log(p_pick)
+            off = np.log(np.array([eta * traj.noise_chunk()])) - np.log(np.array([eta / traj.n_movable]))
+            out[i] = _floor_log(picked, on, ng, None, off)
             # the sub-goal in progress: only the goals `picked` can have one explaining the chunk
             lrows = np.arange(picked.size)
             act = active[picked]

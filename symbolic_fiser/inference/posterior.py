@@ -9,7 +9,7 @@ import numpy as np
 
 from ..generation.relaxed import HandoverMemo
 from ..planning.cost import CostModel, has_states
-from ..ranking import at_least, order
+from ..ranking import at_least, order, snap
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
 from .order_evidence import OrderEvidence
 from .pair_rewards import pair_rewards
@@ -40,6 +40,10 @@ def _ranked_dict(values: dict) -> dict:
     return {keys[i]: values[keys[i]] for i in order([values[k] for k in keys], np.arange(len(keys)))}
 
 
+#: `GoalPosterior._head` sorts at most this many tied goals by their keys; more, and it ranks every goal's key.
+HEAD_KEYS = 256
+
+
 @dataclass
 class Step:
     """The belief after one human action (index −1: the prior, before any action)."""
@@ -66,11 +70,25 @@ class GoalPosterior:
     trajectory: Any = field(default=None, repr=False)  # the `Trajectory` of the actions (for order evidence)
     _cache: dict = field(default_factory=dict, repr=False)
 
+    def _parts(self, goal) -> tuple[list, tuple]:
+        """The goal's `CostModel.parts` and a key for them: the parts' identities in order. Goals with the same
+        parts (many groundings share sub-goals) have the same hand-overs and sub-goal weights, so those are
+        computed once per key (the model keeps its parts, so an identity is never reused while it lives)."""
+        parts = self.model.parts(goal)
+        return parts, tuple(map(id, parts))
+
     def _handover(self, goal) -> dict[str, int]:
         key = ("h", id(goal))
-        if key not in self._cache:
-            self._cache[key] = self.model.handover(goal)
-        return self._cache[key]
+        out = self._cache.get(key)
+        if out is None:
+            # `CostModel.handover` reads only the unfinished parts, in order: one result per distinct list
+            parts, ids = self._parts(goal)
+            pkey = ("hp",) + tuple(i for i, p in zip(ids, parts) if not p.satisfied)
+            out = self._cache.get(pkey)
+            if out is None:
+                out = self._cache[pkey] = self.model.handover(goal)
+            self._cache[key] = out
+        return out
 
     def reweighted(self, probs: np.ndarray) -> "GoalPosterior":
         """The same goals and cost facts with another distribution over them (e.g. updated by the sentence);
@@ -85,20 +103,84 @@ class GoalPosterior:
         """`ranked_goals` of this posterior (the goals' key ranks kept: they do not change with `reweighted`)."""
         if "key_rank" not in self._cache:
             self._cache["key_rank"] = key_ranks(self.goals)
-        return ranked_goals(self.probs, self.goals, self._cache["key_rank"])
+        # kept per distribution (the cache is shared with `reweighted` posteriors: the entry holds its probs, so
+        # a reused id never matches another array)
+        hit = self._cache.get(("ranked", id(self.probs)))
+        if hit is None or hit[0] is not self.probs:
+            hit = self._cache[("ranked", id(self.probs))] = (
+                self.probs, ranked_goals(self.probs, self.goals, self._cache["key_rank"]))
+        return list(hit[1])
 
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
-        return [(self.goals[i], float(self.probs[i])) for i in self._ranked()[:k]]
+        head = self._head(int(self._tie_groups()[1].searchsorted(k, side="left")) + 1)  # the group of place k
+        if head is None or len(head) < min(k, len(self.goals)):
+            head = self._ranked()
+        return [(self.goals[i], float(self.probs[i])) for i in head[:k]]
 
     def most_probable(self, mass: float = 1 - 1e-4, limit: int | None = None) -> list[int]:
         """Indices of the most probable goals that together hold `mass` of the posterior (at most `limit`):
         ranked by `ranked_goals`, cut where the running sum first reaches `mass` up to `ranking.TOL`."""
-        order = np.asarray(self._ranked(), dtype=np.int64)
-        cum = np.cumsum(self.probs[order])
-        k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
+        order = None
+        if len(self.goals):
+            # where the running sum crosses `mass` in the order without the key tie-break (within a tie group
+            # only the summation order differs): rank that far and one tie group more, then cut exactly
+            o, ends = self._tie_groups()
+            cross = at_least(np.cumsum(self.probs[o]), mass)
+            if cross.any():
+                head = self._head(int(ends.searchsorted(int(np.argmax(cross)), side="right")) + 1)
+                if head is not None:
+                    hit = at_least(np.cumsum(self.probs[head]), mass)
+                    if hit.any():
+                        order = head[:int(np.argmax(hit)) + 1]
+        if order is None:  # the whole ranking (the sum never reaches `mass`, or a tie group too large to key)
+            order = np.asarray(self._ranked(), dtype=np.int64)
+            cum = np.cumsum(self.probs[order])
+            k = int(np.argmax(at_least(cum, mass))) + 1 if at_least(cum[-1:], mass).any() else len(order)
+            order = order[:k]
         if limit is not None:
-            k = min(k, limit)
-        return [int(i) for i in order[:k]]
+            order = order[:limit]
+        return [int(i) for i in order]
+
+    def _tie_groups(self) -> tuple[np.ndarray, np.ndarray]:
+        """(the goals by snapped probability, highest first, exact ties in index order; the end of each tie
+        group in that order, ascending): `ranked_goals` is this order with each group sorted by goal key."""
+        hit = self._cache.get(("groups", id(self.probs)))
+        if hit is None or hit[0] is not self.probs:
+            v = snap(self.probs)
+            o = np.argsort(-v, kind="stable")
+            sv = v[o]
+            ends = np.append(np.flatnonzero(sv[1:] != sv[:-1]) + 1, len(sv)).astype(np.int64)
+            hit = self._cache[("groups", id(self.probs))] = (self.probs, (o, ends))
+        return hit[1]
+
+    def _head(self, n_groups: int) -> np.ndarray | None:
+        """The first `n_groups` tie groups of `ranked_goals`' order (each group's goals sorted by key, as
+        `ranked_goals` sorts them): the head of that order, without ranking every goal's key. None when the
+        groups hold more than `HEAD_KEYS` goals to sort by key and the goals' key ranks are not kept yet."""
+        o, ends = self._tie_groups()
+        n_groups = min(n_groups, len(ends))
+        if n_groups == 0:
+            return o[:0]
+        stop = int(ends[n_groups - 1])
+        starts = np.concatenate(([0], ends[:n_groups - 1]))
+        multi = np.flatnonzero(ends[:n_groups] - starts > 1)
+        if multi.size == 0:
+            return o[:stop]
+        head = o[:stop].copy()
+        kr = self._cache.get("key_rank")
+        if kr is None and int((ends[multi] - starts[multi]).sum()) > HEAD_KEYS:
+            return None
+        for gi in multi.tolist():
+            a, b = int(starts[gi]), int(ends[gi])
+            members = head[a:b]
+            if kr is not None:
+                head[a:b] = members[np.argsort(kr[members], kind="stable")]
+                continue
+            keys = [self.goals[int(i)].key for i in members]
+            if len(set(keys)) < len(keys):  # equal keys: only the full key ranks order them as `ranked_goals`
+                return None
+            head[a:b] = members[sorted(range(len(keys)), key=keys.__getitem__)]
+        return head
 
     def _live(self, mass: float = 1 - 1e-4) -> list[int]:
         return self.most_probable(mass)
@@ -146,8 +228,18 @@ class GoalPosterior:
     def subgoal_weights(self, goal) -> list[tuple[Any, float]]:
         """P(the meant object serves sub-goal s | goal) for the goal's unfinished sub-goals: each useful object
         weighted by exp(reward_beta · reward), as the speaker's P(m | g) weights meanings (spec section 5)."""
-        rewards = self._handover(goal)
-        parts = self.model.parts(goal)
+        return [(goal.subgoals[j], w) for j, w in self._slot_weights(goal)]
+
+    def _slot_weights(self, goal) -> list[tuple[int, float]]:
+        """`subgoal_weights` as (slot, weight): a function of the goal's parts alone, computed once per parts key."""
+        parts, ids = self._parts(goal)
+        key = ("sw",) + ids
+        out = self._cache.get(key)
+        if out is None:
+            out = self._cache[key] = self._slot_weights_of(parts, self._handover(goal))
+        return out
+
+    def _slot_weights_of(self, parts, rewards) -> list[tuple[int, float]]:
         serve: dict[str, list[int]] = {}
         for j, p in enumerate(parts):
             if not p.satisfied:
@@ -156,7 +248,7 @@ class GoalPosterior:
                         serve.setdefault(x, []).append(j)
         if not serve:
             unsat = [j for j, p in enumerate(parts) if not p.satisfied]
-            return [(goal.subgoals[j], 1.0 / len(unsat)) for j in unsat]
+            return [(j, 1.0 / len(unsat)) for j in unsat]
         beta = self.config.reward_beta
         top = max(rewards[x] for x in serve)
         weight: dict[int, float] = {}
@@ -165,7 +257,7 @@ class GoalPosterior:
             for j in js:
                 weight[j] = weight.get(j, 0.0) + w
         z = sum(weight.values())
-        return [(goal.subgoals[j], w / z) for j, w in sorted(weight.items())]
+        return [(j, w / z) for j, w in sorted(weight.items())]
 
     # -- marginals -------------------------------------------------------------------------------------------
     def qsvo(self, meant: dict[str, float] | None = None) -> dict[tuple[str, str, str, str], float]:
@@ -179,8 +271,9 @@ class GoalPosterior:
         for i in self._live():
             g, pg = self.goals[i], float(self.probs[i])
             if meant is None:
-                for sub, w in self.subgoal_weights(g):
-                    out[sub.qsvo] += pg * w
+                subs = g.subgoals
+                for j, w in self._slot_weights(g):
+                    out[subs[j].qsvo] += pg * w
                 continue
             rewards = self._handover(g)
             parts = self.model.parts(g)
@@ -273,10 +366,12 @@ def template_log_prior(goals: Sequence, kind: str = "template") -> np.ndarray:
         raise ValueError(f"unknown prior {kind!r}: use 'template' or 'uniform'")
     tids = goals.template_ids() if hasattr(goals, "template_ids") else [getattr(g, "template_id", None)
                                                                          for g in goals]
-    counts = Counter(tids)
-    n_t = len(counts)
-    per_template = {t: -np.log(n_t) - np.log(c) for t, c in counts.items()}  # one log per template
-    return np.array([per_template[t] for t in tids])
+    code = {t: i for i, t in enumerate(dict.fromkeys(tids))}  # templates in order of first use
+    codes = np.fromiter(map(code.__getitem__, tids), dtype=np.int64, count=n)
+    counts = np.bincount(codes, minlength=len(code)).tolist()
+    n_t = len(code)
+    per_template = np.array([-np.log(n_t) - np.log(c) for c in counts])  # one log per template
+    return per_template[codes]
 
 
 def model_config(config: dict) -> ModelConfig:
