@@ -107,3 +107,38 @@ def test_a_world_keeps_the_last_scorings_only_and_pickles_without_them():
     back = pickle.loads(pickle.dumps(w))
     assert back == w and not back.__dict__.get("_ff_scorings")
     assert _scored("move_to", back, goals[1], 5, rank=_rank([o.name for o in w], 1)) == tables[1]
+
+
+class _PlainGrounding(Grounding):
+    """The grounding with the pick-and-put loops going through the generic `_add` (the reference the bulk adders
+    must equal)."""
+
+    def _add_pick_put(self, x, l, at, into, put):
+        held, here = ("hold", x), ("at", x, l)
+        self._add("human-pick-up-at-location", (x, l), l, (at, ("empty",), here) + into, (held,),
+                  (here, ("empty",)))
+        self._add(put, (x, l), l, (at, held) + into, (here, ("empty",)), (held,))
+
+    def _add_rec_pick_put(self, plain_movers, r, l, reach, put):
+        for x in plain_movers:
+            if x == r:
+                continue
+            held, inside = ("hold", x), ("at", x, r)
+            self._add("human-pick-up-from-receptacle-at-location", (x, r, l), l,
+                      reach + (("empty",), inside), (held,), (inside, ("empty",)))
+            self._add(put, (x, r, l), l, reach + (held,), (inside, ("empty",)), (held,))
+
+
+def _internals(g):
+    return (g._meta, g._pre_ids, g._pre_lens, g._add_ids, g._add_lens, g._del_ids, g._del_lens, g._slots,
+            list(g._ids), g.facts, g.pre_flat.tolist(), g.add_flat.tolist(), g.ops)
+
+
+@needs_full_dev
+def test_bulk_pick_and_put_adders_equal_the_generic_add_on_dev_scenes(scenes):
+    for w, sg in scenes:
+        extra = relevance(w, sg, _tasks()).movable
+        for ex in ((), extra):
+            g, ref = Grounding(w, sg, extra=ex), _PlainGrounding(w, sg, extra=ex)
+            assert len(g._meta) > 0
+            assert _internals(g) == _internals(ref)

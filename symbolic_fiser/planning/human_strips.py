@@ -233,6 +233,57 @@ class Grounding:
         self._del_lens.append(len(dele))
         self._slots.append(self._slot)
 
+    def _add_pick_put(self, x, l, at, into, put):
+        """`_add` of human-pick-up-at-location (pre (at, empty, here) + into, add held, del here, empty) and the
+        put of x at l (pre (at, held) + into, add here, empty, del held): the same lists, ids taken in the same
+        order, without `_add`'s per-fact lookups (the hottest loop of the grounding)."""
+        id_of = self._ids.__getitem__
+        held, here = ("hold", x), ("at", x, l)
+        i_at, i_empty, i_here = id_of(at), id_of(("empty",)), id_of(here)
+        i_into = [id_of(f) for f in into]
+        i_held = id_of(held)
+        n = 3 + len(i_into)
+        self._meta += (("human-pick-up-at-location", (x, l), l), (put, (x, l), l))
+        self._pre_ids += [i_at, i_empty, i_here, *i_into, i_at, i_held, *i_into]
+        self._pre_lens += (n, n - 1)
+        self._add_ids += (i_held, i_here, i_empty)
+        self._add_lens += (1, 2)
+        self._del_ids += (i_here, i_empty, i_held)
+        self._del_lens += (2, 1)
+        self._slots += (self._slot, self._slot)
+
+    def _add_rec_pick_put(self, plain_movers, r, l, reach: tuple, put):
+        """`_add` of human-pick-up-from-receptacle-at-location (pre reach + (empty, inside), add held, del
+        inside, empty) and the put into r (pre reach + (held,), add inside, empty, del held) for each plain mover
+        x other than r, at l: the same lists, ids taken in the same order."""
+        id_of = self._ids.__getitem__
+        meta, pre_ids, pre_lens = self._meta, self._pre_ids, self._pre_lens
+        add_ids, add_lens, del_ids, del_lens, slots = (self._add_ids, self._add_lens, self._del_ids,
+                                                       self._del_lens, self._slots)
+        i_reach = None
+        slot = self._slot
+        n = len(reach) + 2
+        for x in plain_movers:
+            if x == r:
+                continue
+            if i_reach is None:
+                i_reach = [id_of(f) for f in reach]
+                i_empty = id_of(("empty",))
+            i_inside = id_of(("at", x, r))
+            i_held = id_of(("hold", x))
+            meta.append(("human-pick-up-from-receptacle-at-location", (x, r, l), l))
+            meta.append((put, (x, r, l), l))
+            pre_ids += i_reach
+            pre_ids += (i_empty, i_inside)
+            pre_ids += i_reach
+            pre_ids.append(i_held)
+            pre_lens += (n, n - 1)
+            add_ids += (i_held, i_inside, i_empty)
+            add_lens += (1, 2)
+            del_ids += (i_inside, i_empty, i_held)
+            del_lens += (2, 1)
+            slots += (slot, slot)
+
     def _closed_inside(self, c: str) -> bool:
         o = self.world[c]
         return o.child_relation == "inside" and "openable" in o.abilities
@@ -285,10 +336,7 @@ class Grounding:
             put = f"human-put-{rel}-location"
             into = tuple(self._access(l))  # (the hot loops list facts in tuples, none twice, not sets)
             for x in movers:
-                held, here = ("hold", x), ("at", x, l)
-                self._add("human-pick-up-at-location", (x, l), l, (at, ("empty",), here) + into, (held,),
-                          (here, ("empty",)))
-                self._add(put, (x, l), l, (at, held) + into, (here, ("empty",)), (held,))
+                self._add_pick_put(x, l, at, into, put)
                 X = w[x]
                 if "toggleable" in X.abilities and (want_on or want_off):
                     reach = {at, ("at", x, l)} | self._access(l)
@@ -314,13 +362,7 @@ class Grounding:
                 rrel = R.child_relation
                 reach = tuple(base | self._access(r))
                 put = f"human-put-{rrel}-receptacle-at-location"
-                for x in plain_movers:
-                    if x == r:
-                        continue
-                    held, inside = ("hold", x), ("at", x, r)
-                    self._add("human-pick-up-from-receptacle-at-location", (x, r, l), l,
-                              reach + (("empty",), inside), (held,), (inside, ("empty",)))
-                    self._add(put, (x, r, l), l, reach + (held,), (inside, ("empty",)), (held,))
+                self._add_rec_pick_put(plain_movers, r, l, reach, put)
             for a in self.actions:
                 self._ground_state_action(a, l)
         # cleaning a location with a held tool
