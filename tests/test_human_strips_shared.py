@@ -142,3 +142,37 @@ def test_bulk_pick_and_put_adders_equal_the_generic_add_on_dev_scenes(scenes):
             g, ref = Grounding(w, sg, extra=ex), _PlainGrounding(w, sg, extra=ex)
             assert len(g._meta) > 0
             assert _internals(g) == _internals(ref)
+
+
+def _state_reference(g, world):
+    """`Grounding.state_of` as it read every object each time."""
+    facts = set()
+    if world.human_at is not None:
+        facts.add(("h", world.human_at))
+    facts.add(("hold", world.human_holding) if world.human_holding else ("empty",))
+    for n in g.tracked:
+        c = world[n].container
+        if c is not None:
+            facts.add(("at", n, c))
+    for n in sorted(g.tracked | set(g.places) | set(g.static_recs)):
+        o = world[n]
+        for k in g._state_keys(o):
+            facts.add(("s", n, k, bool(o.states[k])))
+    return frozenset(facts)
+
+
+@needs_full_dev
+def test_state_of_the_worlds_one_robot_operator_apart_is_read_afresh(scenes):
+    changed = 0
+    for w, sg in scenes:
+        for kind in KINDS:
+            k = kind_of(kind)
+            extra = relevance(w, sg, _tasks()).movable if k.argument == "none" else ()
+            g = Grounding(w, sg, extra=extra)
+            now = g.state_of(w)
+            for op in robot_ops(k, w, sg, _tasks()):
+                s = g.state_of(op.after)
+                assert s == _state_reference(g, op.after)
+                assert g.state_of(w) == now
+                changed += s != now
+    assert changed > 0

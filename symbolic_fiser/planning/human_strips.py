@@ -206,18 +206,29 @@ class Grounding:
         if world.human_at is not None:
             facts.add(("h", world.human_at))
         facts.add(("hold", world.human_holding) if world.human_holding else ("empty",))
+        objects = world.objects
         for n in self.tracked:
-            c = world[n].container
+            c = objects[n].container
             if c is not None:
                 facts.add(("at", n, c))
-        for n in self._stateful():
-            o = world[n]
-            for k in self._state_keys(o):
-                facts.add(_s(n, k, o.states[k]))
+        # an object's state facts, kept per name with the object they were read from (a world's objects are
+        # never changed in place: the worlds one robot operator apart share all but one)
+        memo = self._state_facts
+        for n in self._stateful:
+            o = objects[n]
+            e = memo.get(n)
+            if e is None or e[0] is not o:
+                e = memo[n] = (o, tuple(_s(n, k, o.states[k]) for k in self._state_keys(o)))
+            facts.update(e[1])
         return frozenset(facts)
 
+    @cached_property
     def _stateful(self) -> list[str]:
         return sorted(self.tracked | set(self.places) | set(self.static_recs))
+
+    @cached_property
+    def _state_facts(self) -> dict:
+        return {}
 
     # -- grounding ---------------------------------------------------------------------------------------------
     def _add(self, name, args, place, pre, add=(), dele=()):
