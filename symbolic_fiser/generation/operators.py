@@ -19,6 +19,8 @@ shorter than the relaxed cost, which happens: the benchmark's FF cost is not a l
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
+from typing import Callable
 
 from ..kinds import Kind
 from ..world import World
@@ -27,11 +29,41 @@ from .relaxed import WorldView, relaxed_cost
 from .useful import INF, handed_over
 
 
-@dataclass(frozen=True)
 class RobotOp:
-    obj: str
-    argument: str | None
-    after: World
+    """One robot operator: its object, argument and the world after it (`after`: a World, or a function that
+    makes it, called when `after` is first read: most of a move_to's operators are never scored, so their worlds
+    are never needed)."""
+
+    __slots__ = ("obj", "argument", "_after")
+
+    def __init__(self, obj: str, argument: str | None, after: "World | Callable[[], World]"):
+        self.obj = obj
+        self.argument = argument
+        self._after = after
+
+    @property
+    def after(self) -> World:
+        a = self._after
+        if not isinstance(a, World):
+            a = self._after = a()
+        return a
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, RobotOp) and (self.obj, self.argument) == (other.obj, other.argument)
+                and self.after == other.after)
+
+    __hash__ = None  # (as the frozen dataclass it was: a World is not hashable)
+
+    def __repr__(self) -> str:
+        return f"RobotOp(obj={self.obj!r}, argument={self.argument!r}, after={self.after!r})"
+
+
+def _placed_world(world: World, o, rel: str, d: str) -> World:
+    return world.with_object(o.placed(rel, d))
+
+
+def _applied_world(world: World, v, o) -> World:
+    return world.with_object(v.apply(o))
 
 
 @dataclass(frozen=True)
@@ -172,7 +204,7 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance |
     if kind.argument == "none":
         for o in world:
             if o.name in names and not o.is_location and o.container is not None:
-                out.append(RobotOp(o.name, None, handed_over(world, o.name)))
+                out.append(RobotOp(o.name, None, partial(handed_over, world, o.name)))
     elif kind.argument == "destination":
         for o in world:
             if o.name not in names or o.is_location or o.container is None:
@@ -182,14 +214,14 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance |
                 rel = t.child_relation
                 if d == o.name or rel is None or (o.is_receptacle and not t.is_location):
                     continue
-                out.append(RobotOp(o.name, d, world.with_object(o.placed(rel, d))))
+                out.append(RobotOp(o.name, d, partial(_placed_world, world, o, rel, d)))
     elif kind.argument == "verb":
         for o in world:
             if o.name not in names and o.name != "floor":
                 continue
             for v in tasks.verbs.values():
                 if v.applies_to(o):
-                    out.append(RobotOp(o.name, v.name, world.with_object(v.apply(o))))
+                    out.append(RobotOp(o.name, v.name, partial(_applied_world, world, v, o)))
     else:
         raise ValueError(f"kind {kind.name}: unknown argument {kind.argument!r}")
     return out
