@@ -111,34 +111,48 @@ def _state_words(subgoals) -> set[str]:
 
 def relevance(world: World, subgoals, tasks: Tasks | None = None) -> Relevance:
     w = world
+    # the world's objects by type and by subclass (locations too), read once: each test below takes the
+    # objects an index names instead of walking the world
+    by_type: dict = {}
+    by_sub: dict = {}
+    for o in w:
+        by_type.setdefault(o.type, []).append(o)
+        by_sub.setdefault(o.subclass, []).append(o)
 
     def first_subclass(t: str):
         return w[f"{t}#0"].subclass if f"{t}#0" in w else None
 
-    def matches(o, t: str) -> bool:
-        return o.name == t or (o.type == t and "#" not in t)
+    def matching(t: str) -> dict:
+        """{name: object} of the objects named t or, t naming no index, of type t."""
+        out = {t: w[t]} if t in w else {}
+        objs = by_type.get(t)
+        if objs and "#" not in t:
+            for o in objs:
+                out[o.name] = o
+        return out
 
     names: set[str] = set()
     movable: set[str] = set()
     pos: set[str] = set()
 
     def rel_types(t: str):
+        names.update(matching(t))
         sub = first_subclass(t)
-        for o in w:
-            if matches(o, t) or (sub is not None and o.subclass == sub):
-                names.add(o.name)
+        if sub is not None:
+            names.update(o.name for o in by_sub.get(sub, ()))
 
     def rel_targets(x: str, y: str):
         sub = first_subclass(x) if x else None
-        for o in w:
-            if x and matches(o, x):
-                (pos if o.is_location else movable).add(o.name)
-            elif y and matches(o, y):
-                if not o.is_location:
-                    movable.add(o.name)
-                pos.add(o.name)
-            elif sub is not None and o.subclass == sub:
-                movable.add(o.name)
+        xs = matching(x) if x else {}
+        for n, o in xs.items():
+            (pos if o.is_location else movable).add(n)
+        ys = {n: o for n, o in matching(y).items() if n not in xs} if y else {}
+        for n, o in ys.items():
+            if not o.is_location:
+                movable.add(n)
+            pos.add(n)
+        if sub is not None:
+            movable.update(o.name for o in by_sub.get(sub, ()) if o.name not in xs and o.name not in ys)
 
     for sg in subgoals:
         x, y = _terms(sg)
