@@ -19,6 +19,8 @@ shorter than the relaxed cost, which happens: the benchmark's FF cost is not a l
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
+from typing import Callable
 
 from ..kinds import Kind
 from ..world import World
@@ -27,11 +29,41 @@ from .relaxed import WorldView, relaxed_cost
 from .useful import INF, handed_over
 
 
-@dataclass(frozen=True)
 class RobotOp:
-    obj: str
-    argument: str | None
-    after: World
+    """One robot operator: its object, argument and the world after it (`after`: a World, or a function that
+    makes it, called when `after` is first read: most of a move_to's operators are never scored, so their worlds
+    are never needed)."""
+
+    __slots__ = ("obj", "argument", "_after")
+
+    def __init__(self, obj: str, argument: str | None, after: "World | Callable[[], World]"):
+        self.obj = obj
+        self.argument = argument
+        self._after = after
+
+    @property
+    def after(self) -> World:
+        a = self._after
+        if not isinstance(a, World):
+            a = self._after = a()
+        return a
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, RobotOp) and (self.obj, self.argument) == (other.obj, other.argument)
+                and self.after == other.after)
+
+    __hash__ = None  # (as the frozen dataclass it was: a World is not hashable)
+
+    def __repr__(self) -> str:
+        return f"RobotOp(obj={self.obj!r}, argument={self.argument!r}, after={self.after!r})"
+
+
+def _placed_world(world: World, o, rel: str, d: str) -> World:
+    return world.with_object(o.placed(rel, d))
+
+
+def _applied_world(world: World, v, o) -> World:
+    return world.with_object(v.apply(o))
 
 
 @dataclass(frozen=True)
@@ -79,34 +111,48 @@ def _state_words(subgoals) -> set[str]:
 
 def relevance(world: World, subgoals, tasks: Tasks | None = None) -> Relevance:
     w = world
+    # the world's objects by type and by subclass (locations too), read once: each test below takes the
+    # objects an index names instead of walking the world
+    by_type: dict = {}
+    by_sub: dict = {}
+    for o in w:
+        by_type.setdefault(o.type, []).append(o)
+        by_sub.setdefault(o.subclass, []).append(o)
 
     def first_subclass(t: str):
         return w[f"{t}#0"].subclass if f"{t}#0" in w else None
 
-    def matches(o, t: str) -> bool:
-        return o.name == t or (o.type == t and "#" not in t)
+    def matching(t: str) -> dict:
+        """{name: object} of the objects named t or, t naming no index, of type t."""
+        out = {t: w[t]} if t in w else {}
+        objs = by_type.get(t)
+        if objs and "#" not in t:
+            for o in objs:
+                out[o.name] = o
+        return out
 
     names: set[str] = set()
     movable: set[str] = set()
     pos: set[str] = set()
 
     def rel_types(t: str):
+        names.update(matching(t))
         sub = first_subclass(t)
-        for o in w:
-            if matches(o, t) or (sub is not None and o.subclass == sub):
-                names.add(o.name)
+        if sub is not None:
+            names.update(o.name for o in by_sub.get(sub, ()))
 
     def rel_targets(x: str, y: str):
         sub = first_subclass(x) if x else None
-        for o in w:
-            if x and matches(o, x):
-                (pos if o.is_location else movable).add(o.name)
-            elif y and matches(o, y):
-                if not o.is_location:
-                    movable.add(o.name)
-                pos.add(o.name)
-            elif sub is not None and o.subclass == sub:
-                movable.add(o.name)
+        xs = matching(x) if x else {}
+        for n, o in xs.items():
+            (pos if o.is_location else movable).add(n)
+        ys = {n: o for n, o in matching(y).items() if n not in xs} if y else {}
+        for n, o in ys.items():
+            if not o.is_location:
+                movable.add(n)
+            pos.add(n)
+        if sub is not None:
+            movable.update(o.name for o in by_sub.get(sub, ()) if o.name not in xs and o.name not in ys)
 
     for sg in subgoals:
         x, y = _terms(sg)
@@ -172,7 +218,7 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance |
     if kind.argument == "none":
         for o in world:
             if o.name in names and not o.is_location and o.container is not None:
-                out.append(RobotOp(o.name, None, handed_over(world, o.name)))
+                out.append(RobotOp(o.name, None, partial(handed_over, world, o.name)))
     elif kind.argument == "destination":
         for o in world:
             if o.name not in names or o.is_location or o.container is None:
@@ -182,14 +228,14 @@ def robot_ops(kind: Kind, world: World, subgoals, tasks: Tasks, rel: Relevance |
                 rel = t.child_relation
                 if d == o.name or rel is None or (o.is_receptacle and not t.is_location):
                     continue
-                out.append(RobotOp(o.name, d, world.with_object(o.placed(rel, d))))
+                out.append(RobotOp(o.name, d, partial(_placed_world, world, o, rel, d)))
     elif kind.argument == "verb":
         for o in world:
             if o.name not in names and o.name != "floor":
                 continue
             for v in tasks.verbs.values():
                 if v.applies_to(o):
-                    out.append(RobotOp(o.name, v.name, world.with_object(v.apply(o))))
+                    out.append(RobotOp(o.name, v.name, partial(_applied_world, world, v, o)))
     else:
         raise ValueError(f"kind {kind.name}: unknown argument {kind.argument!r}")
     return out
