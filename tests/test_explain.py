@@ -130,6 +130,7 @@ def test_plot_labels_stay_unique_when_cut():
     assert len(set(labels)) == 2 and all(len(lab) <= 40 for lab in labels)
 
 
+@needs_dev
 def test_plot_labels_name_each_human_action():
     from symbolic_fiser.commands.explain import build
     from symbolic_fiser.commands.plot_labels import plot_labels
