@@ -66,6 +66,18 @@ def _walk(world, sg, actions):
     return problem, steps
 
 
+
+def _choice_loglik(hs: np.ndarray, chosen: int, beta: float) -> float:
+    """log P(the child `chosen` | its siblings' costs `hs`): a Boltzmann choice at rationality `beta`."""
+    z = -beta * (hs - hs.min())
+    return float(z[chosen] - math.log(np.exp(z).sum()))
+
+
+def _log_mean_exp(parts) -> float:
+    """log of the mean of exp(parts): a chunk's walks are equally likely readings of it."""
+    m = max(parts)
+    return m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
+
 class OrderEvidence:
     """order → log P(the human's actions | the goal `subgoals`, that location order), up to a term that is the
     same for every order (see the module docstring). `traj`: an `inference.likelihood.Trajectory`; the order:
@@ -114,11 +126,9 @@ class OrderEvidence:
                 for children, chosen in steps:
                     hs = np.array([relaxed_cost(_SearchView(problem, c), problem.world, (problem.sg,), order)
                                    for c in children], dtype=float)
-                    z = -self.beta * (hs - hs.min())
-                    ll += float(z[chosen] - math.log(np.exp(z).sum()))
+                    ll += _choice_loglik(hs, chosen, self.beta)
                 parts.append(ll)
-            m = max(parts)
-            total += m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
+            total += _log_mean_exp(parts)
         return total
 
 
@@ -214,9 +224,7 @@ class RankEvidence:
                 ll = 0.0
                 for children, chosen in steps:
                     hs = np.array([min(dom.ff(c, cl), 10 ** 3) for c in children], dtype=float)
-                    z = -self.beta * (hs - hs.min())
-                    ll += float(z[chosen] - math.log(np.exp(z).sum()))
+                    ll += _choice_loglik(hs, chosen, self.beta)
                 parts.append(ll)
-            m = max(parts)
-            total += m + math.log(sum(math.exp(v - m) for v in parts) / len(parts))
+            total += _log_mean_exp(parts)
         return total
