@@ -27,6 +27,7 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
+from ..kinds import kind_of
 from ..inference.kind_prior import condition_on_kind
 from ..inference.pair_rewards import TABLE_SAMPLES, ff_scored, table_mixture
 from ..inference.rewards import ORDER_SAMPLES
@@ -197,9 +198,10 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     def relaxed():
         mix = post.reward_mixture(goal, relaxed_samples, evidence=evidence)  # (the defaults: one cache entry)
         return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in mix.components]
-    if kind == "bring_me" and not ff:
+    k = kind_of(kind)
+    if not k.has_argument and not ff:  # a hand-over on a v2 template: the relaxed cost's tables
         return relaxed()
-    if kind != "move_to" and not ff:
+    if k.argument != "destination" and not ff:  # v2 templates pose only bring_me and move_to
         ff = True
     order_ev = None
     if evidence and post.config.order_evidence and post.trajectory is not None:
@@ -217,7 +219,7 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
         return [(w / total, t) for w, t in mix]
     # none is useful under any order drawn (our h_FF is not the benchmark's FF: e.g. it can charge a hand-over
     # the put-down the benchmark's does not)
-    return relaxed() if kind == "bring_me" else []
+    return relaxed() if not k.has_argument else []
 
 
 def goal_serving(post, goal, ff: bool, mask: bool = True):
@@ -249,7 +251,7 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
                              branch=branch)
         serve = goal_serving(posterior, goal, ff, mask)
         for wc, t in tables:
-            if t or kind == "bring_me":  # (an empty hand-over table stays, as in `context_components`)
+            if t or not kind_of(kind).has_argument:  # (an empty hand-over table stays, as in `context_components`)
                 mixture.append((wg * wc, t))
                 owner.append(k)
                 serving.append(serve)

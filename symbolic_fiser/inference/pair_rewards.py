@@ -337,7 +337,7 @@ def pair_rewards(model: CostModel, goal, kind: str) -> PairRewards:
     benchmark's scoring (`benchmark_pairs`), the human's remaining steps estimated by the cost model's
     sequential plan cost."""
     remaining = float(model.plan_cost(goal))
-    if kind == "bring_me":
+    if not kind_of(kind).has_argument:  # a hand-over
         return PairRewards(kind, {(x, None): float(r) for x, r in model.handover(goal).items()}, -remaining)
     if kind not in OPERATORS:
         raise ValueError(f"unknown task kind {kind!r}: one of bring_me, {', '.join(OPERATORS)}")

@@ -8,6 +8,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from ..generation.relaxed import HandoverMemo
+from ..kinds import kind_of
 from ..planning.cost import CostModel, has_states
 from ..ranking import at_least, order, snap
 from .likelihood import ModelConfig, Trajectory, loglik_matrix_fast
@@ -319,11 +320,12 @@ class GoalPosterior:
         means = load_state_means()
         parts = {s: p for s, p in zip(goal.subgoals, self.model.parts(goal))}
         out = []
+        argument = kind_of(kind).argument
         for sub, wt in self.subgoal_weights(goal):
             part = parts[sub]
-            if kind == "move_to":
+            if argument == "destination":
                 out.append((sub, sub.target if sub.target is not None else part.target, wt))
-            elif kind == "change_state":
+            elif argument == "verb":
                 verbs = list(dict.fromkeys(means.robot_verb(n.key, n.value) for n in part.states)) or [None]
                 out.extend((sub, v, wt / len(verbs)) for v in verbs)
             else:
