@@ -339,6 +339,18 @@ def table_match(ours, theirs: dict, tol: float = 1e-6) -> tuple[float, float]:
     return same, useful
 
 
+def general_captures(capture: str, folder: str, levels: set[int] | None):
+    """(capture, episode path) of the captured episodes of the general path (a template scored with h_FF) at
+    `levels` (None: all) whose file is in `folder`."""
+    for line in open(capture):
+        c = json.loads(line)
+        if c["path"] != "general" or (levels is not None and c["level"] not in levels):
+            continue
+        path = Path(folder) / c["file"]
+        if path.exists():
+            yield c, path
+
+
 def cmd_tables(args):
     """Per episode of the general path (a template scored with h_FF): the mass goal-oracle's table mixture
     (`agents.fiser.goal_tables`, `--samples` orders) puts on the generator's own table, per kind and level."""
@@ -351,13 +363,7 @@ def cmd_tables(args):
         agent.plan_config = dict(agent.plan_config, order_evidence=False)
     cells = defaultdict(list)
     rows = []
-    for line in open(args.capture):
-        c = json.loads(line)
-        if c["path"] != "general" or (levels is not None and c["level"] not in levels):
-            continue
-        path = Path(args.dir) / c["file"]
-        if not path.exists():
-            continue
+    for c, path in general_captures(args.capture, args.dir, levels):
         ep = load_episode(path)
         goal, post = agent._true_goal(ep.observation, ep.truth)
         theirs = {(o, a): float(r) for o, a, r in c["useful"]}
@@ -408,13 +414,7 @@ def cmd_marginal(args):
     general.HumanDomain, general.pair_usefulness = domain, usefulness
     levels = parse_levels(args.levels)
     cells = defaultdict(lambda: defaultdict(list))
-    for line in open(args.capture):
-        c = json.loads(line)
-        if c["path"] != "general" or (levels is not None and c["level"] not in levels):
-            continue
-        path = Path(args.dir) / c["file"]
-        if not path.exists():
-            continue
+    for c, path in general_captures(args.capture, args.dir, levels):
         CAP.reset()
         generate_episode(gen, args.seed, c["index"])
         kind, world, _use, kargs, spoken = CAP.speak
