@@ -176,7 +176,7 @@ def _scored(kind: str, world: World, subgoals, remaining: int, rank=None, order=
         ops = _kept(world, ("ops", k.name, tuple(subgoals)), lambda: scored_ops(k, world, subgoals, tasks))
         use = pair_usefulness(k, world, subgoals, remaining, tasks, order, prepared=ops)
     else:
-        use = _ff_scoring(k, world, subgoals, tasks).usefulness(rank, remaining, branch)
+        use = _usefulness(k, world, subgoals, remaining, rank, branch)
     return {p: float(use.rewards[p]) for p in use.useful}
 
 
@@ -257,8 +257,7 @@ def _ff_scoring(kind, world: World, subgoals, tasks) -> FFScoring:
     return _kept(world, ("ff", kind.name, tuple(subgoals)), lambda: FFScoring(kind, world, subgoals, tasks))
 
 
-
-def _usefulness(kind: str, world: World, subgoals, remaining: int, rank=None, branch: str = "earliest"):
+def _usefulness(kind, world: World, subgoals, remaining: int, rank=None, branch: str = "earliest"):
     """The generator's `PairUsefulness` (every pair's reward, h_FF now, the scored pairs' operators) under the
     operator order `rank` (the h_FF scoring of `_scored`, all pairs kept)."""
     return _ff_scoring(kind_of(kind), world, subgoals, _tasks()).usefulness(rank, remaining, branch)
