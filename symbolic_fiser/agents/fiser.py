@@ -27,10 +27,10 @@ import numpy as np
 
 from ..evaluation.plan_metrics import plan_digest
 from ..inference import infer_goals
-from ..kinds import kind_of
 from ..inference.kind_prior import condition_on_kind
 from ..inference.pair_rewards import TABLE_SAMPLES, ff_scored, table_mixture
 from ..inference.rewards import ORDER_SAMPLES
+from ..kinds import kind_of
 from ..language import listen_observation
 from ..language.task_listener import listen_task
 from ..language.task_reading import read_task
@@ -188,13 +188,14 @@ def goal_tables(post, goal, kind: str, ff: bool, samples: int = TABLE_SAMPLES, r
     """[(weight, {(object, argument): reward})]: one goal's useful pairs for a task kind as the generator scores
     its template (`ff`: `inference.pair_rewards.ff_scored`), the one table source of `goal-oracle` (the true
     goal) and `fiser` (each goal it keeps). With `ff` (a template outside v2): h_FF over the human's STRIPS
-    domain (extraction `branch`, default TABLE_BRANCH), mixed over `samples` operator orders (`table_mixture`; weighted by the
-    human's actions with RANK_EVIDENCE, each spread over REMAINING_OFFSETS when set: both off); move_to on a v2 template: over `samples`
-    location orders, weighted by the human's actions when `evidence` and the config say so; bring_me on a v2
-    template: the relaxed cost's tables (`GoalPosterior.reward_mixture` over `relaxed_samples` orders). A v2
-    template poses no change_state: scored with h_FF as the rest. Orders under which no pair is useful are
-    dropped (the episode exists, so its goal had one); when none is left a hand-over falls back to the cost
-    model's tables and a task gets none (its listener falls back to the words)."""
+    domain (extraction `branch`, default TABLE_BRANCH), mixed over `samples` operator orders (`table_mixture`;
+    weighted by the human's actions with RANK_EVIDENCE, each spread over REMAINING_OFFSETS when set: both off);
+    move_to on a v2 template: over `samples` location orders, weighted by the human's actions when `evidence`
+    and the config say so; bring_me on a v2 template: the relaxed cost's tables (`GoalPosterior.reward_mixture`
+    over `relaxed_samples` orders). A v2 template poses no change_state: scored with h_FF as the rest. Orders
+    under which no pair is useful are dropped (the episode exists, so its goal had one); when none is left a
+    hand-over falls back to the cost model's tables and a task gets none (its listener falls back to the
+    words)."""
     def relaxed():
         mix = post.reward_mixture(goal, relaxed_samples, evidence=evidence)  # (the defaults: one cache entry)
         return [(w, {(x, None): float(r) for x, r in t.items()}) for w, t in mix.components]
@@ -240,6 +241,7 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
     FEW_ORDERS_BELOW get fewer orders and no order evidence: LIGHT_FF_ORDERS on a template scored with h_FF,
     2 on a v2 template (as in `context_components`); a goal with no useful task pair gets no component."""
     total = float(np.sum(posterior.probs[list(keep)])) or 1.0
+    hand_over = not kind_of(kind).has_argument
     mixture, owner, serving = [], [], []
     for k, i in enumerate(keep):
         goal = posterior.goals[i]
@@ -251,7 +253,7 @@ def generator_components(posterior, keep: Sequence[int], kind: str, domain, mask
                              branch=branch)
         serve = goal_serving(posterior, goal, ff, mask)
         for wc, t in tables:
-            if t or not kind_of(kind).has_argument:  # (an empty hand-over table stays, as in `context_components`)
+            if t or hand_over:  # (an empty hand-over table stays, as in `context_components`)
                 mixture.append((wg * wc, t))
                 owner.append(k)
                 serving.append(serve)
