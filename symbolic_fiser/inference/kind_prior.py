@@ -24,8 +24,6 @@ def posable_templates(domain_path: str | None, kind_name: str) -> frozenset[int]
     from ..logic import load_domain
 
     kind = kind_of(kind_name)
-    if kind.argument != "verb":
-        return None
     domain = load_domain(domain_path) if domain_path is not None else load_domain()
     full = domain.goal_space("full")
     placement, tasks = load_placement(domain_path), load_tasks(domain_path)
