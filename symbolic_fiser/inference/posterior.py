@@ -104,13 +104,7 @@ class GoalPosterior:
         """`ranked_goals` of this posterior (the goals' key ranks kept: they do not change with `reweighted`)."""
         if "key_rank" not in self._cache:
             self._cache["key_rank"] = key_ranks(self.goals)
-        # kept per distribution (the cache is shared with `reweighted` posteriors: the entry holds its probs, so
-        # a reused id never matches another array)
-        hit = self._cache.get(("ranked", id(self.probs)))
-        if hit is None or hit[0] is not self.probs:
-            hit = self._cache[("ranked", id(self.probs))] = (
-                self.probs, ranked_goals(self.probs, self.goals, self._cache["key_rank"]))
-        return list(hit[1])
+        return list(self._per_probs("ranked", lambda: ranked_goals(self.probs, self.goals, self._cache["key_rank"])))
 
     def top(self, k: int = 5) -> list[tuple[Any, float]]:
         head = self._head(int(self._tie_groups()[1].searchsorted(k, side="left")) + 1)  # the group of place k
@@ -145,13 +139,19 @@ class GoalPosterior:
     def _tie_groups(self) -> tuple[np.ndarray, np.ndarray]:
         """(the goals by snapped probability, highest first, exact ties in index order; the end of each tie
         group in that order, ascending): `ranked_goals` is this order with each group sorted by goal key."""
-        hit = self._cache.get(("groups", id(self.probs)))
-        if hit is None or hit[0] is not self.probs:
+        def groups():
             v = snap(self.probs)
             o = np.argsort(-v, kind="stable")
             sv = v[o]
-            ends = np.append(np.flatnonzero(sv[1:] != sv[:-1]) + 1, len(sv)).astype(np.int64)
-            hit = self._cache[("groups", id(self.probs))] = (self.probs, (o, ends))
+            return o, np.append(np.flatnonzero(sv[1:] != sv[:-1]) + 1, len(sv)).astype(np.int64)
+        return self._per_probs("groups", groups)
+
+    def _per_probs(self, name: str, make):
+        """`make()` kept per distribution: the cache is shared with `reweighted` posteriors, so the entry holds
+        its probs array and a reused id never matches another array."""
+        hit = self._cache.get((name, id(self.probs)))
+        if hit is None or hit[0] is not self.probs:
+            hit = self._cache[(name, id(self.probs))] = (self.probs, make())
         return hit[1]
 
     def _head(self, n_groups: int) -> np.ndarray | None:
